@@ -13,6 +13,11 @@ option(SHAKEDEM_BUILD_TESTS "Build the tests" ON)
 option(SHAKEDEM_BUILD_BENCH "Build the benchmarks" ON)
 option(SHAKEDEM_WERROR "Treat warnings as errors" OFF)
 
+# sqrt needs no errno: the compiler may then inline it and vectorize loops
+# that call it. Results are unchanged (IEEE sqrt is correctly rounded either way).
+# -fopenmp-simd: "#pragma omp simd" marks loops to vectorize (no OpenMP runtime).
+add_compile_options(-fno-math-errno -fopenmp-simd)
+
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -44,6 +49,7 @@ add_custom_command(
 
 add_library(shakedem
   src/shakedem/contact/model.cpp
+  src/shakedem/contact/chain.cpp
   src/shakedem/integrate/gear5.cpp
   src/shakedem/contact/restitution_theory.cpp
   src/shakedem/experiment/collision.cpp

@@ -56,6 +56,13 @@ inline double linear_dashpot_damping_ratio(double restitution) {
   return -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
 }
 
+inline double linear_dashpot_force(double stiffness_n_m, double zeta, double m_eff, double xi, double xi_rate,
+                                   bool clamp_attractive) {
+  const double eta = 2.0 * zeta * std::sqrt(m_eff * stiffness_n_m);
+  const double f = stiffness_n_m * xi + eta * xi_rate;
+  return clamp_attractive ? std::max(f, 0.0) : f;
+}
+
 struct LinearDashpot {
   static constexpr const char* keyword = "linear_dashpot";
   double stiffness_n_m = 1e7;  // k [N/m]
@@ -70,9 +77,7 @@ struct LinearDashpot {
     zeta = linear_dashpot_damping_ratio(restitution);
   }
   double force(const PairCoefficients& p, double xi, double xi_rate) const {
-    const double eta = 2.0 * zeta * std::sqrt(p.m_eff * stiffness_n_m);
-    const double f = stiffness_n_m * xi + eta * xi_rate;
-    return clamp_attractive ? std::max(f, 0.0) : f;
+    return linear_dashpot_force(stiffness_n_m, zeta, p.m_eff, xi, xi_rate, clamp_attractive);
   }
   double elastic_energy(const PairCoefficients&, double xi) const { return 0.5 * stiffness_n_m * xi * xi; }
 };

@@ -21,6 +21,7 @@
 #include "shakedem/core/error.hpp"
 #include "shakedem/core/state.hpp"
 #include "shakedem/core/vec.hpp"
+#include "shakedem/contact/chain.hpp"
 #include "shakedem/geometry/pair_search.hpp"
 #include "shakedem/geometry/wall.hpp"
 #include "shakedem/integrate/gear5.hpp"
@@ -59,6 +60,7 @@ struct SimulationOptions {
   double max_overlap_fraction = 0.1;      // runaway: overlap > this * smaller radius stops the run
   double skin_fraction = 0.2;             // Verlet skin = this * largest radius
   bool axial_fast_path = true;            // use the exact 1D kernel when the grains are on one vertical line
+  bool chain_fast_path = true;            // ... and the chain kernel when they are numbered bottom to top
   bool report_restitution = true;         // initialize() computes the restitution at the typical speed (theory)
 };
 
@@ -154,6 +156,8 @@ class Simulation {
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_kin_[w] = walls_[w].drive.at(time_);
     axial_ = opt_.axial_fast_path && detect_axial();
     rebuild_pairs();
+    chain_ = axial_ && opt_.chain_fast_path && detect_chain();
+    if (chain_) setup_chain();
     compute_forces(time_);
     std::visit([this](auto& integ) { integ.initialize(*this); }, integrator_);
     initialized_ = true;
@@ -198,6 +202,9 @@ class Simulation {
   // normals are exactly vertical, the tangential velocities exactly zero), so
   // integrating the vertical component alone gives bit-identical results.
   bool axial() const { return axial_; }
+  // Chain mode (axial mode with the grains numbered bottom to top): the
+  // contacts are the pairs (k, k+1), see contact/chain.hpp; no pair list.
+  bool chain() const { return chain_; }
   std::size_t first_moving_component() const { return axial_ ? D - 1 : 0; }
   bool rotation_moves() const { return !axial_; }
   void advance_time() {
@@ -209,6 +216,11 @@ class Simulation {
   // included. Resolves the law variants once, then runs the monomorphic loop.
   void compute_forces(double t) {
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_kin_[w] = walls_[w].drive.at(t);
+    if (chain_) {
+      std::visit([this](const auto& nl) { chain_contact_loop(nl); }, normal_);
+      check_sanity(t);
+      return;
+    }
     if (needs_rebuild()) rebuild_pairs();
     if (axial_) std::visit([this](const auto& nl) { axial_contact_loop(nl); }, normal_);
     else std::visit([this](const auto& nl, const auto& tl) { contact_loop(nl, tl); }, normal_, tangential_);
@@ -550,6 +562,21 @@ class Simulation {
       ++contacts;
       max_rel = std::max(max_rel, xi * pair_inv_rmin_[k]);
     }
+    axial_wall_loop(nl, contacts, max_rel);
+    contacts_ = contacts;
+    max_rel_overlap_ = max_rel;
+  }
+
+  // The walls of axial mode (floors and ceilings; side walls are never
+  // touched), after the grain contacts, adding to contacts and max_rel.
+  template <class NL>
+  void axial_wall_loop(const NL& nl, std::size_t& contacts, double& max_rel) {
+    const std::size_t n = s_.n;
+    constexpr std::size_t up = D - 1;
+    double* __restrict fy = s_.force.data() + up * n;
+    const double* __restrict y = s_.pos.data() + up * n;
+    const double* __restrict vy = s_.vel.data() + up * n;
+    const double* __restrict r = s_.radius.data();
     for (std::size_t w = 0; w < walls_.size(); ++w) {
       const Wall<D>& wall = walls_[w];
       const double ny = wall.normal[up];
@@ -568,6 +595,56 @@ class Simulation {
         max_rel = std::max(max_rel, xi / r[i]);
       }
     }
+  }
+
+  // Chain mode: the grains numbered bottom to top with strictly increasing
+  // heights (then they stay in that order: see contact/chain.hpp).
+  bool detect_chain() const {
+    const double* y = s_.pos.data() + (D - 1) * s_.n;
+    for (std::size_t i = 0; i + 1 < s_.n; ++i)
+      if (!(y[i + 1] > y[i])) return false;
+    return true;
+  }
+
+  // The chain's pair coefficients, and the walls' candidates: only the lowest
+  // grain can reach a floor and only the highest a ceiling (any other would
+  // have to overlap a neighbour by more than a radius first).
+  void setup_chain() {
+    const std::size_t n = s_.n;
+    const std::size_t m = n > 0 ? n - 1 : 0;
+    chain_rho_.resize(m);
+    chain_m_eff_.resize(m);
+    chain_inv_rmin_.resize(m);
+    chain_fn_.assign(n + 1, 0.0);
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      const PairCoefficients pc = pair_coefficients(k, k + 1);
+      chain_rho_[k] = pc.rho;
+      chain_m_eff_[k] = pc.m_eff;
+      chain_inv_rmin_[k] = 1.0 / std::min(s_.radius[k], s_.radius[k + 1]);
+    }
+    weight_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) weight_[i] = s_.mass[i] * gravity_[D - 1];
+    wall_cand_.clear();
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      wall_cand_begin_[w] = wall_cand_.size();
+      const double ny = walls_[w].normal[D - 1];
+      if (n > 0 && ny > 0.0) wall_cand_.push_back(0);
+      if (n > 0 && ny < 0.0) wall_cand_.push_back(static_cast<std::uint32_t>(n - 1));
+    }
+    wall_cand_begin_[walls_.size()] = wall_cand_.size();
+  }
+
+  template <class NL>
+  void chain_contact_loop(const NL& nl) {
+    const std::size_t n = s_.n;
+    constexpr std::size_t up = D - 1;
+    const ChainArrays a{s_.pos.data() + up * n, s_.vel.data() + up * n, s_.radius.data(), weight_.data(),
+                        chain_rho_.data(),      chain_m_eff_.data(),    chain_inv_rmin_.data(),
+                        chain_fn_.data(),       s_.force.data() + up * n, n};
+    const ChainResult res = chain_forces(nl, a);
+    std::size_t contacts = res.contacts;
+    double max_rel = res.max_rel_overlap;
+    axial_wall_loop(nl, contacts, max_rel);
     contacts_ = contacts;
     max_rel_overlap_ = max_rel;
   }
@@ -647,9 +724,13 @@ class Simulation {
   // NaN anywhere, or an overlap far outside the contact law's validity, stops
   // the run with a diagnostic instead of producing garbage.
   void check_sanity(double t) const {
-    double sum = 0.0;
+    double sum = 0.0;  // NaN or inf if any term is: the order of the sum does not matter
     const std::size_t k0 = first_moving_component() * s_.n;
-    for (std::size_t k = k0; k < s_.pos.size(); ++k) sum += s_.force[k] + s_.pos[k];
+    const double* __restrict f = s_.force.data();
+    const double* __restrict x = s_.pos.data();
+    const std::size_t end = s_.pos.size();
+#pragma omp simd reduction(+ : sum)
+    for (std::size_t k = k0; k < end; ++k) sum += f[k] + x[k];
     if (!std::isfinite(sum)) {
       std::size_t bad = 0;
       for (std::size_t k = 0; k < s_.pos.size(); ++k)
@@ -695,6 +776,9 @@ class Simulation {
 
   bool initialized_ = false;
   bool axial_ = false;
+  bool chain_ = false;
+  std::vector<double> chain_rho_, chain_m_eff_, chain_inv_rmin_;  // chain mode: pair (k, k+1)
+  std::vector<double> chain_fn_, weight_;
   double time_ = 0.0, t_origin_ = 0.0;
   std::int64_t step_ = 0;
   std::size_t contacts_ = 0;

@@ -2,9 +2,13 @@
 
 namespace shakedem {
 
+// Both kernels are compiled twice, for AVX2 and for baseline x86-64, and the
+// loader picks one for the CPU. They give the same bits: without FMA every
+// vector operation rounds as the scalar one does.
+
 // Predictor: Taylor series of the scaled derivatives (Pascal triangle), with
 // r1 = v dt. r4 is unchanged.
-void gear5_predict(double* __restrict x, double* __restrict v, double* __restrict r2, double* __restrict r3,
+__attribute__((target_clones("avx2", "default"))) void gear5_predict(double* __restrict x, double* __restrict v, double* __restrict r2, double* __restrict r3,
                    const double* __restrict r4, std::size_t m, double dt) {
   const double inv_dt = 1.0 / dt;
   for (std::size_t k = 0; k < m; ++k) {
@@ -17,7 +21,7 @@ void gear5_predict(double* __restrict x, double* __restrict v, double* __restric
 }
 
 // Corrector: Delta = (dt^2/2) a - r2_predicted; r_k += c_k Delta.
-void gear5_correct(double* __restrict x, double* __restrict v, double* __restrict r2, double* __restrict r3,
+__attribute__((target_clones("avx2", "default"))) void gear5_correct(double* __restrict x, double* __restrict v, double* __restrict r2, double* __restrict r3,
                    double* __restrict r4, const double* __restrict f, const double* __restrict inv_m, std::size_t n,
                    const double* c, double dt, double h2) {
   const double c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3], c4 = c[4];
