@@ -82,18 +82,28 @@ ProtocolRun protocol_run(const OnsetOptions& opt, double amplitude, double f) {
   return {Drive(d), 0.0};
 }
 
-StartupReport check_column(const ColumnModel& model) {
-  Simulation<2> sim(model.sim, {model.column.material});
+namespace {
+
+void check_dimension(const ColumnModel& model) {
+  if (model.dimension != 2 && model.dimension != 3)
+    parameter_fail("dimension", model.dimension, "", "must be 2 (discs in a plane) or 3 (spheres)");
+}
+
+template <int D>
+StartupReport check_column_in(const ColumnModel& model) {
+  Simulation<D> sim(model.sim, {model.column.material});
   build_column(sim, model.column, column_equilibrium_overlaps(model.column, model.sim.gravity_m_s2));
   return sim.initialize();
 }
 
-Separation observe_run(const ColumnModel& model, const Drive& drive, double duration_s, const OnsetOptions& opt) {
+// The same run in 2D or 3D: the column stands on the last axis in both.
+template <int D>
+Separation observe_run_in(const ColumnModel& model, const Drive& drive, double duration_s, const OnsetOptions& opt) {
   ColumnSpec spec = model.column;
   spec.plate_drive = drive;
   SimulationOptions so = model.sim;
   so.report_restitution = false;  // the theory's collision is only for reports
-  Simulation<2> sim(so, {spec.material});
+  Simulation<D> sim(so, {spec.material});
   build_column(sim, spec, column_equilibrium_overlaps(spec, model.sim.gravity_m_s2));
   sim.initialize();
 
@@ -110,15 +120,15 @@ Separation observe_run(const ColumnModel& model, const Drive& drive, double dura
   Separation sep;
   const bool single = n == 1;
   const std::size_t top = n - 1;
-  auto top_overlap = [&](const Simulation<2>& s) { return single ? s.wall_overlap(0, 0) : s.overlap(top - 1, top); };
+  auto top_overlap = [&](const Simulation<D>& s) { return single ? s.wall_overlap(0, 0) : s.overlap(top - 1, top); };
   const PairCoefficients top_pc = single ? sim.wall_coefficients(0, 0) : sim.pair_coefficients(top - 1, top);
-  auto top_force = [&](const Simulation<2>& s) {
+  auto top_force = [&](const Simulation<D>& s) {
     return single ? s.wall_normal_force(0, 0) : s.normal_force(top - 1, top, top_pc);
   };
   const auto steps = sim.steps_for(duration_s);
   sep.top_weight_n = st.mass[top] * model.sim.gravity_m_s2;
   double fmin = INFINITY;
-  sim.run(steps, [&](const Simulation<2>& s) {
+  sim.run(steps, [&](const Simulation<D>& s) {
     const double t = s.time();
     const double ftop = top_force(s);
     fmin = std::min(fmin, ftop);
@@ -143,6 +153,19 @@ Separation observe_run(const ColumnModel& model, const Drive& drive, double dura
   sep.steps = sim.step_count();
   sep.top_force_min_n = fmin;
   return sep;
+}
+
+}  // namespace
+
+StartupReport check_column(const ColumnModel& model) {
+  check_dimension(model);
+  return model.dimension == 3 ? check_column_in<3>(model) : check_column_in<2>(model);
+}
+
+Separation observe_run(const ColumnModel& model, const Drive& drive, double duration_s, const OnsetOptions& opt) {
+  check_dimension(model);
+  return model.dimension == 3 ? observe_run_in<3>(model, drive, duration_s, opt)
+                              : observe_run_in<2>(model, drive, duration_s, opt);
 }
 
 namespace {

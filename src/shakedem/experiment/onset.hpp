@@ -43,6 +43,7 @@ inline std::string protocol_keywords() { return "ramp, paper, wiggle, chirp"; }
 struct ColumnModel {
   ColumnSpec column{};
   SimulationOptions sim{};
+  int dimension = 2;  // 2: discs in the x-y plane (y up); 3: spheres (z up, a tube of four walls)
 };
 
 struct OnsetOptions {
