@@ -15,6 +15,9 @@ option(SHAKEDEM_WERROR "Treat warnings as errors" OFF)
 
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+# OpenMP for the deterministic parallel force loop and integrators
+# (SimulationOptions::threads); with g++ it is libgomp, part of the compiler.
+find_package(OpenMP REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 
@@ -61,7 +64,7 @@ add_library(shakedem
   ${CMAKE_BINARY_DIR}/generated/plot_scripts.cpp
 )
 target_include_directories(shakedem PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(shakedem PUBLIC fmt::fmt Threads::Threads PRIVATE tomlplusplus::tomlplusplus shakedem_warnings)
+target_link_libraries(shakedem PUBLIC fmt::fmt Threads::Threads OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus shakedem_warnings)
 target_compile_definitions(shakedem PUBLIC SHAKEDEM_VERSION="${PROJECT_VERSION}"
                                            SHAKEDEM_GIT_DESCRIBE="${SHAKEDEM_GIT_DESCRIBE}")
 

@@ -1,11 +1,17 @@
 // Engine micro-benchmarks: the normal-force kernel, and full time steps of the
 // paper's column (Gear-5, Hertz-Brilliantov + Haff-Werner, tube walls, a
-// sinusoidal plate) for N = 2, 20, 200. Time per step is the number to compare;
+// sinusoidal plate) for N = 2, 20, 200, and of a 3D box of spheres (5000 and
+// 20000) at 1 and 2 OpenMP threads. Time per step is the number to compare;
 // "items" are particle-steps.
+#include <cmath>
+#include <cstdint>
+
 #include <benchmark/benchmark.h>
 
 #include "shakedem/contact/normal_force.hpp"
 #include "shakedem/experiment/column.hpp"
+
+#include <memory>
 
 namespace {
 
@@ -52,5 +58,60 @@ void BM_ColumnStepGear5(benchmark::State& state) { column_steps(state, "gear5");
 void BM_ColumnStepVerlet(benchmark::State& state) { column_steps(state, "velocity_verlet"); }
 BENCHMARK(BM_ColumnStepGear5)->Arg(2)->Arg(20)->Arg(200)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ColumnStepVerlet)->Arg(20)->Unit(benchmark::kMicrosecond);
+
+// A 3D box of spheres (steel, R = 12.5 mm) on a cubic lattice of spacing
+// 2R (1 - 1e-5): every neighbour pair in contact (6 per sphere inside), under
+// gravity, with random velocities up to 0.1 m/s and spins up to 10 rad/s,
+// six walls, Hertz-Brilliantov + Haff-Werner, Gear-5. The pair list comes
+// from whatever PairSearch the simulation uses by default (all pairs now; its
+// build runs at initialize(), outside the timing, and rarely inside it: the
+// grains move ~1e-4 m per 1000 steps, the skin is 2.5 mm).
+std::unique_ptr<Simulation<3>> make_box(int spheres, int threads) {
+  SimulationOptions opt;
+  opt.threads = threads;
+  opt.typical_speed_m_s = 1.0;
+  auto sim = std::make_unique<Simulation<3>>(opt);
+  const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(spheres))));
+  const double r = 12.5e-3, a = 2.0 * r * (1.0 - 1e-5);
+  const int layers = (spheres + side * side - 1) / (side * side);
+  const double extent[3] = {side * a, side * a, layers * a};
+  for (int axis = 0; axis < 3; ++axis) {
+    sim->add_wall(side_wall<3>("low", axis, 0.0, +1.0));
+    sim->add_wall(side_wall<3>("high", axis, extent[axis], -1.0));
+  }
+  std::uint32_t seed = 11u;
+  const auto uniform = [&seed] {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<double>(seed >> 8) / 16777216.0 - 0.5;
+  };
+  for (int p = 0; p < spheres; ++p) {
+    const int i = p % side, j = p / side % side, k = p / (side * side);
+    sim->add_particle(Vec<3>{{(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a}}, r, 0,
+                      Vec<3>{{0.2 * uniform(), 0.2 * uniform(), 0.2 * uniform()}},
+                      Vec<3>{{20.0 * uniform(), 20.0 * uniform(), 20.0 * uniform()}});
+  }
+  sim->initialize();
+  return sim;
+}
+
+// Arguments: spheres, threads.
+void BM_Box3DStep(benchmark::State& state) {
+  const int spheres = static_cast<int>(state.range(0));
+  auto sim = make_box(spheres, static_cast<int>(state.range(1)));
+  constexpr int kSteps = 10;
+  for (auto _ : state) sim->run(kSteps);
+  state.SetItemsProcessed(state.iterations() * kSteps * spheres);
+  state.counters["ns_per_particle_step"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kSteps * spheres, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["contacts"] = static_cast<double>(sim->contact_count());
+  state.SetLabel("10 steps an iteration");
+}
+BENCHMARK(BM_Box3DStep)
+    ->Args({5000, 1})
+    ->Args({5000, 2})
+    ->Args({20000, 1})
+    ->Args({20000, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace

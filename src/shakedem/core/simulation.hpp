@@ -15,6 +15,8 @@
 #include <variant>
 #include <vector>
 
+#include <omp.h>
+
 #include "shakedem/contact/material.hpp"
 #include "shakedem/contact/model.hpp"
 #include "shakedem/contact/restitution_theory.hpp"
@@ -60,6 +62,17 @@ struct SimulationOptions {
   double skin_fraction = 0.2;             // Verlet skin = this * largest radius
   bool axial_fast_path = true;            // use the exact 1D kernel when the grains are on one vertical line
   bool report_restitution = true;         // initialize() computes the restitution at the typical speed (theory)
+  // OpenMP threads of the force loop and the integrator: 1 serial (default),
+  // 0 all cores, n > 1 that many. Used only from gather_min_grains grains on;
+  // the results never depend on it (see gather_min_grains).
+  int threads = 1;
+  // From this many grains on, the general contact loop computes every listed
+  // pair's force and torques into per-pair slots (in parallel over pairs) and
+  // then sums them per grain in ascending pair order (in parallel over
+  // grains): the same bits for any thread count. Below it the direct serial
+  // scatter loop (cheaper for small systems such as the column; never
+  // threaded). The two schemes differ by the summation order only (round-off).
+  std::size_t gather_min_grains = 1000;
 };
 
 // What initialize() reports (and what a user should read before a long run).
@@ -93,6 +106,9 @@ class Simulation {
     require_open_range("max_dt_fraction", opt_.max_dt_fraction, "", 0.0, 1.0);
     require_open_range("max_overlap_fraction", opt_.max_overlap_fraction, "", 0.0, 1.0);
     require_positive("skin_fraction", opt_.skin_fraction, "");
+    if (opt_.threads < 0)
+      parameter_fail("threads", opt_.threads, "", "must be an integer >= 0 (0: all cores, 1: serial, n: n threads)");
+    threads_ = opt_.threads == 0 ? std::max(1, omp_get_num_procs()) : opt_.threads;
     if (materials_.empty()) throw ParameterError("materials: at least one material is needed");
     for (std::size_t m = 0; m < materials_.size(); ++m) materials_[m].validate("materials." + materials_[m].name);
     const std::size_t nm = materials_.size();
@@ -200,6 +216,13 @@ class Simulation {
   bool axial() const { return axial_; }
   std::size_t first_moving_component() const { return axial_ ? D - 1 : 0; }
   bool rotation_moves() const { return !axial_; }
+  // Threads the integrator may use for its element-wise loops (1 below
+  // gather_min_grains: small systems never thread).
+  int parallel_threads() const { return gather_ ? threads_ : 1; }
+  // Threads resolved from SimulationOptions::threads (0 -> the core count).
+  int threads() const { return threads_; }
+  // Whether the general contact loop uses the per-pair-then-gather scheme.
+  bool gathers_forces() const { return gather_; }
   void advance_time() {
     ++step_;
     time_ = t_origin_ + static_cast<double>(step_) * opt_.dt_s;  // no drift from summing dt
@@ -358,6 +381,17 @@ class Simulation {
     pairs_.reserve(4 * n);
     pair_coef_.reserve(4 * n);
     pair_inv_rmin_.reserve(4 * n);
+    gather_ = n >= opt_.gather_min_grains;
+    if (gather_) {
+      pair_out_.reserve(4 * n * kPairSlot);
+      grain_pairs_.reserve(8 * n);
+      grain_pairs_begin_.reserve(n + 1);
+      grain_pairs_fill_.reserve(n);
+      grain_walls_.reserve(walls_.size() * n);
+      grain_walls_begin_.reserve(n + 1);
+    }
+    wall_level_now_.assign(walls_.size(), 0.0);
+    wall_vel_now_.assign(walls_.size(), V{});
     wall_cand_.reserve(walls_.size() * n);
     wall_cand_begin_.assign(walls_.size() + 1, 0);
     wall_level_at_build_.assign(walls_.size(), 0.0);
@@ -496,6 +530,7 @@ class Simulation {
           wall_cand_.push_back(static_cast<std::uint32_t>(i));
     }
     wall_cand_begin_[walls_.size()] = wall_cand_.size();
+    if (gather_) build_grain_pairs();
   }
 
   bool detect_axial() const {
@@ -572,8 +607,65 @@ class Simulation {
     max_rel_overlap_ = max_rel;
   }
 
+  // One listed grain-grain pair k: false without overlap, else the force on i
+  // (on j: its opposite), the torques on i and j, and xi / min(R_i, R_j).
+  // n points from i to j; the force on i is -F_n n + F_t, F_n by the normal
+  // law [N], F_t by the tangential law [N] from the contact-point velocity
+  // (docs/model.md section 2; the same lines for D = 2 and 3).
+  template <class NL, class TL>
+  bool pair_contact(std::size_t k, const NL& nl, const TL& tl, V& fi, A& ti, A& tj, double& rel) const {
+    const std::size_t i = pairs_[k].i, j = pairs_[k].j;
+    const V xi_pos = s_.position(i), xj_pos = s_.position(j);
+    const V d = xj_pos - xi_pos;
+    const double dist2 = dot(d, d);
+    const double reach = s_.radius[i] + s_.radius[j];
+    if (dist2 >= reach * reach) return false;
+    const double dist = std::sqrt(dist2);
+    const double xi = reach - dist;  // overlap [m]
+    const V nrm = d * (1.0 / dist);
+    const V vi = s_.velocity(i), vj = s_.velocity(j);
+    const A wi = s_.angular_velocity(i), wj = s_.angular_velocity(j);
+    const V vrel = vi - vj;  // of i relative to j [m/s]
+    const double rate = dot(vrel, nrm);  // dxi/dt [m/s]
+    const double fn = nl.force(pair_coef_[k], xi, rate);
+    // Contact-point velocity of i relative to j: lever +R_i n on i, -R_j n on j;
+    // its tangential part v_t = v_c - (v_c . n) n sets the direction of F_t.
+    const V vc = vrel + cross(wi, nrm * s_.radius[i]) + cross(wj, nrm * s_.radius[j]);
+    const V vt = vc - nrm * dot(vc, nrm);
+    const V ft = tl.template force<D>(vt, std::max(fn, 0.0));  // capped by mu max(F_n, 0)
+    fi = ft - nrm * fn;
+    ti = torque(nrm * s_.radius[i], ft);  // (R_i n) x F_t [N m]
+    tj = torque(nrm * s_.radius[j], ft);  // (-R_j n) x (-F_t)
+    rel = xi * pair_inv_rmin_[k];
+    return true;
+  }
+
+  // Grain i against wall w: false without overlap, else the force and torque
+  // on the grain and xi / R. The wall's normal m points into the grains; the
+  // contact normal from grain to wall is -m; the wall moves along m only.
+  template <class NL, class TL>
+  bool wall_contact(std::size_t w, std::size_t i, const NL& nl, const TL& tl, double level, const V& wall_vel, V& f,
+                    A& t, double& rel) const {
+    const Wall<D>& wall = walls_[w];
+    const V x = s_.position(i);
+    const double xi = s_.radius[i] - (dot(wall.normal, x) - level);
+    if (xi <= 0.0) return false;
+    const V nrm = -wall.normal;
+    const V vrel = s_.velocity(i) - wall_vel;
+    const double rate = dot(vrel, nrm);
+    const double fn = nl.force(wall_coef_[w * s_.n + i], xi, rate);
+    const V vc = vrel + cross(s_.angular_velocity(i), nrm * s_.radius[i]);
+    const V vt = vc - nrm * dot(vc, nrm);
+    const V ft = tl.template force<D>(vt, std::max(fn, 0.0));
+    f = ft - nrm * fn;
+    t = torque(nrm * s_.radius[i], ft);
+    rel = xi / s_.radius[i];
+    return true;
+  }
+
   template <class NL, class TL>
   void contact_loop(const NL& nl, const TL& tl) {
+    if (gather_) return gathered_contact_loop(nl, tl);
     const std::size_t n = s_.n;
     // Gravity.
     for (int d = 0; d < D; ++d)
@@ -581,60 +673,143 @@ class Simulation {
     std::fill(s_.torque.begin(), s_.torque.end(), 0.0);
     std::size_t contacts = 0;
     double max_rel = 0.0;
-    // Grain-grain contacts. n points from i to j; the force on i is -F_n n + F_t.
+    // Grain-grain contacts, scattered to both grains in list order.
     for (std::size_t k = 0; k < pairs_.size(); ++k) {
+      V fi;
+      A ti, tj;
+      double rel;
+      if (!pair_contact(k, nl, tl, fi, ti, tj, rel)) continue;
       const std::size_t i = pairs_[k].i, j = pairs_[k].j;
-      const V xi_pos = s_.position(i), xj_pos = s_.position(j);
-      const V d = xj_pos - xi_pos;
-      const double dist2 = dot(d, d);
-      const double reach = s_.radius[i] + s_.radius[j];
-      if (dist2 >= reach * reach) continue;
-      const double dist = std::sqrt(dist2);
-      const double xi = reach - dist;
-      const V nrm = d * (1.0 / dist);
-      const V vi = s_.velocity(i), vj = s_.velocity(j);
-      const A wi = s_.angular_velocity(i), wj = s_.angular_velocity(j);
-      const V vrel = vi - vj;  // of i relative to j
-      const double rate = dot(vrel, nrm);
-      const double fn = nl.force(pair_coef_[k], xi, rate);
-      // Contact-point velocity of i relative to j: lever +R_i n on i, -R_j n on j.
-      const V vc = vrel + cross(wi, nrm * s_.radius[i]) + cross(wj, nrm * s_.radius[j]);
-      const V vt = vc - nrm * dot(vc, nrm);
-      const V ft = tl.template force<D>(vt, std::max(fn, 0.0));
-      const V fi = ft - nrm * fn;
       add_force(i, fi);
       add_force(j, -fi);
-      add_torque(i, torque(nrm * s_.radius[i], ft));
-      add_torque(j, torque(nrm * s_.radius[j], ft));
+      add_torque(i, ti);
+      add_torque(j, tj);
       ++contacts;
-      max_rel = std::max(max_rel, xi * pair_inv_rmin_[k]);
+      max_rel = std::max(max_rel, rel);
     }
-    // Grain-wall contacts. The wall's normal m points into the grains; the
-    // contact normal from grain to wall is -m.
+    // Grain-wall contacts.
     for (std::size_t w = 0; w < walls_.size(); ++w) {
-      const Wall<D>& wall = walls_[w];
-      const double level = wall.offset_m + wall_kin_[w].position_m;
-      const V wall_vel = wall.normal * wall_kin_[w].velocity_m_s;
+      const double level = walls_[w].offset_m + wall_kin_[w].position_m;
+      const V wall_vel = walls_[w].normal * wall_kin_[w].velocity_m_s;
       for (std::size_t c = wall_cand_begin_[w]; c < wall_cand_begin_[w + 1]; ++c) {
         const std::size_t i = wall_cand_[c];
-        const V x = s_.position(i);
-        const double xi = s_.radius[i] - (dot(wall.normal, x) - level);
-        if (xi <= 0.0) continue;
-        const V nrm = -wall.normal;
-        const V vrel = s_.velocity(i) - wall_vel;
-        const double rate = dot(vrel, nrm);
-        const double fn = nl.force(wall_coef_[w * n + i], xi, rate);
-        const V vc = vrel + cross(s_.angular_velocity(i), nrm * s_.radius[i]);
-        const V vt = vc - nrm * dot(vc, nrm);
-        const V ft = tl.template force<D>(vt, std::max(fn, 0.0));
-        add_force(i, ft - nrm * fn);
-        add_torque(i, torque(nrm * s_.radius[i], ft));
+        V f;
+        A t;
+        double rel;
+        if (!wall_contact(w, i, nl, tl, level, wall_vel, f, t, rel)) continue;
+        add_force(i, f);
+        add_torque(i, t);
         ++contacts;
-        max_rel = std::max(max_rel, xi / s_.radius[i]);
+        max_rel = std::max(max_rel, rel);
       }
     }
     contacts_ = contacts;
     max_rel_overlap_ = max_rel;
+  }
+
+  // The thread-count independent scheme (SimulationOptions::gather_min_grains).
+  // 1. every listed pair writes its force on i and torques on i and j into its
+  //    own slot (pairs in parallel: no two threads write one slot);
+  // 2. every grain starts from gravity and adds its pairs' slots in ascending
+  //    pair order (grain_pairs_, built with the list), then its wall contacts
+  //    in wall order (grain_walls_) (grains in parallel: no two threads write
+  //    one grain, and each grain's sum has a fixed order).
+  // That is also the order in which the direct scatter loop adds a grain's
+  // terms, so the two schemes give the same bits (tests/unit_threads_test.cpp);
+  // the threshold only chooses the faster one. Two barriers a step.
+  // The contact count and the largest overlap are reduced by + on integers
+  // and max, both exact. So the bits depend on n and the list, not on threads.
+  template <class NL, class TL>
+  void gathered_contact_loop(const NL& nl, const TL& tl) {
+    const std::size_t n = s_.n, np = pairs_.size();
+    double* __restrict out = pair_out_.data();
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      wall_level_now_[w] = walls_[w].offset_m + wall_kin_[w].position_m;
+      wall_vel_now_[w] = walls_[w].normal * wall_kin_[w].velocity_m_s;
+    }
+    std::size_t contacts = 0;
+    double max_rel = 0.0;
+    const int nt = threads_;
+#pragma omp parallel num_threads(nt) if (nt > 1)
+    {
+#pragma omp for schedule(static) reduction(+ : contacts) reduction(max : max_rel)
+      for (std::size_t k = 0; k < np; ++k) {
+        V fi{};
+        A ti{}, tj{};
+        double rel = 0.0;
+        if (pair_contact(k, nl, tl, fi, ti, tj, rel)) {
+          ++contacts;
+          max_rel = std::max(max_rel, rel);
+        } else {
+          fi = V{}, ti = A{}, tj = A{};
+        }
+        double* o = out + k * kPairSlot;
+        for (int d = 0; d < D; ++d) o[d] = fi[d];
+        for (int d = 0; d < kR; ++d) o[D + d] = ti[d], o[D + kR + d] = tj[d];
+      }
+#pragma omp for schedule(static) reduction(+ : contacts) reduction(max : max_rel)
+      for (std::size_t g = 0; g < n; ++g) {
+        V f = gravity_ * s_.mass[g];
+        A t{};
+        for (std::size_t c = grain_pairs_begin_[g]; c < grain_pairs_begin_[g + 1]; ++c) {
+          const std::uint32_t e = grain_pairs_[c];
+          const double* o = out + static_cast<std::size_t>(e >> 1) * kPairSlot;
+          if (e & 1u) {  // g is the pair's j: the opposite force, its own torque
+            for (int d = 0; d < D; ++d) f[d] -= o[d];
+            for (int d = 0; d < kR; ++d) t[d] += o[D + kR + d];
+          } else {
+            for (int d = 0; d < D; ++d) f[d] += o[d];
+            for (int d = 0; d < kR; ++d) t[d] += o[D + d];
+          }
+        }
+        // Then the walls near g, in wall order.
+        for (std::size_t c = grain_walls_begin_[g]; c < grain_walls_begin_[g + 1]; ++c) {
+          const std::size_t w = grain_walls_[c];
+          V fw;
+          A tw;
+          double rel;
+          if (!wall_contact(w, g, nl, tl, wall_level_now_[w], wall_vel_now_[w], fw, tw, rel)) continue;
+          f += fw;
+          t += tw;
+          ++contacts;
+          max_rel = std::max(max_rel, rel);
+        }
+        s_.template scatter<D>(s_.force, g, f);
+        s_.template scatter<kR>(s_.torque, g, t);
+      }
+    }
+    contacts_ = contacts;
+    max_rel_overlap_ = max_rel;
+  }
+
+  // For every grain, the pairs that touch it in ascending pair order, as
+  // (k << 1 | role) with role 1 when the grain is the pair's j (CSR: grain g's
+  // entries are grain_pairs_[grain_pairs_begin_[g] .. grain_pairs_begin_[g+1])).
+  // Built with the list; the buffers were reserved for 4 n pairs in layout()
+  // (more pairs than that grow them once, at a rebuild).
+  void build_grain_pairs() {
+    const std::size_t n = s_.n, np = pairs_.size();
+    grain_pairs_begin_.assign(n + 1, 0);
+    for (const Pair& p : pairs_) ++grain_pairs_begin_[p.i + 1], ++grain_pairs_begin_[p.j + 1];
+    for (std::size_t g = 0; g < n; ++g) grain_pairs_begin_[g + 1] += grain_pairs_begin_[g];
+    grain_pairs_fill_.assign(grain_pairs_begin_.begin(), grain_pairs_begin_.end() - 1);
+    grain_pairs_.resize(2 * np);
+    for (std::size_t k = 0; k < np; ++k) {
+      const auto key = static_cast<std::uint32_t>(k << 1);
+      grain_pairs_[grain_pairs_fill_[pairs_[k].i]++] = key;
+      grain_pairs_[grain_pairs_fill_[pairs_[k].j]++] = key | 1u;
+    }
+    pair_out_.resize(np * kPairSlot);
+    // The walls near each grain, in wall order, from the per-wall lists.
+    const std::size_t nw = walls_.size();
+    grain_walls_begin_.assign(n + 1, 0);
+    for (std::size_t c = 0; c < wall_cand_.size(); ++c) ++grain_walls_begin_[wall_cand_[c] + 1];
+    for (std::size_t g = 0; g < n; ++g) grain_walls_begin_[g + 1] += grain_walls_begin_[g];
+    grain_pairs_fill_.assign(grain_walls_begin_.begin(), grain_walls_begin_.end() - 1);
+    grain_walls_.resize(wall_cand_.size());
+    for (std::size_t w = 0; w < nw; ++w)
+      for (std::size_t c = wall_cand_begin_[w]; c < wall_cand_begin_[w + 1]; ++c)
+        grain_walls_[grain_pairs_fill_[wall_cand_[c]]++] = static_cast<std::uint32_t>(w);
   }
 
   void add_force(std::size_t i, const V& f) {
@@ -691,6 +866,18 @@ class Simulation {
   std::vector<std::size_t> wall_cand_begin_;
   std::vector<double> wall_level_at_build_;   // drive displacement of each wall at the last build
   std::vector<double> pos_at_build_;
+  // The per-pair-then-gather scheme (gathered_contact_loop).
+  static constexpr std::size_t kPairSlot = D + 2 * kR;  // force on i, torque on i, torque on j
+  std::vector<double> pair_out_;                // [k * kPairSlot + ...], parallel to pairs_
+  std::vector<std::uint32_t> grain_pairs_;      // CSR entries k << 1 | role
+  std::vector<std::size_t> grain_pairs_begin_;  // n + 1
+  std::vector<std::size_t> grain_pairs_fill_;   // n, scratch of the build
+  std::vector<std::uint32_t> grain_walls_;      // CSR: the walls near each grain, in wall order
+  std::vector<std::size_t> grain_walls_begin_;  // n + 1
+  std::vector<double> wall_level_now_;          // per wall: offset + s(t) [m] of this evaluation
+  std::vector<V> wall_vel_now_;                 // per wall: s'(t) m [m/s]
+  int threads_ = 1;
+  bool gather_ = false;
   double max_radius_ = 0, skin_ = 0;
 
   bool initialized_ = false;

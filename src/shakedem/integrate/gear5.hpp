@@ -13,10 +13,12 @@
 // positions and velocities; r2..r4 are kept here.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <vector>
 
 #include "shakedem/core/error.hpp"
+#include "shakedem/integrate/integrator_threads.hpp"
 
 namespace shakedem {
 
@@ -56,11 +58,33 @@ class Gear5 {
     // for a column on one vertical line (core/simulation.hpp, axial mode).
     const std::size_t t0 = sim.first_moving_component() * s.n, t1 = s.pos.size();
     const bool rot = sim.rotation_moves();
-    predict(tr_, s.pos, s.vel, t0, t1, dt);
-    if (rot) predict(rot_, s.angle, s.angvel, 0, s.angle.size(), dt);
+    // Threads for large systems only (integrator_threads); every
+    // value is updated on its own, so the bits do not depend on the count.
+    const int nt = integrator_threads(sim);
+    const std::size_t r1 = rot ? s.angle.size() : 0;
+    // One parallel region for both blocks (serial: no region at all, small
+    // systems pay nothing).
+    const auto predict_all = [&] {
+      predict(tr_, s.pos, s.vel, t0, t1, dt, nt);
+      predict(rot_, s.angle, s.angvel, 0, r1, dt, nt);
+    };
+    const auto correct_all = [&] {
+      correct(tr_, s.pos, s.vel, s.force, s.inv_mass, s.n, t0, t1, dt, h2, nt);
+      correct(rot_, s.angle, s.angvel, s.torque, s.inv_inertia, s.n, 0, r1, dt, h2, nt);
+    };
+    if (nt > 1) {
+#pragma omp parallel num_threads(nt)
+      predict_all();
+    } else {
+      predict_all();
+    }
     sim.compute_forces(sim.time() + dt);
-    correct(tr_, s.pos, s.vel, s.force, s.inv_mass, s.n, t0, t1, dt, h2);
-    if (rot) correct(rot_, s.angle, s.angvel, s.torque, s.inv_inertia, s.n, 0, s.angle.size(), dt, h2);
+    if (nt > 1) {
+#pragma omp parallel num_threads(nt)
+      correct_all();
+    } else {
+      correct_all();
+    }
     sim.advance_time();
   }
 
@@ -77,17 +101,47 @@ class Gear5 {
     for (std::size_t k = 0; k < f.size(); ++k) b.r2[k] = h2 * f[k] * inv_m[k % n];
   }
 
+  // Chunks of the element-wise kernels for the threads (any split gives the
+  // same bits). predict / correct run inside the step's parallel region (the
+  // loops are orphaned `omp for nowait`: no barrier between the translation
+  // and rotation blocks, which touch different arrays); with nt = 1 they are
+  // the plain kernels.
+  static constexpr std::size_t kChunk = 4096;
+
   static void predict(Block& b, std::vector<double>& x, std::vector<double>& v, std::size_t k0, std::size_t k1,
-                      double dt) {
-    gear5_predict(x.data() + k0, v.data() + k0, b.r2.data() + k0, b.r3.data() + k0, b.r4.data() + k0, k1 - k0, dt);
+                      double dt, int nt) {
+    if (k1 <= k0) return;
+    if (nt <= 1) {
+      gear5_predict(x.data() + k0, v.data() + k0, b.r2.data() + k0, b.r3.data() + k0, b.r4.data() + k0, k1 - k0, dt);
+      return;
+    }
+    const std::size_t chunks = (k1 - k0 + kChunk - 1) / kChunk;
+#pragma omp for schedule(static) nowait
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const std::size_t a = k0 + c * kChunk, m = std::min(kChunk, k1 - a);
+      gear5_predict(x.data() + a, v.data() + a, b.r2.data() + a, b.r3.data() + a, b.r4.data() + a, m, dt);
+    }
   }
 
   void correct(Block& b, std::vector<double>& x, std::vector<double>& v, const std::vector<double>& f,
                const std::vector<double>& inv_m, std::size_t n, std::size_t k0, std::size_t k1, double dt,
-               double h2) const {
-    for (std::size_t base = k0; base < k1; base += n)
-      gear5_correct(x.data() + base, v.data() + base, b.r2.data() + base, b.r3.data() + base, b.r4.data() + base,
-                    f.data() + base, inv_m.data(), n, c_.data(), dt, h2);
+               double h2, int nt) const {
+    if (k1 <= k0) return;
+    if (nt <= 1) {
+      for (std::size_t base = k0; base < k1; base += n)
+        gear5_correct(x.data() + base, v.data() + base, b.r2.data() + base, b.r3.data() + base, b.r4.data() + base,
+                      f.data() + base, inv_m.data(), n, c_.data(), dt, h2);
+      return;
+    }
+    // (component, chunk of grains) blocks.
+    const std::size_t per = (n + kChunk - 1) / kChunk, blocks = (k1 - k0) / n * per;
+#pragma omp for schedule(static) nowait
+    for (std::size_t blk = 0; blk < blocks; ++blk) {
+      const std::size_t base = k0 + blk / per * n, a = blk % per * kChunk, m = std::min(kChunk, n - a);
+      const std::size_t o = base + a;
+      gear5_correct(x.data() + o, v.data() + o, b.r2.data() + o, b.r3.data() + o, b.r4.data() + o, f.data() + o,
+                    inv_m.data() + a, m, c_.data(), dt, h2);
+    }
   }
 
   std::array<double, 5> c_;

@@ -9,6 +9,8 @@
 
 #include <vector>
 
+#include "shakedem/integrate/integrator_threads.hpp"
+
 namespace shakedem {
 
 class VelocityVerlet {
@@ -27,11 +29,12 @@ class VelocityVerlet {
     const double dt = sim.dt();
     const std::size_t c0 = sim.first_moving_component();  // see Gear5::step
     const bool rot = sim.rotation_moves();
-    drift(s.pos, s.vel, s.force, s.inv_mass, s.n, c0, dt, old_tr_);
-    if (rot) drift(s.angle, s.angvel, s.torque, s.inv_inertia, s.n, 0, dt, old_rot_);
+    const int nt = integrator_threads(sim);  // element-wise: the same bits for any count
+    drift(s.pos, s.vel, s.force, s.inv_mass, s.n, c0, dt, old_tr_, nt);
+    if (rot) drift(s.angle, s.angvel, s.torque, s.inv_inertia, s.n, 0, dt, old_rot_, nt);
     sim.compute_forces(sim.time() + dt);
-    kick(s.vel, s.force, s.inv_mass, s.n, c0, dt, old_tr_);
-    if (rot) kick(s.angvel, s.torque, s.inv_inertia, s.n, 0, dt, old_rot_);
+    kick(s.vel, s.force, s.inv_mass, s.n, c0, dt, old_tr_, nt);
+    if (rot) kick(s.angvel, s.torque, s.inv_inertia, s.n, 0, dt, old_rot_, nt);
     sim.advance_time();
   }
 
@@ -39,8 +42,9 @@ class VelocityVerlet {
   // Half kick, drift, and the full-step velocity estimate seen by the forces.
   static void drift(std::vector<double>& x, std::vector<double>& v, const std::vector<double>& f,
                     const std::vector<double>& inv_m, std::size_t n, std::size_t c0, double dt,
-                    std::vector<double>& old) {
+                    std::vector<double>& old, int nt) {
     for (std::size_t c = c0; c * n < x.size(); ++c) {
+#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
         const std::size_t k = c * n + i;
         const double a = f[k] * inv_m[i];
@@ -53,8 +57,9 @@ class VelocityVerlet {
   }
   // Replace the estimate's second half kick by the one with the new acceleration.
   static void kick(std::vector<double>& v, const std::vector<double>& f, const std::vector<double>& inv_m,
-                   std::size_t n, std::size_t c0, double dt, const std::vector<double>& old) {
+                   std::size_t n, std::size_t c0, double dt, const std::vector<double>& old, int nt) {
     for (std::size_t c = c0; c * n < v.size(); ++c)
+#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
         const std::size_t k = c * n + i;
         v[k] += 0.5 * dt * (f[k] * inv_m[i] - old[k]);

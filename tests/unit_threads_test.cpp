@@ -1,0 +1,191 @@
+// OpenMP threads (SimulationOptions::threads): validation, and determinism.
+//
+// From gather_min_grains grains on, the general contact loop computes each
+// listed pair into its own slot and sums per grain in ascending pair order, so
+// a run gives the same bits for 1, 2 or all threads (EXPECT_EQ on doubles).
+// That scheme and the direct serial scatter (the reference, used below the
+// threshold) add each grain's terms in the same order (gravity, pairs in
+// ascending list order, walls in order), so they give the same bits too; the
+// test also prints how the difference compares with the round-off bound of a
+// reordered sum, which is what a change of order would be allowed.
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "shakedem/core/simulation.hpp"
+
+namespace {
+
+using shakedem::Simulation;
+using V3 = shakedem::Vec<3>;
+
+constexpr double kRadius = 12.5e-3;
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr int kSide = 13, kLayers = 12;  // 13 x 13 x 12 = 2028 spheres
+
+// A dense, hot, frictional 3D box: spheres on a cubic lattice of spacing
+// 2R (1 - 1e-5) (every neighbour pair overlaps by 2.5e-7 m at the start),
+// random velocities up to 2 m/s and spins up to 50 rad/s, gravity, six walls,
+// default Hertz-Brilliantov and Haff-Werner (mu = 0.5). Fixed LCG: the same
+// system everywhere.
+shakedem::SimulationOptions box_options(int threads) {
+  shakedem::SimulationOptions opt;
+  opt.dt_s = 1e-6;
+  opt.typical_speed_m_s = 4.0;
+  opt.threads = threads;
+  return opt;
+}
+
+void fill_box(Simulation<3>& sim) {
+  const double a = 2.0 * kRadius * (1.0 - 1e-5);
+  const double extent[3] = {kSide * a, kSide * a, kLayers * a};
+  for (int axis = 0; axis < 3; ++axis) {
+    sim.add_wall(shakedem::side_wall<3>("low", axis, 0.0, +1.0));
+    sim.add_wall(shakedem::side_wall<3>("high", axis, extent[axis], -1.0));
+  }
+  std::uint32_t seed = 7u;
+  const auto uniform = [&seed] {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<double>(seed >> 8) / 16777216.0;
+  };
+  for (int k = 0; k < kLayers; ++k)
+    for (int j = 0; j < kSide; ++j)
+      for (int i = 0; i < kSide; ++i) {
+        const V3 x{{(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a}};
+        const V3 v{{uniform() - 0.5, uniform() - 0.5, uniform() - 0.5}};
+        const V3 w{{100.0 * uniform() - 50.0, 100.0 * uniform() - 50.0, 100.0 * uniform() - 50.0}};
+        sim.add_particle(x, kRadius, 0, (4.0 / std::sqrt(3.0)) * v, w);
+      }
+}
+
+struct Snapshot {
+  std::vector<double> pos, vel, angvel;
+  std::size_t contacts;
+  int threads;
+  bool gathered;
+};
+
+Snapshot run_box(int threads, std::int64_t steps, const std::string& integrator = "gear5") {
+  shakedem::SimulationOptions opt = box_options(threads);
+  opt.integrator = integrator;
+  Simulation<3> sim(opt);
+  fill_box(sim);
+  sim.initialize();
+  sim.run(steps);
+  return {sim.state().pos, sim.state().vel, sim.state().angvel, sim.contact_count(), sim.threads(),
+          sim.gathers_forces()};
+}
+
+long mismatches(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return -1;
+  long bad = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) bad += a[k] != b[k];  // bitwise equality of finite doubles
+  return bad;
+}
+
+TEST(Threads, NegativeCountIsRefusedWithKeyValueAndWhatIsAllowed) {
+  shakedem::SimulationOptions opt;
+  opt.threads = -2;
+  try {
+    Simulation<3> sim(opt);
+    FAIL() << "threads = -2 was accepted";
+  } catch (const shakedem::ParameterError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("threads = -2"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(">= 0"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("0: all cores"), std::string::npos) << msg;
+  }
+}
+
+TEST(Threads, ZeroMeansAllCoresAndDefaultIsSerial) {
+  shakedem::SimulationOptions opt;
+  EXPECT_EQ(opt.threads, 1);
+  EXPECT_EQ(Simulation<3>(opt).threads(), 1);
+  opt.threads = 0;
+  EXPECT_EQ(Simulation<3>(opt).threads(), omp_get_num_procs());
+  opt.threads = 2;
+  EXPECT_EQ(Simulation<2>(opt).threads(), 2);
+}
+
+// 1000 steps of the hot box: the fastest grains move by up to ~2 mm, more
+// than half the skin (1.25 mm), so the pair list and the per-grain pair lists are rebuilt
+// during the run. The same bits with 1 and 2 threads, for both integrators.
+TEST(Threads, OneAndTwoThreadsGiveTheSameBits) {
+  for (const std::string integrator : {"gear5", "velocity_verlet"}) {
+    const std::int64_t steps = 1000;
+    const Snapshot one = run_box(1, steps, integrator), two = run_box(2, steps, integrator);
+    ASSERT_TRUE(one.gathered);
+    ASSERT_EQ(two.threads, 2);
+    std::printf("%s, %zu spheres, %lld steps: %zu contacts at the end; mismatching values 1 vs 2 threads: "
+                "positions %ld, velocities %ld, angular velocities %ld\n",
+                integrator.c_str(), one.pos.size() / 3, static_cast<long long>(steps), one.contacts,
+                mismatches(one.pos, two.pos), mismatches(one.vel, two.vel), mismatches(one.angvel, two.angvel));
+    EXPECT_GT(one.contacts, 100u) << "the box must be in contact";
+    EXPECT_EQ(one.contacts, two.contacts);
+    EXPECT_EQ(mismatches(one.pos, two.pos), 0) << integrator;
+    EXPECT_EQ(mismatches(one.vel, two.vel), 0) << integrator;
+    EXPECT_EQ(mismatches(one.angvel, two.angvel), 0) << integrator;
+  }
+}
+
+// The gathered forces against the direct serial scatter (the reference) at
+// t = 0, where every neighbour pair is in contact. A grain's force is a sum of
+// m terms (gravity, up to 6 lattice neighbours, walls) summed in another
+// order; the two results differ by at most (m - 1) eps sum |terms| (Higham,
+// Accuracy and Stability of Numerical Algorithms, 2002, eq. 4.4, to first
+// order). |term| <= (1 + mu) F_n for a contact (Coulomb caps F_t at mu F_n)
+// and m g for gravity; torques R mu F_n.
+TEST(Threads, GatheredForcesMatchTheDirectScatter) {
+  shakedem::SimulationOptions ref_opt = box_options(1);
+  ref_opt.gather_min_grains = std::numeric_limits<std::size_t>::max();  // direct scatter
+  Simulation<3> ref(ref_opt), gathered(box_options(2));
+  fill_box(ref);
+  fill_box(gathered);
+  ref.initialize();
+  gathered.initialize();
+  ASSERT_FALSE(ref.gathers_forces());
+  ASSERT_TRUE(gathered.gathers_forces());
+  ASSERT_EQ(ref.contact_count(), gathered.contact_count());
+  const std::size_t n = ref.size();
+  const double mu = 0.5, g = 9.81;
+  std::vector<double> sum_f(n, 0.0), sum_t(n, 0.0);
+  std::vector<int> terms(n, 1);
+  for (std::size_t i = 0; i < n; ++i) sum_f[i] = ref.state().mass[i] * g;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (ref.overlap(i, j) <= 0.0) continue;
+      const double fn = std::abs(ref.normal_force(i, j));
+      for (std::size_t k : {i, j}) sum_f[k] += (1.0 + mu) * fn, sum_t[k] += kRadius * mu * fn, ++terms[k];
+    }
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t w = 0; w < ref.walls().size(); ++w)
+      if (ref.wall_overlap(i, w) > 0.0) {
+        const double fn = std::abs(ref.wall_normal_force(i, w));
+        sum_f[i] += (1.0 + mu) * fn, sum_t[i] += kRadius * mu * fn, ++terms[i];
+      }
+  double worst_f = 0.0, worst_t = 0.0;  // in units of the bound
+  long differing = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double bound_f = (terms[i] - 1) * kEps * sum_f[i], bound_t = (terms[i] - 1) * kEps * sum_t[i];
+    for (int d = 0; d < 3; ++d) {
+      const double df = std::abs(ref.state().force[d * n + i] - gathered.state().force[d * n + i]);
+      const double dt = std::abs(ref.state().torque[d * n + i] - gathered.state().torque[d * n + i]);
+      differing += df != 0.0;
+      worst_f = std::max(worst_f, bound_f > 0 ? df / bound_f : (df > 0 ? INFINITY : 0.0));
+      worst_t = std::max(worst_t, bound_t > 0 ? dt / bound_t : (dt > 0 ? INFINITY : 0.0));
+    }
+  }
+  std::printf("gathered vs direct scatter, %zu spheres, %zu contacts: %ld force components differ; worst "
+              "difference %.3g (force) and %.3g (torque) of the reordered-sum bound\n",
+              n, ref.contact_count(), differing, worst_f, worst_t);
+  EXPECT_EQ(differing, 0);  // same order, same bits
+  EXPECT_LE(worst_f, 1.0);
+  EXPECT_LE(worst_t, 1.0);
+}
+
+}  // namespace
