@@ -89,10 +89,11 @@ struct Counted {
   double skin_m;
 };
 
-Counted count_allocations(const std::string& integrator, bool driven) {
+Counted count_allocations(const std::string& integrator, bool driven, const std::string& pair_search = "auto") {
   shakedem::SimulationOptions opt;
   opt.dt_s = 1e-6;
   opt.integrator = integrator;
+  opt.pair_search = pair_search;
   Simulation<2> sim(opt);
   shakedem::ColumnSpec spec;
   spec.balls = 20;
@@ -149,6 +150,18 @@ TEST(Allocation, TimeStepLoopAllocatesNothing) {
         EXPECT_GT(c.max_displacement_m, c.skin_m) << integrator;
       }
     }
+  }
+}
+
+// The same with each pair search forced (auto takes all_pairs for 20 balls):
+// a cell-list rebuild reuses its buffers.
+TEST(Allocation, PairSearchRebuildsAllocateNothing) {
+  for (const std::string search : {"all_pairs", "cell_list"}) {
+    const Counted c = count_allocations("gear5", true, search);
+    std::printf("%s: %ld allocations in 50000 steps (max displacement %.3g mm)\n", search.c_str(), c.allocations,
+                1e3 * c.max_displacement_m);
+    EXPECT_EQ(c.allocations, 0) << search;
+    EXPECT_GT(c.max_displacement_m, c.skin_m) << search;
   }
 }
 

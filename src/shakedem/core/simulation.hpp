@@ -22,6 +22,7 @@
 #include "shakedem/core/state.hpp"
 #include "shakedem/core/vec.hpp"
 #include "shakedem/geometry/pair_search.hpp"
+#include "shakedem/geometry/pair_search_choice.hpp"
 #include "shakedem/geometry/wall.hpp"
 #include "shakedem/integrate/gear5.hpp"
 #include "shakedem/integrate/velocity_verlet.hpp"
@@ -60,6 +61,10 @@ struct SimulationOptions {
   double skin_fraction = 0.2;             // Verlet skin = this * largest radius
   bool axial_fast_path = true;            // use the exact 1D kernel when the grains are on one vertical line
   bool report_restitution = true;         // initialize() computes the restitution at the typical speed (theory)
+  // Verlet-list builder: auto (all_pairs below kPairSearchCrossover grains,
+  // cell_list from it on), all_pairs, cell_list. Same pairs, same order, same
+  // results; only the cost of a rebuild differs.
+  std::string pair_search = "auto";
 };
 
 // What initialize() reports (and what a user should read before a long run).
@@ -86,7 +91,7 @@ class Simulation {
         normal_(make_normal_law(opt_.contact)),
         tangential_(make_tangential_law(opt_.contact)),
         integrator_(make_integrator(opt_.integrator, opt_.gear_c0)),
-        search_(std::make_unique<AllPairs<D>>()) {
+        search_(make_pair_search<D>(opt_.pair_search)) {
     require_positive("dt_s", opt_.dt_s, "s");
     require_finite("gravity_m_s2", opt_.gravity_m_s2, "m/s^2");
     require_positive("typical_speed_m_s", opt_.typical_speed_m_s, "m/s");
@@ -131,6 +136,14 @@ class Simulation {
   }
 
   void set_pair_search(std::unique_ptr<PairSearch<D>> search) { search_ = std::move(search); }
+  // The search that builds the pair list: all_pairs or cell_list (auto
+  // resolved for the grains added so far), or the name() of the one given to
+  // set_pair_search.
+  std::string_view pair_search_name() const {
+    const std::string_view name = search_->name();
+    if (name == "auto") return auto_pair_search(initialized_ ? s_.n : pending_.size());
+    return name;
+  }
 
   // Lays out the state, checks the time step against the contact time, computes
   // the forces at t = 0 and starts the integrator. Throws ParameterError if dt
