@@ -1,11 +1,22 @@
-// Engine micro-benchmarks: the normal-force kernel, and full time steps of the
+// Engine micro-benchmarks: the normal-force kernel, full time steps of the
 // paper's column (Gear-5, Hertz-Brilliantov + Haff-Werner, tube walls, a
-// sinusoidal plate) for N = 2, 20, 200. Time per step is the number to compare;
-// "items" are particle-steps.
+// sinusoidal plate) for N = 2, 20, 200, and one pair-list build by AllPairs
+// and CellList in 2D and 3D for N = 50 .. 20000 (the crossover that
+// SimulationOptions::pair_search = "auto" uses, kPairSearchCrossover). Time
+// per step (per build) is the number to compare; "items" are particle-steps
+// (grains per build).
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
 #include <benchmark/benchmark.h>
 
 #include "shakedem/contact/normal_force.hpp"
 #include "shakedem/experiment/column.hpp"
+#include "shakedem/geometry/cell_list.hpp"
+#include "shakedem/geometry/pair_search.hpp"
 
 namespace {
 
@@ -52,5 +63,62 @@ void BM_ColumnStepGear5(benchmark::State& state) { column_steps(state, "gear5");
 void BM_ColumnStepVerlet(benchmark::State& state) { column_steps(state, "velocity_verlet"); }
 BENCHMARK(BM_ColumnStepGear5)->Arg(2)->Arg(20)->Arg(200)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ColumnStepVerlet)->Arg(20)->Unit(benchmark::kMicrosecond);
+
+// A random, non-overlapping packing of n grains of radius 1 mm at solid
+// fraction 0.5: a simple (square / cubic) lattice of spacing a with
+// (pi R^2 or 4/3 pi R^3) / a^D = 0.5 (a = 2.51 R in 2D, 2.03 R in 3D), every
+// grain displaced at random by up to 0.45 of the gap along each axis, the
+// grains numbered in random order (as after some mixing). Component-major
+// positions [m].
+struct Packing {
+  std::size_t n;
+  std::vector<double> pos, radius;
+  double skin_m;
+};
+
+template <int D>
+Packing random_packing(std::size_t n) {
+  constexpr double r = 1e-3;  // m
+  const double grain_volume = D == 2 ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double a = std::pow(grain_volume / 0.5, 1.0 / D);
+  const std::size_t side = static_cast<std::size_t>(std::ceil(std::pow(static_cast<double>(n), 1.0 / D)));
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> jitter(-0.45 * (a - 2 * r), 0.45 * (a - 2 * r));
+  std::vector<std::size_t> site(n);
+  for (std::size_t i = 0; i < n; ++i) site[i] = i;
+  std::shuffle(site.begin(), site.end(), rng);
+  Packing p{n, std::vector<double>(static_cast<std::size_t>(D) * n), std::vector<double>(n, r), 0.2 * r};
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t rest = site[i];
+    for (int d = 0; d < D; ++d) {
+      p.pos[static_cast<std::size_t>(d) * n + i] = a * static_cast<double>(rest % side) + jitter(rng);
+      rest /= side;
+    }
+  }
+  return p;
+}
+
+template <class Search, int D>
+void BM_PairSearch(benchmark::State& state) {
+  const Packing p = random_packing<D>(static_cast<std::size_t>(state.range(0)));
+  const Search search;
+  std::vector<Pair> out;
+  out.reserve(4 * p.n);
+  for (auto _ : state) {
+    out.clear();
+    search.build(p.pos.data(), p.radius.data(), p.n, p.skin_m, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.counters["pairs"] = static_cast<double>(out.size());
+}
+#define SHAKEDEM_PAIR_SEARCH_SIZES \
+  ->Arg(20)->Arg(30)->Arg(50)->Arg(75)->Arg(100)->Arg(150)->Arg(200)->Arg(500)->Arg(1000)->Arg(5000)->Arg(20000) \
+      ->Unit(benchmark::kMicrosecond)
+BENCHMARK(BM_PairSearch<AllPairs<2>, 2>) SHAKEDEM_PAIR_SEARCH_SIZES;
+BENCHMARK(BM_PairSearch<CellList<2>, 2>) SHAKEDEM_PAIR_SEARCH_SIZES;
+BENCHMARK(BM_PairSearch<AllPairs<3>, 3>) SHAKEDEM_PAIR_SEARCH_SIZES;
+BENCHMARK(BM_PairSearch<CellList<3>, 3>) SHAKEDEM_PAIR_SEARCH_SIZES;
+#undef SHAKEDEM_PAIR_SEARCH_SIZES
 
 }  // namespace

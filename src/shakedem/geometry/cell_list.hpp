@@ -69,24 +69,20 @@ class CellList final : public PairSearch<D> {
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint32_t c = cell_of_[i];
       if (c == kOutside) continue;
-      const std::uint32_t k = fill_[c]++;
-      sorted_[k] = static_cast<std::uint32_t>(i);
-      for (int d = 0; d < D; ++d) sorted_pos_[static_cast<std::size_t>(d) * n + k] = pos[d * n + i];
-      sorted_radius_[k] = radius[i];
+      Slot& slot = sorted_[fill_[c]++];
+      for (int d = 0; d < D; ++d) slot.x[d] = pos[d * n + i];
+      slot.radius_m = radius[i];
+      slot.index = static_cast<std::uint32_t>(i);
     }
 
     for (std::size_t i = 0; i < n; ++i) {
       if (cell_of_[i] == kOutside) continue;
       std::array<std::int64_t, D> ci{};
-      std::uint32_t rest = cell_of_[i];
-      for (int d = 0; d < D; ++d) {
-        ci[d] = static_cast<std::int64_t>(rest % static_cast<std::uint32_t>(nc_[d]));
-        rest /= static_cast<std::uint32_t>(nc_[d]);
-      }
+      for (int d = 0; d < D; ++d) ci[d] = cell_xyz_[i][d];
       double xi[D];
       for (int d = 0; d < D; ++d) xi[d] = pos[d * n + i];
       const double ri = radius[i];
-      found_.clear();
+      std::size_t count = 0;  // partners found so far: found_[0 .. count)
       // Along axis 0 the three neighbour cells are consecutive, so their grains
       // are one contiguous range of sorted_: scan 3^(D-1) ranges.
       const std::int64_t x0 = std::max<std::int64_t>(ci[0] - 1, 0);
@@ -94,16 +90,19 @@ class CellList final : public PairSearch<D> {
       const auto scan_row = [&](std::int64_t row_base) {
         const std::uint32_t b = cell_start_[static_cast<std::size_t>(row_base + x0)];
         const std::uint32_t e = cell_start_[static_cast<std::size_t>(row_base + x1 + 1)];
+        if (found_.size() < count + (e - b)) found_.resize(count + (e - b) + 32);  // grows in the first builds only
+        // Branch-free: with the grains in random index order the test j > i
+        // is a coin toss that a branch would mispredict half the time.
         for (std::uint32_t k = b; k < e; ++k) {
-          const std::uint32_t j = sorted_[k];
-          if (j <= i) continue;
+          const Slot& s = sorted_[k];
           double d2 = 0.0;
           for (int d = 0; d < D; ++d) {
-            const double dx = sorted_pos_[static_cast<std::size_t>(d) * n + k] - xi[d];
+            const double dx = s.x[d] - xi[d];
             d2 += dx * dx;
           }
-          const double reach = ri + sorted_radius_[k] + skin_m;
-          if (d2 < reach * reach) found_.push_back(j);
+          const double reach = ri + s.radius_m + skin_m;
+          found_[count] = s.index;
+          count += static_cast<std::size_t>((s.index > i) & (d2 < reach * reach));
         }
       };
       const std::int64_t y0 = std::max<std::int64_t>(ci[1] - 1, 0);
@@ -117,13 +116,13 @@ class CellList final : public PairSearch<D> {
           for (std::int64_t y = y0; y <= y1; ++y) scan_row((z * nc_[1] + y) * nc_[0]);
       }
       // A handful of candidates: insertion sort.
-      for (std::size_t a = 1; a < found_.size(); ++a) {
+      for (std::size_t a = 1; a < count; ++a) {
         const std::uint32_t v = found_[a];
         std::size_t b = a;
         for (; b > 0 && found_[b - 1] > v; --b) found_[b] = found_[b - 1];
         found_[b] = v;
       }
-      for (std::uint32_t j : found_) out.push_back({static_cast<std::uint32_t>(i), j});
+      for (std::size_t a = 0; a < count; ++a) out.push_back({static_cast<std::uint32_t>(i), found_[a]});
     }
   }
 
@@ -139,13 +138,21 @@ class CellList final : public PairSearch<D> {
  private:
   static constexpr std::uint32_t kOutside = std::numeric_limits<std::uint32_t>::max();
 
+  // A grain in the cell-ordered copy: everything the scan reads in one or two
+  // cache lines (the grains come in random index order, so separate arrays
+  // would cost a cache miss each).
+  struct Slot {
+    double x[D];        // position [m]
+    double radius_m;    // [m]
+    std::uint32_t index;
+  };
+
   // Bounding box, cell edge and grid size, and the cell of every grain
   // (cell_of_[i], kOutside for a non-finite grain). Sizes the buffers.
   void prepare(const double* pos, const double* radius, std::size_t n, double skin_m) const {
     cell_of_.resize(n);
+    cell_xyz_.resize(n);
     sorted_.resize(n);
-    sorted_pos_.resize(static_cast<std::size_t>(D) * n);
-    sorted_radius_.resize(n);
     const std::size_t cap = kMaxCellsPerGrain * n + 1;
     if (cell_start_.capacity() < cap + 1) {
       cell_start_.reserve(cap + 1);
@@ -213,6 +220,7 @@ class CellList final : public PairSearch<D> {
           k = std::clamp<std::int64_t>(k, 0, nc_[d] - 1);
         }
         c = c * nc_[d] + k;
+        cell_xyz_[i][d] = static_cast<std::uint32_t>(k);
       }
       cell_of_[i] = static_cast<std::uint32_t>(c);
     }
@@ -221,12 +229,11 @@ class CellList final : public PairSearch<D> {
   mutable std::array<std::int64_t, D> nc_{};   // cells along each axis
   mutable double edge_m_ = 0.0;                // cell edge h [m]
   mutable std::vector<std::uint32_t> cell_of_;        // [n]: linear cell index of grain i (x fastest)
+  mutable std::vector<std::array<std::uint32_t, D>> cell_xyz_;  // [n]: its cell along each axis
   mutable std::vector<std::uint32_t> cell_start_;     // [cells + 1]: first slot of each cell in sorted_
   mutable std::vector<std::uint32_t> fill_;           // [cells]: next free slot while sorting
-  mutable std::vector<std::uint32_t> sorted_;         // [n]: grain indices ordered by cell
-  mutable std::vector<double> sorted_pos_;            // [D * n]: their positions [m], component-major
-  mutable std::vector<double> sorted_radius_;         // [n]: their radii [m]
-  mutable std::vector<std::uint32_t> found_;          // partners j > i of the current grain
+  mutable std::vector<Slot> sorted_;                  // [n]: the grains ordered by cell
+  mutable std::vector<std::uint32_t> found_;          // partners j > i of the current grain (scratch)
 };
 
 }  // namespace shakedem

@@ -3,9 +3,10 @@
 // The simulation keeps a Verlet list: every pair closer than R_i + R_j + skin
 // when the list was built. It is rebuilt when some grain has moved more than
 // skin / 2 since then, so no contact can be missed in between. Building is
-// delegated to a PairSearch: AllPairs (O(N^2), the reference) now; a cell list
-// can replace it behind the same interface. build() runs only on rebuilds, so
-// its virtual call is outside the per-contact loop.
+// delegated to a PairSearch: AllPairs (O(N^2), the reference) or CellList
+// (geometry/cell_list.hpp, O(N), the same output in the same order), chosen
+// by keyword in geometry/pair_search_choice.hpp. build() runs only on
+// rebuilds, so its virtual call is outside the per-contact loop.
 #pragma once
 
 #include <cstdint>
@@ -26,7 +27,8 @@ class PairSearch {
   virtual ~PairSearch() = default;
   virtual std::string_view name() const = 0;
   // pos: component-major positions (pos[d * n + i]); radius: n radii [m].
-  // Appends to `out` (cleared by the caller) every pair with gap < skin.
+  // Appends to `out` (cleared by the caller) every pair with gap < skin
+  // [m], in lexicographic (i, j) order with i < j.
   virtual void build(const double* pos, const double* radius, std::size_t n, double skin_m,
                      std::vector<Pair>& out) const = 0;
 };

@@ -17,10 +17,14 @@
 namespace shakedem {
 
 // Grain count from which auto uses the cell list. Measured with
-// bench/bench_engine.cpp (BM_PairSearch*, random packings at solid fraction
-// 0.5, Release, one core): see kPairSearchCrossover's measurement in
-// bench/RESULTS.md.
-inline constexpr std::size_t kPairSearchCrossover = 100;
+// bench/bench_engine.cpp (BM_PairSearch: one build on a random jittered-lattice
+// packing at solid fraction 0.5, Release, CPU time, medians of 5): the cell
+// list overtakes AllPairs between N = 50 and 75 in 2D (1.46 vs 1.58 us at 50,
+// 3.36 vs 2.21 us at 75) and in 3D (2.00 vs 2.63 us at 50, 4.72 vs 3.83 us at
+// 75). Near the crossover a build costs a few microseconds either way, so one
+// number serves both dimensions. Table: bench/RESULTS.md. The paper's columns
+// (2 and 20 balls) stay on AllPairs.
+inline constexpr std::size_t kPairSearchCrossover = 64;
 
 // The search auto takes for n grains.
 inline std::string_view auto_pair_search(std::size_t n) {
