@@ -18,12 +18,13 @@ namespace shakedem {
 
 // Grain count from which auto uses the cell list. Measured with
 // bench/bench_engine.cpp (BM_PairSearch: one build on a random jittered-lattice
-// packing at solid fraction 0.5, Release, CPU time, medians of 5): the cell
-// list overtakes AllPairs between N = 50 and 75 in 2D (1.46 vs 1.58 us at 50,
-// 3.36 vs 2.21 us at 75) and in 3D (2.00 vs 2.63 us at 50, 4.72 vs 3.83 us at
-// 75). Near the crossover a build costs a few microseconds either way, so one
-// number serves both dimensions. Table: bench/RESULTS.md. The paper's columns
-// (2 and 20 balls) stay on AllPairs.
+// packing at solid fraction 0.5, Release, CPU time, medians of 5; table in
+// bench/RESULTS.md): the cell list overtakes AllPairs at N ~ 45 in 2D (0.62
+// vs 0.91 us at 30, 1.75 vs 1.59 us at 50) and N ~ 85 in 3D (4.2 vs 4.6 us at
+// 75, 8.0 vs 6.3 us at 100). Near the crossover a build costs a few
+// microseconds either way (and happens every tens of steps), so one number
+// between the two serves both dimensions. The paper's columns (2 and 20
+// balls) stay on AllPairs.
 inline constexpr std::size_t kPairSearchCrossover = 64;
 
 // The search auto takes for n grains.
