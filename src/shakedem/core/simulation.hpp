@@ -25,6 +25,7 @@
 #include "shakedem/core/vec.hpp"
 #include "shakedem/contact/chain.hpp"
 #include "shakedem/geometry/pair_search.hpp"
+#include "shakedem/geometry/pair_search_choice.hpp"
 #include "shakedem/geometry/wall.hpp"
 #include "shakedem/integrate/gear5.hpp"
 #include "shakedem/integrate/velocity_verlet.hpp"
@@ -75,6 +76,10 @@ struct SimulationOptions {
   // scatter loop (cheaper for small systems such as the column; never
   // threaded). The two schemes differ by the summation order only (round-off).
   std::size_t gather_min_grains = 1000;
+  // Verlet-list builder: auto (all_pairs below kPairSearchCrossover grains,
+  // cell_list from it on), all_pairs, cell_list. Same pairs, same order, same
+  // results; only the cost of a rebuild differs.
+  std::string pair_search = "auto";
 };
 
 // What initialize() reports (and what a user should read before a long run).
@@ -101,7 +106,7 @@ class Simulation {
         normal_(make_normal_law(opt_.contact)),
         tangential_(make_tangential_law(opt_.contact)),
         integrator_(make_integrator(opt_.integrator, opt_.gear_c0)),
-        search_(std::make_unique<AllPairs<D>>()) {
+        search_(make_pair_search<D>(opt_.pair_search)) {
     require_positive("dt_s", opt_.dt_s, "s");
     require_finite("gravity_m_s2", opt_.gravity_m_s2, "m/s^2");
     require_positive("typical_speed_m_s", opt_.typical_speed_m_s, "m/s");
@@ -149,6 +154,14 @@ class Simulation {
   }
 
   void set_pair_search(std::unique_ptr<PairSearch<D>> search) { search_ = std::move(search); }
+  // The search that builds the pair list: all_pairs or cell_list (auto
+  // resolved for the grains added so far), or the name() of the one given to
+  // set_pair_search.
+  std::string_view pair_search_name() const {
+    const std::string_view name = search_->name();
+    if (name == "auto") return auto_pair_search(initialized_ ? s_.n : pending_.size());
+    return name;
+  }
 
   // Lays out the state, checks the time step against the contact time, computes
   // the forces at t = 0 and starts the integrator. Throws ParameterError if dt
