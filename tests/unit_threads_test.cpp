@@ -115,7 +115,7 @@ TEST(Threads, ZeroMeansAllCoresAndDefaultIsSerial) {
 // 1000 steps of the hot box: the fastest grains move by up to ~2 mm, more
 // than half the skin (1.25 mm), so the pair list and the per-grain pair lists are rebuilt
 // during the run. The same bits with 1 and 2 threads, for both integrators.
-TEST(Threads, OneAndTwoThreadsGiveTheSameBits) {
+TEST(SlowThreads, OneAndTwoThreadsGiveTheSameBits) {
   for (const std::string integrator : {"gear5", "velocity_verlet"}) {
     const std::int64_t steps = 1000;
     const Snapshot one = run_box(1, steps, integrator), two = run_box(2, steps, integrator);
