@@ -1,0 +1,354 @@
+// bench_bed: the 3D vibrated bed, timed (issue 6), the shakedem side of
+// bench/compare-lammps-bed.sh.
+//
+//   bench_bed --grains 5184 --threads 1 --settle-steps 20000 --steps 5000 --dt 1e-7
+//             [--read-lammps-data FILE] [--write-lammps-data FILE] [--write-final-data FILE]
+//
+// The bed: N steel spheres (R = 1 mm, 7700 kg/m^3, Y = 2.1e11 Pa, nu = 0.29),
+// Hertz-Brilliantov normal force (A_d = 3e-6 s, clamped), Haff-Werner
+// tangential force (gamma_t = 0.3 kg/s, mu = 0.5), gravity 9.81 m/s^2 along -z,
+// in a square box [0, L]^2 of four fixed side walls on a floor z = s(t) driven
+// as LAMMPS' wiggle, s = A (1 - cos(w t)) (A = 1 mm, f = 30 Hz: Gamma = 3.6).
+// L = nx * 2.2 R with nx = round(sqrt(N / 9)): about 9 layers whatever N.
+//
+// Start: a loose cubic lattice, spacing 2.2 R (first layer at 1.1 R from the
+// floor and the walls), each centre offset by a uniform random vector in
+// [-0.05 R, 0.05 R]^3 (std::mt19937_64, --seed, default 20261214), zero
+// velocities; or a state read from a LAMMPS data file (atom_style sphere,
+// as written by write_data: Atoms and optional Velocities sections), which is
+// how compare-lammps-bed.sh starts both engines from the same settled bed.
+//
+// Runs S steps untimed, then K steps timed with std::chrono::steady_clock, and
+// prints one JSON line. bytes_per_particle: the growth of the resident set
+// (VmRSS, /proc/self/status) from before the Simulation is built to after the
+// timed run, divided by N (everything the engine holds: state, integrator,
+// Verlet list, wall lists, coefficients).
+//
+// Threads and the cell-list pair search are used when this build's
+// SimulationOptions has the members `threads` and `pair_search` (detected at
+// compile time below); otherwise --threads > 1 and --pair-search cell_list are
+// refused with a message, and the pair search is all_pairs (O(N^2) per rebuild).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "shakedem/core/simulation.hpp"
+#include "shakedem/geometry/drive.hpp"
+#include "shakedem/geometry/wall.hpp"
+
+namespace {
+
+using namespace shakedem;
+constexpr int D = 3;
+using V = Vec<D>;
+
+// Features of other branches, detected so that this file compiles before and after they land.
+template <class O>
+concept HasThreads = requires(O o) { o.threads = 2; };
+template <class O>
+concept HasPairSearchOption = requires(O o) { o.pair_search = std::string("cell_list"); };
+
+struct Args {
+  long grains = 5184;
+  int threads = 1;
+  long settle_steps = 20000;
+  long steps = 5000;
+  double dt = 1e-7;
+  double amplitude = 1e-3;
+  double frequency = 30.0;
+  double radius = 1e-3;
+  double typical_speed = 0.5;
+  std::uint64_t seed = 20261214;
+  std::string integrator = "gear5";
+  std::string pair_search;  // empty: cell_list if the build has it, else all_pairs
+  std::string drive = "wiggle";
+  std::string read_data, write_data, write_final;
+};
+
+[[noreturn]] void usage_fail(const std::string& msg) {
+  std::cerr << "bench_bed: " << msg << "\n"
+            << "usage: bench_bed [--grains N] [--threads T] [--settle-steps S] [--steps K] [--dt DT]\n"
+               "                 [--amplitude M] [--frequency HZ] [--drive wiggle|sinusoid|none] [--seed U64]\n"
+               "                 [--integrator gear5|velocity_verlet] [--pair-search cell_list|all_pairs]\n"
+               "                 [--typical-speed M_S] [--read-lammps-data FILE] [--write-lammps-data FILE]\n"
+               "                 [--write-final-data FILE]\n";
+  std::exit(2);
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int k = 1; k < argc; ++k) {
+    const std::string opt = argv[k];
+    if (opt == "-h" || opt == "--help") usage_fail("the 3D vibrated-bed benchmark (see bench/RESULTS-bed.md)");
+    if (k + 1 >= argc) usage_fail(opt + " needs a value");
+    const std::string val = argv[++k];
+    try {
+      std::size_t used = 0;
+      auto whole = [&](std::size_t u) {
+        if (u != val.size()) throw std::invalid_argument("trailing characters");
+      };
+      if (opt == "--grains") a.grains = std::stol(val, &used), whole(used);
+      else if (opt == "--threads") a.threads = std::stoi(val, &used), whole(used);
+      else if (opt == "--settle-steps") a.settle_steps = std::stol(val, &used), whole(used);
+      else if (opt == "--steps") a.steps = std::stol(val, &used), whole(used);
+      else if (opt == "--dt") a.dt = std::stod(val, &used), whole(used);
+      else if (opt == "--amplitude") a.amplitude = std::stod(val, &used), whole(used);
+      else if (opt == "--frequency") a.frequency = std::stod(val, &used), whole(used);
+      else if (opt == "--typical-speed") a.typical_speed = std::stod(val, &used), whole(used);
+      else if (opt == "--seed") a.seed = std::stoull(val, &used), whole(used);
+      else if (opt == "--integrator") a.integrator = val;
+      else if (opt == "--pair-search") a.pair_search = val;
+      else if (opt == "--drive") a.drive = val;
+      else if (opt == "--read-lammps-data") a.read_data = val;
+      else if (opt == "--write-lammps-data") a.write_data = val;
+      else if (opt == "--write-final-data") a.write_final = val;
+      else usage_fail("unknown option " + opt);
+    } catch (const std::logic_error&) {
+      usage_fail(opt + " = " + val + ": not a number of the right kind");
+    }
+  }
+  if (a.grains < 1 && a.read_data.empty()) usage_fail("--grains must be >= 1");
+  if (a.threads < 1) usage_fail("--threads must be >= 1");
+  if (a.settle_steps < 0 || a.steps < 0) usage_fail("--settle-steps and --steps must be >= 0");
+  if (!(a.dt > 0)) usage_fail("--dt must be > 0");
+  return a;
+}
+
+struct Grain {
+  V pos, vel;
+  Vec<3> omega;
+};
+
+struct Bed {
+  int nx = 0;
+  double side_m = 0;  // L: walls at x = 0, L and y = 0, L
+  std::vector<Grain> grains;
+};
+
+int side_count(long n) { return std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<double>(n) / 9.0)))); }
+
+Bed lattice(const Args& a) {
+  Bed b;
+  b.nx = side_count(a.grains);
+  const double h = 2.2 * a.radius;
+  b.side_m = b.nx * h;
+  std::mt19937_64 rng(a.seed);
+  std::uniform_real_distribution<double> off(-0.05 * a.radius, 0.05 * a.radius);
+  b.grains.reserve(static_cast<std::size_t>(a.grains));
+  for (long k = 0; k < a.grains; ++k) {
+    const long layer = k / (static_cast<long>(b.nx) * b.nx), in = k % (static_cast<long>(b.nx) * b.nx);
+    const long ix = in % b.nx, iy = in / b.nx;
+    Grain g{};
+    g.pos[0] = (static_cast<double>(ix) + 0.5) * h;
+    g.pos[1] = (static_cast<double>(iy) + 0.5) * h;
+    g.pos[2] = (static_cast<double>(layer) + 0.5) * h;
+    for (int d = 0; d < 3; ++d) g.pos[d] += off(rng);
+    b.grains.push_back(g);
+  }
+  return b;
+}
+
+// LAMMPS data file, atom_style sphere: "id type diameter density x y z" (+ image flags, ignored),
+// "Velocities": "id vx vy vz wx wy wz". Grains are ordered by id.
+Bed read_lammps(const Args& a) {
+  std::ifstream in(a.read_data);
+  if (!in) usage_fail("--read-lammps-data " + a.read_data + ": cannot open");
+  std::map<long, Grain> by_id;
+  std::string line, section;
+  double xlo = 0, xhi = 0;
+  while (std::getline(in, line)) {
+    const auto hash = line.find('#');
+    const std::string body = line.substr(0, hash);
+    std::istringstream ls(body);
+    std::string w1;
+    if (!(ls >> w1)) continue;
+    if (w1 == "Atoms" || w1 == "Velocities") { section = w1; continue; }
+    if (std::isalpha(static_cast<unsigned char>(w1[0]))) { section = "other"; continue; }
+    if (section.empty()) {
+      if (body.find("xlo xhi") != std::string::npos) { std::istringstream bs(body); bs >> xlo >> xhi; }
+      continue;
+    }
+    std::istringstream rs(body);
+    long id;
+    rs >> id;
+    if (section == "Atoms") {
+      int type;
+      double diam, dens;
+      Grain& g = by_id[id];
+      rs >> type >> diam >> dens >> g.pos[0] >> g.pos[1] >> g.pos[2];
+      if (!rs) usage_fail("--read-lammps-data: bad Atoms line: " + line);
+      if (std::abs(diam - 2 * a.radius) > 1e-12 * a.radius) usage_fail("--read-lammps-data: diameter is not 2 R");
+    } else if (section == "Velocities") {
+      Grain& g = by_id[id];
+      rs >> g.vel[0] >> g.vel[1] >> g.vel[2] >> g.omega[0] >> g.omega[1] >> g.omega[2];
+      if (!rs) usage_fail("--read-lammps-data: bad Velocities line: " + line);
+    }
+  }
+  Bed b;
+  for (auto& [id, g] : by_id) b.grains.push_back(g);
+  if (b.grains.empty()) usage_fail("--read-lammps-data " + a.read_data + ": no atoms");
+  b.nx = side_count(static_cast<long>(b.grains.size()));
+  b.side_m = b.nx * 2.2 * a.radius;  // the walls of the bed the file was made from
+  // The data files written below have the box [-1 mm, L + 1 mm] in x and y.
+  if (xhi > xlo && std::abs((xhi - xlo) - (b.side_m + 2e-3)) > 1e-9)
+    usage_fail("--read-lammps-data: box width does not match a bed of this many grains");
+  return b;
+}
+
+void write_lammps(const std::string& file, const Bed& b, const Simulation<D>* sim, const Args& a, double density) {
+  std::ofstream out(file);
+  if (!out) usage_fail("cannot write " + file);
+  out.precision(17);
+  const std::size_t n = sim ? sim->size() : b.grains.size();
+  double ztop = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    ztop = std::max(ztop, sim ? sim->state().position(i)[2] : b.grains[i].pos[2]);
+  out << "shakedem bench_bed: " << n << " spheres R = " << a.radius << " m, box side " << b.side_m
+      << " m, seed " << a.seed << "\n\n"
+      << n << " atoms\n1 atom types\n\n"
+      << -1e-3 << " " << b.side_m + 1e-3 << " xlo xhi\n"
+      << -1e-3 << " " << b.side_m + 1e-3 << " ylo yhi\n"
+      << -1e-3 - 2 * a.amplitude << " " << ztop + 10 * a.radius << " zlo zhi\n\nAtoms # sphere\n\n";
+  for (std::size_t i = 0; i < n; ++i) {
+    const V x = sim ? sim->state().position(i) : b.grains[i].pos;
+    out << i + 1 << " 1 " << 2 * a.radius << " " << density << " " << x[0] << " " << x[1] << " " << x[2] << "\n";
+  }
+  out << "\nVelocities\n\n";
+  for (std::size_t i = 0; i < n; ++i) {
+    const V v = sim ? sim->state().velocity(i) : b.grains[i].vel;
+    const Vec<3> w = sim ? sim->state().angular_velocity(i) : b.grains[i].omega;
+    out << i + 1 << " " << v[0] << " " << v[1] << " " << v[2] << " " << w[0] << " " << w[1] << " " << w[2] << "\n";
+  }
+}
+
+long rss_bytes() {
+  std::ifstream in("/proc/self/status");
+  std::string key;
+  long kb = 0;
+  while (in >> key) {
+    if (key == "VmRSS:") {
+      in >> kb;
+      return kb * 1024;
+    }
+    in.ignore(1 << 12, '\n');
+  }
+  return 0;
+}
+
+// Packing fraction of the slab from 3 R above the floor's rest level to the median centre height:
+// (centres in the slab) x (4/3) pi R^3 / (L^2 x thickness). The script computes the same for LAMMPS.
+double packing_fraction(const Simulation<D>& sim, double side, double r) {
+  std::vector<double> z(sim.size());
+  for (std::size_t i = 0; i < z.size(); ++i) z[i] = sim.state().position(i)[2];
+  std::vector<double> s = z;
+  std::nth_element(s.begin(), s.begin() + static_cast<long>(s.size() / 2), s.end());
+  const double lo = 3 * r, hi = s[s.size() / 2];
+  if (hi <= lo) return 0;
+  const auto count = std::count_if(z.begin(), z.end(), [&](double v) { return v >= lo && v < hi; });
+  return static_cast<double>(count) * 4.0 / 3.0 * std::numbers::pi * r * r * r / (side * side * (hi - lo));
+}
+
+// The options of other branches: the discarded branch of `if constexpr` is only
+// checked when it depends on a template parameter, hence the template. Returns
+// the pair search in use.
+template <class O>
+std::string apply_engine_options(O& opt, const Args& a) {
+  std::string search = "all_pairs";
+  if constexpr (HasPairSearchOption<O>) {
+    opt.pair_search = a.pair_search.empty() ? "cell_list" : a.pair_search;
+    search = opt.pair_search;
+  } else if (!a.pair_search.empty() && a.pair_search != "all_pairs") {
+    usage_fail("--pair-search " + a.pair_search + ": this build's SimulationOptions has no pair_search (all_pairs only)");
+  }
+  if constexpr (HasThreads<O>) {
+    opt.threads = a.threads;
+  } else if (a.threads != 1) {
+    usage_fail("--threads " + std::to_string(a.threads) + ": this build's SimulationOptions has no threads (1 only)");
+  }
+  return search;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const Args a = parse(argc, argv);
+  const Material steel{"steel", 210e9, 0.29, 7700.0};
+  const Bed bed = a.read_data.empty() ? lattice(a) : read_lammps(a);
+  if (!a.write_data.empty()) write_lammps(a.write_data, bed, nullptr, a, steel.density_kg_m3);
+
+  SimulationOptions opt;
+  opt.dt_s = a.dt;
+  opt.gravity_m_s2 = 9.81;
+  opt.contact.normal = "hertz_brilliantov";
+  opt.contact.dissipation_s = 3e-6;
+  opt.contact.clamp_attractive = true;
+  opt.contact.tangential = "haff_werner";
+  opt.contact.tangential_damping_kg_s = 0.3;
+  opt.contact.friction = 0.5;
+  opt.integrator = a.integrator;
+  opt.typical_speed_m_s = a.typical_speed;
+  opt.skin_fraction = 0.2;  // skin 0.2 R: LAMMPS gets `neighbor 0.2R bin`
+  opt.report_restitution = false;
+  const std::string search = apply_engine_options(opt, a);
+
+  const long rss0 = rss_bytes();
+  Simulation<D> sim(opt, {steel});
+  for (const Grain& g : bed.grains) sim.add_particle(g.pos, a.radius, 0, g.vel, g.omega, InertiaShape::sphere);
+  DriveSpec ds;
+  ds.kind = a.drive;
+  ds.amplitude_m = a.amplitude;
+  ds.frequency_hz = a.frequency;
+  sim.add_wall(horizontal_plate<D>("floor", 0.0, Drive(ds)));
+  sim.add_wall(side_wall<D>("x0", 0, 0.0, +1.0));
+  sim.add_wall(side_wall<D>("x1", 0, bed.side_m, -1.0));
+  sim.add_wall(side_wall<D>("y0", 1, 0.0, +1.0));
+  sim.add_wall(side_wall<D>("y1", 1, bed.side_m, -1.0));
+  const auto t_init = std::chrono::steady_clock::now();
+  const StartupReport rep = sim.initialize();
+  const double init_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_init).count();
+
+  const auto t_settle = std::chrono::steady_clock::now();
+  sim.run(a.settle_steps);
+  const double settle_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_settle).count();
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.run(a.steps);
+  const double timed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const long rss1 = rss_bytes();
+  if (!a.write_final.empty()) write_lammps(a.write_final, bed, &sim, a, steel.density_kg_m3);
+
+  const double n = static_cast<double>(sim.size());
+  double zmax = -INFINITY, zmin = INFINITY;
+  std::size_t outside = 0;
+  for (std::size_t i = 0; i < sim.size(); ++i) {
+    const V x = sim.state().position(i);
+    zmax = std::max(zmax, x[2]), zmin = std::min(zmin, x[2]);
+    if (x[0] < 0 || x[0] > bed.side_m || x[1] < 0 || x[1] > bed.side_m || x[2] < -2 * a.amplitude) ++outside;
+  }
+  std::printf(
+      "{\"grains\":%zu,\"threads\":%d,\"steps\":%ld,\"settle_steps\":%ld,\"dt_s\":%g,\"ns_per_particle_step\":%.2f,"
+      "\"contacts\":%zu,\"contacts_per_particle\":%.3f,\"bytes_per_particle\":%.0f,\"pair_search\":\"%s\","
+      "\"integrator\":\"%s\",\"box_side_m\":%.6g,\"packing_fraction\":%.4f,\"z_min_m\":%.6g,\"z_max_m\":%.6g,"
+      "\"outside_box\":%zu,\"max_overlap_fraction\":%.3g,\"dt_over_contact_time\":%.3g,\"dt_over_damping_time\":%.3g,"
+      "\"init_s\":%.3f,\"settle_s\":%.3f,\"timed_s\":%.3f}\n",
+      sim.size(), a.threads, a.steps, a.settle_steps, a.dt,
+      a.steps > 0 ? timed_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0, sim.contact_count(),
+      static_cast<double>(sim.contact_count()) / n, static_cast<double>(rss1 - rss0) / n, search.c_str(),
+      a.integrator.c_str(), bed.side_m, packing_fraction(sim, bed.side_m, a.radius), zmin, zmax, outside,
+      sim.max_overlap_fraction_seen(), rep.dt_over_contact_time, rep.dt_over_damping_time, init_s, settle_s,
+      timed_s);
+  return outside == 0 ? 0 : 1;
+} catch (const std::exception& e) {
+  std::cerr << "bench_bed: " << e.what() << "\n";
+  return 2;
+}
