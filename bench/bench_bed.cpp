@@ -19,7 +19,8 @@
 // how compare-lammps-bed.sh starts both engines from the same settled bed.
 //
 // Runs S steps untimed, then K steps timed with std::chrono::steady_clock, and
-// prints one JSON line. bytes_per_particle: the growth of the resident set
+// prints one JSON line (cpu_ns_per_particle_step: the process CPU time of the
+// same K steps, all threads summed). bytes_per_particle: the growth of the resident set
 // (VmRSS, /proc/self/status) from before the Simulation is built to after the
 // timed run, divided by N (everything the engine holds: state, integrator,
 // Verlet list, wall lists, coefficients).
@@ -39,6 +40,7 @@
 #include <map>
 #include <numbers>
 #include <random>
+#include <ctime>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -232,6 +234,13 @@ void write_lammps(const std::string& file, const Bed& b, const Simulation<D>* si
   }
 }
 
+// CPU time of the whole process (all threads) [s]: on a shared machine the steadier figure.
+double process_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 long rss_bytes() {
   std::ifstream in("/proc/self/status");
   std::string key;
@@ -321,9 +330,11 @@ int main(int argc, char** argv) try {
   const auto t_settle = std::chrono::steady_clock::now();
   sim.run(a.settle_steps);
   const double settle_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_settle).count();
+  const double cpu0 = process_cpu_s();
   const auto t0 = std::chrono::steady_clock::now();
   sim.run(a.steps);
   const double timed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu_s = process_cpu_s() - cpu0;
   const long rss1 = rss_bytes();
   if (!a.write_final.empty()) write_lammps(a.write_final, bed, &sim, a, steel.density_kg_m3);
 
@@ -337,16 +348,23 @@ int main(int argc, char** argv) try {
   }
   std::printf(
       "{\"grains\":%zu,\"threads\":%d,\"steps\":%ld,\"settle_steps\":%ld,\"dt_s\":%g,\"ns_per_particle_step\":%.2f,"
+      "\"cpu_ns_per_particle_step\":%.2f,"
       "\"contacts\":%zu,\"contacts_per_particle\":%.3f,\"bytes_per_particle\":%.0f,\"pair_search\":\"%s\","
       "\"integrator\":\"%s\",\"box_side_m\":%.6g,\"packing_fraction\":%.4f,\"z_min_m\":%.6g,\"z_max_m\":%.6g,"
       "\"outside_box\":%zu,\"max_overlap_fraction\":%.3g,\"dt_over_contact_time\":%.3g,\"dt_over_damping_time\":%.3g,"
-      "\"init_s\":%.3f,\"settle_s\":%.3f,\"timed_s\":%.3f}\n",
+      "\"init_s\":%.3f,\"settle_s\":%.3f,\"timed_s\":%.3f,"
+      "\"radius_m\":%.17g,\"density_kg_m3\":%.17g,\"young_pa\":%.17g,\"poisson\":%.17g,\"dissipation_s\":%.17g,"
+      "\"tangential_damping_kg_s\":%.17g,\"friction\":%.17g,\"gravity_m_s2\":%.17g,\"drive\":\"%s\","
+      "\"amplitude_m\":%.17g,\"frequency_hz\":%.17g,\"skin_m\":%.17g}\n",
       sim.size(), a.threads, a.steps, a.settle_steps, a.dt,
-      a.steps > 0 ? timed_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0, sim.contact_count(),
+      a.steps > 0 ? timed_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0,
+      a.steps > 0 ? cpu_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0, sim.contact_count(),
       static_cast<double>(sim.contact_count()) / n, static_cast<double>(rss1 - rss0) / n, search.c_str(),
       a.integrator.c_str(), bed.side_m, packing_fraction(sim, bed.side_m, a.radius), zmin, zmax, outside,
       sim.max_overlap_fraction_seen(), rep.dt_over_contact_time, rep.dt_over_damping_time, init_s, settle_s,
-      timed_s);
+      timed_s, a.radius, steel.density_kg_m3, steel.young_pa, steel.poisson, opt.contact.dissipation_s,
+      opt.contact.tangential_damping_kg_s, opt.contact.friction, opt.gravity_m_s2, a.drive.c_str(), a.amplitude,
+      a.frequency, opt.skin_fraction * a.radius);
   return outside == 0 ? 0 : 1;
 } catch (const std::exception& e) {
   std::cerr << "bench_bed: " << e.what() << "\n";

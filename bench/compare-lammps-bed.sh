@@ -12,8 +12,11 @@
 #      --write-lammps-data lattice.data` writes the seeded loose lattice and prints every physical
 #      parameter in its JSON line; this script maps them onto LAMMPS (mapping below).
 #   3. Preparation, once per N, LAMMPS only, cached in CACHE (default build/bed-cache): the lattice
-#      settles under gravity on the fixed floor, PREP_STEPS steps of PREP_DT (default 60000 x 5e-7 s =
-#      30 ms; velocity Verlet is stable there, dt c / m_eff ~ 0.3), then `write_data settled.data`.
+#      falls onto the floor, which wiggles (A = 1 mm) for PREP_SHAKE_PERIODS = 2 periods at
+#      PREP_SHAKE_HZ = 25 Hz (Gamma 2.5; without it the loose cubic lattice stays a stack of columns,
+#      packing 0.50, 2 contacts per grain), then settles on the fixed floor for PREP_STEPS = 100000 steps,
+#      all at PREP_DT = 1e-6 s (coarse, ~6 steps per contact, but velocity Verlet is stable there:
+#      dt c / m_eff < 0.5 at these speeds), then PREP_FINE = 10000 steps at DT; `write_data settled.data`.
 #      Checked: no atom lost, kinetic energy small, bulk packing fraction. The timed runs of BOTH
 #      engines start from settled.data: the same state, at rest, dense (about 6 contacts per grain).
 #   4. Timed runs, from settled.data, the floor driven by wiggle z = A (1 - cos w t) from t = 0 of the
@@ -62,8 +65,11 @@ DT=${DT:-1e-7}                     # [s]; 0.1 x the damping time m_eff / c at 0.
 SETTLE=${SETTLE:-1000}             # untimed steps of every timed run (after the settled start)
 STEPS=${STEPS:-5000}               # timed steps, N <= 5184
 STEPS_LARGE=${STEPS_LARGE:-2000}   # timed steps, N > 5184
-PREP_DT=${PREP_DT:-5e-7}
-PREP_STEPS=${PREP_STEPS:-60000}
+PREP_DT=${PREP_DT:-1e-6}          # preparation only (LAMMPS): coarse, ~6 steps per contact, stable
+PREP_SHAKE_HZ=${PREP_SHAKE_HZ:-25}  # preparation: the floor wiggles (A) at this frequency ...
+PREP_SHAKE_PERIODS=${PREP_SHAKE_PERIODS:-2}  # ... for this many periods (breaks the lattice's columns) ...
+PREP_STEPS=${PREP_STEPS:-100000}   # ... then PREP_STEPS of PREP_DT on the fixed floor: the bed comes to rest
+PREP_FINE=${PREP_FINE:-10000}      # then this many steps at DT (the contacts relax at the timed dt)
 INTEGRATOR=${INTEGRATOR:-gear5}
 LMP_ONLY=${LMP_ONLY:-0}
 CACHE=${CACHE:-$ROOT/build/bed-cache}
@@ -208,8 +214,11 @@ packing() {
 
 # ---------------------------------------------------------------- 5. preparation (cached)
 declare -A SIDE SETTLED
+# Whole periods, so that the floor is back at z = 0 at rest when the shaking stops.
+SHAKE_STEPS=$(calc "q = $PREP_SHAKE_PERIODS / ($PREP_SHAKE_HZ * $PREP_DT); r = int(q + 0.5); d = q - r; if (d < 0) d = -d; printf \"%d\", (d < 1e-6 * q) ? r : -1")
+[ "$SHAKE_STEPS" -ge 0 ] || die "PREP_SHAKE_PERIODS / (PREP_SHAKE_HZ x PREP_DT) is not a whole number of steps"
 for n in $SIZES; do
-  lat=$CACHE/lattice-$n.data set=$CACHE/settled-$n-${PREP_STEPS}x$PREP_DT.data
+  lat=$CACHE/lattice-$n.data set=$CACHE/settled-$n-shake${PREP_SHAKE_PERIODS}x${PREP_SHAKE_HZ}-${PREP_STEPS}x$PREP_DT-${PREP_FINE}x$DT.data
   J=$("$BENCH_BED" --grains "$n" --steps 0 --settle-steps 0 --dt "$DT" --write-lammps-data "$WORK/lattice-$n.data") ||
     die "bench_bed --write-lammps-data failed: $J"
   SIDE[$n]=$(jget box_side_m "$J")
@@ -217,9 +226,13 @@ for n in $SIZES; do
     say "N = $n: settled bed from the cache ($set)"
   else
     cp "$WORK/lattice-$n.data" "$lat"
-    say "N = $n: settling the lattice in LAMMPS, $PREP_STEPS steps of $PREP_DT s, fixed floor (box side ${SIDE[$n]} m) ..."
-    { lmp_head "$lat" "${SIDE[$n]}"; echo "fix floor all wall/gran $WALL zplane 0 NULL"; echo "timestep $PREP_DT"
-      echo "thermo $((PREP_STEPS / 6))"; echo "run $PREP_STEPS"; echo "write_data $set.tmp"
+    say "N = $n: preparing in LAMMPS: floor shaken $PREP_SHAKE_PERIODS periods at $PREP_SHAKE_HZ Hz ($SHAKE_STEPS steps of $PREP_DT s), then $PREP_STEPS steps of $PREP_DT s + $PREP_FINE of $DT s on the fixed floor (box side ${SIDE[$n]} m) ..."
+    { lmp_head "$lat" "${SIDE[$n]}"; echo "timestep $PREP_DT"
+      echo "fix shake all wall/gran $WALL zplane 0 NULL wiggle z $AMP $(calc "printf \"%.17g\", 1 / $PREP_SHAKE_HZ")"
+      echo "thermo $((SHAKE_STEPS / 8))"; echo "run $SHAKE_STEPS"; echo "unfix shake"
+      echo "fix floor all wall/gran $WALL zplane 0 NULL"
+      echo "thermo $((PREP_STEPS / 10))"; echo "run $PREP_STEPS"
+      echo "timestep $DT"; echo "thermo $PREP_FINE"; echo "run $PREP_FINE"; echo "write_data $set.tmp"
     } >"$WORK/prep-$n.in"
     lmp -in "$WORK/prep-$n.in" -log "$WORK/prep-$n.log" -echo none -nocite >/dev/null 2>&1 ||
       die "LAMMPS preparation failed: $(grep -m3 -E 'ERROR|Illegal' "$WORK/prep-$n.log")"
@@ -235,7 +248,7 @@ done
 
 # ---------------------------------------------------------------- 6. timed runs, interleaved
 steps_of() { if [ "$1" -le 5184 ]; then echo "$STEPS"; else echo "$STEPS_LARGE"; fi; }
-lmp_timed() {  # lmp_timed N REP -> "ns_per_particle_step bytes_per_particle pair_contacts atoms"
+lmp_timed() {  # lmp_timed N REP -> "ns_per_particle_step cpu_ns bytes_per_particle pair_contacts atoms"
   local n=$1 rep=$2 k in=$WORK/timed-$1.in log=$WORK/timed-$1-$2.log
   k=$(steps_of "$n")
   { lmp_head "${SETTLED[$n]}" "${SIDE[$n]}"
@@ -243,19 +256,19 @@ lmp_timed() {  # lmp_timed N REP -> "ns_per_particle_step bytes_per_particle pai
     echo "timestep $DT"; echo "thermo $SETTLE"; echo "run $SETTLE"; echo "thermo $k"; echo "run $k"
   } >"$in"
   lmp -in "$in" -log "$log" -echo none -nocite >/dev/null 2>&1 || die "LAMMPS timed run failed: $(grep -m3 -E 'ERROR|Illegal' "$log")"
-  awk -v n="$n" -v k="$k" '/^Per MPI rank memory/ { mem = $(NF - 1) } /^Loop time of/ { loop = $4 }
+  awk -v n="$n" -v k="$k" '/^Per MPI rank memory/ { mem = $(NF - 1) } /^Loop time of/ { loop = $4 } / CPU use with / { cpu = $1 + 0 }
     /^ *Step/ { on = 1; next } /^Loop/ { on = 0 } on && NF == 4 { a = $2; p = $4 }
-    END { printf "%.2f %.0f %d %d\n", loop / (k * n) * 1e9, mem * 1048576 / n, p, a }' "$log"
+    END { printf "%.2f %.2f %.0f %d %d\n", loop / (k * n) * 1e9, loop * cpu / 100 / (k * n) * 1e9, mem * 1048576 / n, p, a }' "$log"
 }
 declare -A RES
 for rep in $(seq 1 "$REPS"); do
   for n in $SIZES; do
     k=$(steps_of "$n")
     if [[ " $LMP_SIZES " == *" $n "* ]]; then
-      l0=$(load); read -r ns bpp pc atoms < <(lmp_timed "$n" "$rep")
-      RES[lmp,$n]+="$ns "; RES[lmpb,$n]=$bpp
-      printf 'rep %d  LAMMPS    N = %5d  T = 1: %8s ns/particle-step  (%d + %d steps, pair contacts %d, atoms %d, %s B/particle; load %s)\n' \
-        "$rep" "$n" "$ns" "$SETTLE" "$k" "$pc" "$atoms" "$bpp" "$l0"
+      l0=$(load); read -r ns cns bpp pc atoms < <(lmp_timed "$n" "$rep")
+      RES[lmp,$n]+="$ns "; RES[lmpc,$n]+="$cns "; RES[lmpb,$n]=$bpp
+      printf 'rep %d  LAMMPS    N = %5d  T = 1: %8s ns/particle-step wall, %8s cpu  (%d + %d steps, pair contacts %d, atoms %d, %s B/particle; load %s)\n' \
+        "$rep" "$n" "$ns" "$cns" "$SETTLE" "$k" "$pc" "$atoms" "$bpp" "$l0"
     fi
     [ "$LMP_ONLY" = 1 ] && continue
     threads="1"; [ "$n" = "$THREAD_N" ] && threads="1 2"
@@ -263,12 +276,14 @@ for rep in $(seq 1 "$REPS"); do
       l0=$(load)
       if J=$("$BENCH_BED" --read-lammps-data "${SETTLED[$n]}" --threads "$t" --settle-steps "$SETTLE" --steps "$k" \
                --dt "$DT" --integrator "$INTEGRATOR" 2>&1); then
-        ns=$(jget ns_per_particle_step "$J"); RES[sd$t,$n]+="$ns "; RES[sdb$t,$n]=$(jget bytes_per_particle "$J")
-        printf 'rep %d  shakedem  N = %5d  T = %d: %8s ns/particle-step  (%d + %d steps, contacts %s, %s B/particle, %s, %s; load %s)\n' \
-          "$rep" "$n" "$t" "$ns" "$SETTLE" "$k" "$(jget contacts "$J")" "$(jget bytes_per_particle "$J")" \
+        ns=$(jget ns_per_particle_step "$J"); cns=$(jget cpu_ns_per_particle_step "$J")
+        RES[sd$t,$n]+="$ns "; RES[sdc$t,$n]+="$cns "; RES[sdb$t,$n]=$(jget bytes_per_particle "$J")
+        echo "$J" >>"$WORK/bench_bed.jsonl"
+        printf 'rep %d  shakedem  N = %5d  T = %d: %8s ns/particle-step wall, %8s cpu  (%d + %d steps, contacts %s, %s B/particle, %s, %s; load %s)\n' \
+          "$rep" "$n" "$t" "$ns" "$cns" "$SETTLE" "$k" "$(jget contacts "$J")" "$(jget bytes_per_particle "$J")" \
           "$(jget pair_search "$J")" "$(jget integrator "$J")" "$l0"
       else
-        RES[sd$t,$n]="n/a"
+        RES[sd$t,$n]="n/a"; RES[sdc$t,$n]="n/a"
         printf 'rep %d  shakedem  N = %5d  T = %d: not measured: %s\n' "$rep" "$n" "$t" "$(head -1 <<<"$J")"
       fi
     done
@@ -280,15 +295,15 @@ median() { [ "$*" = n/a ] || [ -z "$*" ] && { echo n/a; return; }; printf '%s\n'
 ratio() { if [ "$1" = n/a ] || [ "$2" = n/a ]; then echo n/a; else calc "printf \"%.2f\", $1 / $2"; fi; }
 echo "== medians over $REPS repetitions (dt = $DT s, $SETTLE untimed + K timed steps from the settled bed; load at the end $(load))"
 for n in $SIZES; do
-  printf 'N = %5d: LAMMPS %s ns/particle-step (%s B/particle)' "$n" "$(median ${RES[lmp,$n]:-})" "${RES[lmpb,$n]:-n/a}"
-  [ "$LMP_ONLY" = 1 ] || printf ', shakedem T=1 %s (%s B/particle)' "$(median ${RES[sd1,$n]:-})" "${RES[sdb1,$n]:-n/a}"
-  [ "$LMP_ONLY" = 1 ] || [ "$n" != "$THREAD_N" ] || printf ', shakedem T=2 %s' "$(median ${RES[sd2,$n]:-})"
+  printf 'N = %5d [ns/particle-step, wall / cpu]: LAMMPS %s / %s (%s B/particle)' "$n" "$(median ${RES[lmp,$n]:-})" "$(median ${RES[lmpc,$n]:-})" "${RES[lmpb,$n]:-n/a}"
+  [ "$LMP_ONLY" = 1 ] || printf ', shakedem T=1 %s / %s (%s B/particle)' "$(median ${RES[sd1,$n]:-})" "$(median ${RES[sdc1,$n]:-})" "${RES[sdb1,$n]:-n/a}"
+  [ "$LMP_ONLY" = 1 ] || [ "$n" != "$THREAD_N" ] || printf ', shakedem T=2 %s / %s' "$(median ${RES[sd2,$n]:-})" "$(median ${RES[sdc2,$n]:-})"
   echo
 done
 n=$THREAD_N
 if [ "$LMP_ONLY" != 1 ]; then
   L=$(median ${RES[lmp,$n]:-}); S1=$(median ${RES[sd1,$n]:-}); S2=$(median ${RES[sd2,$n]:-})
-  echo "N = $n: LAMMPS / shakedem (1 thread) = $(ratio "$L" "$S1") (goal >= 2); shakedem 1 -> 2 threads speed-up = $(ratio "$S1" "$S2") (goal >= 1.7)"
+  echo "N = $n: LAMMPS / shakedem (1 thread) = $(ratio "$L" "$S1") wall, $(ratio "$(median ${RES[lmpc,$n]:-})" "$(median ${RES[sdc1,$n]:-})") cpu (goal >= 2); shakedem 1 -> 2 threads speed-up (wall) = $(ratio "$S1" "$S2") (goal >= 1.7)"
   if [[ " $SIZES " == *" 10000 "* && " $SIZES " == *" 20000 "* ]]; then
     a=$(median ${RES[sd1,10000]:-}); b=$(median ${RES[sd1,20000]:-})
     [ "$a" = n/a ] || [ "$b" = n/a ] && echo "shakedem per-step time 20000 / 10000: n/a" ||
