@@ -71,6 +71,8 @@ struct Args {
   double frequency = 30.0;
   double radius = 1e-3;
   double typical_speed = 0.5;
+  double friction = 0.5;            // mu
+  double tangential_damping = 0.3;  // gamma_t [kg/s]
   std::uint64_t seed = 20261214;
   std::string integrator = "gear5";
   std::string pair_search;  // empty: cell_list if the build has it, else all_pairs
@@ -83,7 +85,8 @@ struct Args {
             << "usage: bench_bed [--grains N] [--threads T] [--settle-steps S] [--steps K] [--dt DT]\n"
                "                 [--amplitude M] [--frequency HZ] [--drive wiggle|sinusoid|none] [--seed U64]\n"
                "                 [--integrator gear5|velocity_verlet] [--pair-search cell_list|all_pairs]\n"
-               "                 [--typical-speed M_S] [--read-lammps-data FILE] [--write-lammps-data FILE]\n"
+               "                 [--typical-speed M_S] [--friction MU] [--tangential-damping KG_S]\n"
+               "                 [--read-lammps-data FILE] [--write-lammps-data FILE]\n"
                "                 [--write-final-data FILE]\n";
   std::exit(2);
 }
@@ -108,6 +111,8 @@ Args parse(int argc, char** argv) {
       else if (opt == "--amplitude") a.amplitude = std::stod(val, &used), whole(used);
       else if (opt == "--frequency") a.frequency = std::stod(val, &used), whole(used);
       else if (opt == "--typical-speed") a.typical_speed = std::stod(val, &used), whole(used);
+      else if (opt == "--friction") a.friction = std::stod(val, &used), whole(used);
+      else if (opt == "--tangential-damping") a.tangential_damping = std::stod(val, &used), whole(used);
       else if (opt == "--seed") a.seed = std::stoull(val, &used), whole(used);
       else if (opt == "--integrator") a.integrator = val;
       else if (opt == "--pair-search") a.pair_search = val;
@@ -303,8 +308,8 @@ int main(int argc, char** argv) try {
   opt.contact.dissipation_s = 3e-6;
   opt.contact.clamp_attractive = true;
   opt.contact.tangential = "haff_werner";
-  opt.contact.tangential_damping_kg_s = 0.3;
-  opt.contact.friction = 0.5;
+  opt.contact.tangential_damping_kg_s = a.tangential_damping;
+  opt.contact.friction = a.friction;
   opt.integrator = a.integrator;
   opt.typical_speed_m_s = a.typical_speed;
   opt.skin_fraction = 0.2;  // skin 0.2 R: LAMMPS gets `neighbor 0.2R bin`

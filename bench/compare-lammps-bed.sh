@@ -248,7 +248,7 @@ done
 
 # ---------------------------------------------------------------- 6. timed runs, interleaved
 steps_of() { if [ "$1" -le 5184 ]; then echo "$STEPS"; else echo "$STEPS_LARGE"; fi; }
-lmp_timed() {  # lmp_timed N REP -> "ns_per_particle_step cpu_ns bytes_per_particle pair_contacts atoms"
+lmp_timed() {  # lmp_timed N REP -> "ns_per_particle_step cpu_ns bytes_per_particle pair_contacts atoms neighbor_builds"
   local n=$1 rep=$2 k in=$WORK/timed-$1.in log=$WORK/timed-$1-$2.log
   k=$(steps_of "$n")
   { lmp_head "${SETTLED[$n]}" "${SIDE[$n]}"
@@ -256,19 +256,19 @@ lmp_timed() {  # lmp_timed N REP -> "ns_per_particle_step cpu_ns bytes_per_parti
     echo "timestep $DT"; echo "thermo $SETTLE"; echo "run $SETTLE"; echo "thermo $k"; echo "run $k"
   } >"$in"
   lmp -in "$in" -log "$log" -echo none -nocite >/dev/null 2>&1 || die "LAMMPS timed run failed: $(grep -m3 -E 'ERROR|Illegal' "$log")"
-  awk -v n="$n" -v k="$k" '/^Per MPI rank memory/ { mem = $(NF - 1) } /^Loop time of/ { loop = $4 } / CPU use with / { cpu = $1 + 0 }
+  awk -v n="$n" -v k="$k" '/^Per MPI rank memory/ { mem = $(NF - 1) } /^Loop time of/ { loop = $4 } / CPU use with / { cpu = $1 + 0 } /^Neighbor list builds/ { nb = $NF }
     /^ *Step/ { on = 1; next } /^Loop/ { on = 0 } on && NF == 4 { a = $2; p = $4 }
-    END { printf "%.2f %.2f %.0f %d %d\n", loop / (k * n) * 1e9, loop * cpu / 100 / (k * n) * 1e9, mem * 1048576 / n, p, a }' "$log"
+    END { printf "%.2f %.2f %.0f %d %d %d\n", loop / (k * n) * 1e9, loop * cpu / 100 / (k * n) * 1e9, mem * 1048576 / n, p, a, nb }' "$log"
 }
 declare -A RES
 for rep in $(seq 1 "$REPS"); do
   for n in $SIZES; do
     k=$(steps_of "$n")
     if [[ " $LMP_SIZES " == *" $n "* ]]; then
-      l0=$(load); read -r ns cns bpp pc atoms < <(lmp_timed "$n" "$rep")
+      l0=$(load); read -r ns cns bpp pc atoms nb < <(lmp_timed "$n" "$rep")
       RES[lmp,$n]+="$ns "; RES[lmpc,$n]+="$cns "; RES[lmpb,$n]=$bpp
-      printf 'rep %d  LAMMPS    N = %5d  T = 1: %8s ns/particle-step wall, %8s cpu  (%d + %d steps, pair contacts %d, atoms %d, %s B/particle; load %s)\n' \
-        "$rep" "$n" "$ns" "$cns" "$SETTLE" "$k" "$pc" "$atoms" "$bpp" "$l0"
+      printf 'rep %d  LAMMPS    N = %5d  T = 1: %8s ns/particle-step wall, %8s cpu  (%d + %d steps, pair contacts %d, atoms %d, neighbour builds in the timed run %d, %s B/particle; load %s)\n' \
+        "$rep" "$n" "$ns" "$cns" "$SETTLE" "$k" "$pc" "$atoms" "$nb" "$bpp" "$l0"
     fi
     [ "$LMP_ONLY" = 1 ] && continue
     threads="1"; [ "$n" = "$THREAD_N" ] && threads="1 2"
