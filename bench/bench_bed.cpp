@@ -174,6 +174,7 @@ Bed read_lammps(const Args& a) {
   std::map<long, Grain> by_id;
   std::string line, section;
   double xlo = 0, xhi = 0;
+  std::getline(in, line);  // the first line of a LAMMPS data file is a title
   while (std::getline(in, line)) {
     const auto hash = line.find('#');
     const std::string body = line.substr(0, hash);
