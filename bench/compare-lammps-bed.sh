@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # bench/compare-lammps-bed.sh: shakedem (bench_bed) against LAMMPS on the 3D vibrated bed (issue 6).
 #
-#   bench/compare-lammps-bed.sh                       # defaults below, a few minutes of LAMMPS per N
+#   bench/compare-lammps-bed.sh                       # defaults: ~20 min the first time on this shared 2-core machine
+#                                                     # (LAMMPS prepares and caches the settled beds), ~4 min after
 #   SIZES="5184 10000 20000" REPS=3 STEPS=5000 STEPS_LARGE=2000 SETTLE=1000 bench/compare-lammps-bed.sh
 #   LMP_ONLY=1 bench/compare-lammps-bed.sh            # LAMMPS figures only (bench_bed still writes the lattice)
 #
