@@ -119,7 +119,8 @@ TEST(SlowThreads, OneAndTwoThreadsGiveTheSameBits) {
   for (const std::string integrator : {"gear5", "velocity_verlet"}) {
     const std::int64_t steps = 1000;
     const Snapshot one = run_box(1, steps, integrator), two = run_box(2, steps, integrator);
-    ASSERT_TRUE(one.gathered);
+    ASSERT_FALSE(one.gathered) << "one thread scatters directly";
+    ASSERT_TRUE(two.gathered);
     ASSERT_EQ(two.threads, 2);
     std::printf("%s, %zu spheres, %lld steps: %zu contacts at the end; mismatching values 1 vs 2 threads: "
                 "positions %ld, velocities %ld, angular velocities %ld\n",

@@ -406,7 +406,10 @@ class Simulation {
     pairs_.reserve(4 * n);
     pair_coef_.reserve(4 * n);
     pair_inv_rmin_.reserve(4 * n);
-    gather_ = n >= opt_.gather_min_grains;
+    // One thread scatters directly: the same sums in the same order as the
+    // gather (each grain: weight, its pairs ascending, its walls), so the same
+    // bits, with one pass over the pairs instead of two.
+    gather_ = threads_ > 1 && n >= opt_.gather_min_grains;
     if (gather_) {
       pair_out_.reserve(4 * n * kPairSlot);
       grain_pairs_.reserve(8 * n);
@@ -703,7 +706,7 @@ class Simulation {
   // law [N], F_t by the tangential law [N] from the contact-point velocity
   // (docs/model.md section 2; the same lines for D = 2 and 3).
   template <class NL, class TL>
-  bool pair_contact(std::size_t k, const NL& nl, const TL& tl, V& fi, A& ti, A& tj, double& rel) const {
+  [[gnu::always_inline]] bool pair_contact(std::size_t k, const NL& nl, const TL& tl, V& fi, A& ti, A& tj, double& rel) const {
     const std::size_t i = pairs_[k].i, j = pairs_[k].j;
     const V xi_pos = s_.position(i), xj_pos = s_.position(j);
     const V d = xj_pos - xi_pos;
@@ -720,12 +723,16 @@ class Simulation {
     const double fn = nl.force(pair_coef_[k], xi, rate);
     // Contact-point velocity of i relative to j: lever +R_i n on i, -R_j n on j;
     // its tangential part v_t = v_c - (v_c . n) n sets the direction of F_t.
-    const V vc = vrel + cross(wi, nrm * s_.radius[i]) + cross(wj, nrm * s_.radius[j]);
+    // w_i x (R_i n) + w_j x (R_j n) = (R_i w_i + R_j w_j) x n: one cross product.
+    const double ri = s_.radius[i], rj = s_.radius[j];
+    const V vc = vrel + cross(wi * ri + wj * rj, nrm);
     const V vt = vc - nrm * dot(vc, nrm);
     const V ft = tl.template force<D>(vt, std::max(fn, 0.0));  // capped by mu max(F_n, 0)
     fi = ft - nrm * fn;
-    ti = torque(nrm * s_.radius[i], ft);  // (R_i n) x F_t [N m]
-    tj = torque(nrm * s_.radius[j], ft);  // (-R_j n) x (-F_t)
+    // (R_i n) x F_t on i and (-R_j n) x (-F_t) on j [N m]: both R (n x F_t).
+    const A nxf = torque(nrm, ft);
+    ti = nxf * ri;
+    tj = nxf * rj;
     rel = xi * pair_inv_rmin_[k];
     return true;
   }
@@ -734,7 +741,7 @@ class Simulation {
   // on the grain and xi / R. The wall's normal m points into the grains; the
   // contact normal from grain to wall is -m; the wall moves along m only.
   template <class NL, class TL>
-  bool wall_contact(std::size_t w, std::size_t i, const NL& nl, const TL& tl, double level, const V& wall_vel, V& f,
+  [[gnu::always_inline]] bool wall_contact(std::size_t w, std::size_t i, const NL& nl, const TL& tl, double level, const V& wall_vel, V& f,
                     A& t, double& rel) const {
     const Wall<D>& wall = walls_[w];
     const V x = s_.position(i);
