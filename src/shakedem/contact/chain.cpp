@@ -25,7 +25,7 @@ template <class NL>
   const double* __restrict inv_rmin = a.inv_rmin;
   double* __restrict fn = a.fn;
   double* __restrict fy = a.fy;
-  if (n == 0) return {0, 0.0};
+  if (n == 0) return {0, 0.0, 0.0};
   // Pass 1: the force of every pair; zero where the grains are apart. The
   // clamp is hoisted out of the loop, so the loop body has no branch.
   const std::size_t m = n - 1;
@@ -47,9 +47,16 @@ template <class NL>
   // (the order in which the pair loop adds them). fn[0] = fn[n] = 0 stand
   // for the missing pairs below the first grain and above the last; adding
   // them changes no bit (x + 0 = x).
+  // The sum of every force and height is NaN or inf exactly when one of
+  // them is: the caller's sanity check, in any summation order.
   const double* __restrict w = a.weight;
-  for (std::size_t k = 0; k < n; ++k) fy[k] = (w[k] + fn[k]) + -fn[k + 1];
-  return {contacts, max_rel};
+  double finite_check = 0.0;
+#pragma omp simd reduction(+ : finite_check)
+  for (std::size_t k = 0; k < n; ++k) {
+    fy[k] = (w[k] + fn[k]) + -fn[k + 1];
+    finite_check += fy[k] + y[k];
+  }
+  return {contacts, max_rel, finite_check};
 }
 
 }  // namespace

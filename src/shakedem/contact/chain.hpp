@@ -37,6 +37,7 @@ struct ChainArrays {
 struct ChainResult {
   std::size_t contacts;  // pairs with xi > 0
   double max_rel_overlap;  // largest xi / min(R_k, R_{k+1}) [-]
+  double finite_check;     // sum of every fy and y: not finite iff one of them is not
 };
 
 ChainResult chain_forces(const HertzBrilliantov& law, const ChainArrays& a);

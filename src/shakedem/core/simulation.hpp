@@ -282,7 +282,12 @@ class Simulation {
   double wall_level(std::size_t w, double t) const { return walls_[w].offset_m + walls_[w].drive.at(t).position_m; }
 
   // Geometric overlap of grains i and j now: R_i + R_j - |x_i - x_j| [m] (negative: a gap).
+  // (Axial mode: |dy|, which is what the norm gives bit for bit, sqrt(dy^2) = |dy|.)
   double overlap(std::size_t i, std::size_t j) const {
+    if (axial_) {
+      const std::size_t n = s_.n, up = D - 1;
+      return s_.radius[i] + s_.radius[j] - std::abs(s_.pos[up * n + j] - s_.pos[up * n + i]);
+    }
     return s_.radius[i] + s_.radius[j] - norm(s_.position(j) - s_.position(i));
   }
   // Overlap of grain i with wall w now [m].
@@ -292,7 +297,17 @@ class Simulation {
   // Normal force [N] between grains i and j now, by the active law (0 without overlap).
   double normal_force(std::size_t i, std::size_t j) const { return normal_force(i, j, pair_coefficients(i, j)); }
   // The same with the pair's coefficients known (observers that watch one pair every step).
+  // In axial mode: the 1D geometry of the axial kernels (normal sign(d), exactly),
+  // i.e. the force the kernel applies.
   double normal_force(std::size_t i, std::size_t j, const PairCoefficients& pc) const {
+    if (axial_) {
+      const std::size_t n = s_.n, up = D - 1;
+      const double d = s_.pos[up * n + j] - s_.pos[up * n + i];
+      const double xi = s_.radius[i] + s_.radius[j] - std::abs(d);
+      if (xi <= 0.0) return 0.0;
+      const double rate = (s_.vel[up * n + i] - s_.vel[up * n + j]) * std::copysign(1.0, d);
+      return std::visit([&](const auto& law) { return law.force(pc, xi, rate); }, normal_);
+    }
     const V d = s_.position(j) - s_.position(i);
     const double dist = norm(d);
     const double xi = s_.radius[i] + s_.radius[j] - dist;
@@ -698,6 +713,9 @@ class Simulation {
     axial_wall_loop(nl, contacts, max_rel);
     contacts_ = contacts;
     max_rel_overlap_ = max_rel;
+    // The walls touch only grain 0 and grain n - 1 (their forces changed after the kernel).
+    const double* fy = s_.force.data() + up * n;
+    chain_finite_check_ = n > 0 ? res.finite_check + fy[0] + fy[n - 1] : 0.0;
   }
 
   // One listed grain-grain pair k: false without overlap, else the force on i
@@ -919,13 +937,15 @@ class Simulation {
   // NaN anywhere, or an overlap far outside the contact law's validity, stops
   // the run with a diagnostic instead of producing garbage.
   void check_sanity(double t) const {
-    double sum = 0.0;  // NaN or inf if any term is: the order of the sum does not matter
-    const std::size_t k0 = first_moving_component() * s_.n;
-    const double* __restrict f = s_.force.data();
-    const double* __restrict x = s_.pos.data();
-    const std::size_t end = s_.pos.size();
+    double sum = chain_finite_check_;  // NaN or inf if any term is: the order of the sum does not matter
+    if (!chain_) {
+      const std::size_t k0 = first_moving_component() * s_.n;
+      const double* __restrict f = s_.force.data();
+      const double* __restrict x = s_.pos.data();
+      const std::size_t end = s_.pos.size();
 #pragma omp simd reduction(+ : sum)
-    for (std::size_t k = k0; k < end; ++k) sum += f[k] + x[k];
+      for (std::size_t k = k0; k < end; ++k) sum += f[k] + x[k];
+    }
     if (!std::isfinite(sum)) {
       std::size_t bad = 0;
       for (std::size_t k = 0; k < s_.pos.size(); ++k)
@@ -986,6 +1006,7 @@ class Simulation {
   bool chain_ = false;
   std::vector<double> chain_rho_, chain_m_eff_, chain_inv_rmin_;  // chain mode: pair (k, k+1)
   std::vector<double> chain_fn_, weight_;
+  double chain_finite_check_ = 0.0;  // chain mode: the kernel's sum for check_sanity
   double time_ = 0.0, t_origin_ = 0.0;
   std::int64_t step_ = 0;
   std::size_t contacts_ = 0;
