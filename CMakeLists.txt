@@ -57,6 +57,7 @@ add_library(shakedem
   src/shakedem/contact/restitution_theory.cpp
   src/shakedem/experiment/collision.cpp
   src/shakedem/experiment/onset.cpp
+  src/shakedem/experiment/bed.cpp
   src/shakedem/io/scenario.cpp
   src/shakedem/io/onset_table.cpp
   src/shakedem/experiment/sweep.cpp

@@ -1,0 +1,207 @@
+// The bed scenario (issue 6): N grains in a box (side walls, a floor that any
+// drive can vibrate), filled by letting randomly placed grains settle under
+// gravity. The settled state is cached on disk (named by a hash of everything
+// that determines it), so a sweep settles once. Observables once per drive
+// period; the onset of surface fluidization over frequency. docs/model.md,
+// section "The bed scenario", gives the definitions.
+//
+// Geometry: the floor is the plane z = s(t) (z = axis D-1: y in 2D), wall 0;
+// side walls at x = 0 and x = W (and y = 0, y = W in 3D: a square footprint).
+// SI units throughout.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "shakedem/contact/material.hpp"
+#include "shakedem/core/simulation.hpp"
+#include "shakedem/experiment/frame.hpp"
+#include "shakedem/experiment/onset.hpp"
+
+namespace shakedem {
+
+// Bump when the fill, the settling or the cache layout changes: old cache
+// files then no longer match and are settled anew.
+inline constexpr int kBedCacheFormat = 1;
+
+struct BedSpec {
+  int dimension = 2;               // 2: discs in the x-y plane (y up); 3: spheres (z up)
+  int grains = 100;                // N
+  double radius_m = 5e-3;          // smallest radius R_min [m]
+  double radius_max_m = 5e-3;      // radii uniform in [radius_m, radius_max_m]; equal: monodisperse [m]
+  double width_m = 0.1;            // box side W along x (and y in 3D) [m]
+  Material material{};             // the grains' (and walls') material
+  std::uint64_t seed = 1;          // fill RNG (std::mt19937_64)
+  // Random fill: grains placed without overlap in x in [R, W - R] (and y),
+  // z in [R, H - R], H chosen so that the grains fill this solid fraction of the region.
+  double fill_fraction = 0.3;
+  // Settled when the kinetic energy per grain (translation + rotation) is
+  // below settle_energy_fraction * m g R (m, R of a grain of radius radius_m),
+  // checked every settle_check_s, and not before the free-fall time from the
+  // top of the fill region, sqrt(2 H / g).
+  double settle_energy_fraction = 1e-9;
+  double settle_check_s = 1e-3;    // [s]
+  double settle_max_time_s = 10.0; // no settling by then: SimulationError [s]
+};
+
+// Refuses a bad spec naming the key (ParameterError, exit 2).
+void validate(const BedSpec& b);
+
+// The bed and the engine settings (what a scenario describes).
+struct BedModel {
+  BedSpec bed{};
+  SimulationOptions sim{};                            // dt, gravity, contact laws, threads
+  std::filesystem::path cache_dir = "results/cache";  // settled beds
+};
+
+// The default bed: 2D, 100 steel discs of R = 5 mm (Hertz-Brilliantov +
+// Haff-Werner, the paper's constants), W = 10 diameters, dt = 2e-6 s.
+BedModel default_bed_model();
+
+// The settled bed: what the cache holds.
+struct SettledBed {
+  int dimension = 2;
+  std::vector<double> pos;     // component-major, pos[d * n + i] [m]
+  std::vector<double> radius;  // [m]
+  double settle_time_s = 0;            // simulated settling time [s] (as when it was settled)
+  double kinetic_energy_per_grain_j = 0;  // at the end of settling [J]
+  double max_speed_m_s = 0;            // largest grain speed at the end of settling [m/s]
+  bool from_cache = false;             // loaded rather than settled now
+  std::filesystem::path cache_file;
+  std::size_t size() const { return radius.size(); }
+  double z(std::size_t i) const { return pos[static_cast<std::size_t>(dimension - 1) * size() + i]; }
+};
+
+// The cache file name's hash: FNV-1a (64 bit) of a canonical text of the spec,
+// the contact laws, dt, gravity, the integrator, the seed and kBedCacheFormat.
+std::string bed_cache_key(const BedModel& m);
+std::filesystem::path bed_cache_path(const BedModel& m);
+
+// The settled bed of `m`: loaded from the cache if the file is there, else
+// filled, settled and saved (temporary file + rename). Throws ParameterError
+// for a bad spec or dt, SimulationError when it does not settle in time.
+SettledBed settle_bed(const BedModel& m);
+
+// Random, non-overlapping initial placement (zero velocity): the same numbers
+// on every platform (own mapping of the mt19937_64 bits to [0, 1)).
+SettledBed random_fill(const BedSpec& b);
+
+// --- properties of a settled bed ----------------------------------------------
+
+// Mass-weighted mean z of the grains [m] (mass proportional to R^3).
+double centre_of_mass_height(const SettledBed& s);
+// Indices of the top layer: grains whose top z + R lies within one mean
+// diameter of the highest top.
+std::vector<std::size_t> top_layer(const SettledBed& s);
+// Solid fraction (area in 2D, volume in 3D) in the window 2 mean diameters
+// away from the side walls and the floor and 2 mean diameters below the mean
+// top of the top layer: the fraction of a regular grid of points (spacing
+// d / 40 in 2D, d / 12 in 3D) lying inside a grain. NaN if the bed is too small for a window.
+double packing_fraction(const SettledBed& s, double width_m);
+
+// --- observables of a running bed ---------------------------------------------
+
+// Mass-weighted centre-of-mass height z_cm [m] (above z = 0, the floor's rest level).
+template <int D>
+double centre_of_mass_height(const Simulation<D>& sim);
+// Granular temperature T = (1 / (D N)) sum_i |v_i - V_cm|^2 [m^2/s^2]: the
+// variance of the grains' velocities per component (V_cm the mean velocity,
+// unweighted; translational only).
+template <int D>
+double granular_temperature(const Simulation<D>& sim);
+// Whether the top layer is airborne now: no grain of it touches (overlaps)
+// the floor or a grain outside the layer whose centre is lower than its own.
+// Contacts inside the layer and with the side walls do not hold it up.
+// `in_top[i]`: grain i belongs to the layer (top lists them).
+template <int D>
+bool top_layer_airborne(const Simulation<D>& sim, const std::vector<std::size_t>& top, const std::vector<char>& in_top);
+
+// One drive period's observables.
+struct BedPeriod {
+  int period = 0;                 // k: t in [k T, (k+1) T), T = 1 / f
+  double t_start_s = 0, t_end_s = 0;
+  double envelope = 0;            // drive envelope at the period's end [-]
+  double com_height_m = 0;        // mean of z_cm over the samples [m]
+  double expansion_m = 0;         // com_height_m - settled z_cm [m]
+  double temperature_m2_s2 = 0;   // mean granular temperature [m^2/s^2]
+  double airborne_fraction = 0;   // fraction of the samples with the top layer airborne [-]
+  double contacts = 0;            // mean contact count (grain-grain + grain-wall) [-]
+  int samples = 0;
+};
+
+struct BedRunOptions {
+  int samples_per_period = 200;            // the observables are sampled every max(1, round(T / dt / this)) steps
+  std::function<void(const BedPeriod&)> on_period;  // each completed period
+  double frame_every_s = 0;                // > 0: frames to frame_sink at this interval [s]
+  std::function<void(const Frame&)> frame_sink;
+  const std::atomic<bool>* cancel = nullptr;  // set -> the run stops after the period in progress is dropped
+};
+
+struct BedRunResult {
+  std::vector<BedPeriod> periods;
+  std::int64_t steps = 0;
+  bool interrupted = false;
+  StartupReport report{};
+  double settled_com_height_m = 0;
+  std::size_t top_layer_grains = 0;
+};
+
+// Drives the settled bed's floor with `drive` for `duration_s` from rest.
+// The drive frequency must be constant (not a chirp): it defines the period.
+BedRunResult run_bed(const BedModel& m, const SettledBed& settled, const Drive& drive, double duration_s,
+                     const BedRunOptions& opt);
+
+// `run --scenario bed`: DIR/bed.csv (one row per period, header with units),
+// written to a temporary name and renamed at the end, also when interrupted.
+inline constexpr const char* kBedCsvHeader =
+    "period,t_start_s,t_end_s,envelope,com_height_m,expansion_m,granular_temperature_m2_s2,airborne_fraction,"
+    "contacts_mean,samples";
+std::string bed_csv_row(const BedPeriod& p);
+
+// --- onset of surface fluidization ------------------------------------------
+
+struct BedOnsetOptions {
+  double fmin_hz = 10.0, fmax_hz = 30.0;  // search range [Hz]
+  double scan_step_hz = 2.0;              // upward scan step [Hz]
+  double tolerance_hz = 0.1;              // bisection bracket width [Hz]
+  double ramp_periods = 3.0;              // (1 - cos)/2 envelope length [periods]
+  double observe_periods = 5.0;           // full-amplitude periods observed after it [periods]
+  double airborne_threshold = 0.0;        // fluidized: airborne_fraction > this in an observed period
+  int samples_per_period = 200;
+  const std::atomic<bool>* cancel = nullptr;  // set -> Cancelled
+  void validate() const;
+};
+
+struct BedOnsetRun {
+  double frequency_hz = 0;
+  bool fluidized = false;
+  double max_airborne_fraction = 0;  // over the observed periods
+  double max_expansion_m = 0;        // over the observed periods [m]
+  double max_temperature_m2_s2 = 0;  // [m^2/s^2]
+  std::int64_t steps = 0;
+};
+
+struct BedOnsetResult {
+  double amplitude_m = 0;
+  bool found = false;
+  double critical_frequency_hz = kNaN;  // lowest frequency seen fluidized [Hz]
+  double bracket_low_hz = kNaN;         // highest frequency seen not fluidized below it [Hz]
+  double gamma = kNaN;                  // A w_c^2 / g [-]
+  std::vector<BedOnsetRun> runs;        // in the order run
+  std::int64_t steps = 0;
+  std::string note;
+};
+
+// Drive of a search run at f: A cos(w t) with the envelope over ramp_periods, and its length.
+ProtocolRun bed_protocol_run(const BedOnsetOptions& opt, double amplitude_m, double frequency_hz);
+BedOnsetRun observe_bed(const BedModel& m, const SettledBed& settled, double amplitude_m, double frequency_hz,
+                        const BedOnsetOptions& opt);
+// Scan up from fmin in scan_step, then bisect the first bracket to the tolerance.
+BedOnsetResult find_bed_onset(const BedModel& m, const SettledBed& settled, double amplitude_m,
+                              const BedOnsetOptions& opt);
+
+}  // namespace shakedem
