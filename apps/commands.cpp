@@ -210,6 +210,85 @@ Scenario ScenarioOptions::load() const {
   return s;
 }
 
+void BedOptions::add_to(CLI::App& cmd, bool with_search) {
+  cmd.add_option("--scenario", scenario, "column (the paper's) or bed (a box of grains on a vibrating floor)")
+      ->capture_default_str();
+  o_dimension = cmd.add_option("--dimension", dimension, "bed: 2 (discs) or 3 (spheres) (default 2)");
+  o_grains = cmd.add_option("--grains", grains, "bed: number of grains N (default 100)");
+  o_radius = cmd.add_option("--radius", radius_m, "bed: grain radius R [m] (default 0.005)");
+  o_radius_max = cmd.add_option("--radius-max", radius_max_m,
+                                "bed: largest radius [m], radii uniform in [R, this] (default R: monodisperse)");
+  o_width = cmd.add_option("--width", width_m, "bed: box width W along x (and y in 3D) [m] (default 0.1)");
+  o_seed = cmd.add_option("--seed", seed, "bed: seed of the random fill (default 1)");
+  cmd.add_option("--cache-dir", cache_dir, "bed: folder of the settled beds")->capture_default_str();
+  o_threads = cmd.add_option("--threads", threads, "bed: OpenMP threads (0 all cores; results do not depend on it)");
+  o_ramp_periods = cmd.add_option("--ramp-periods", ramp_periods, "bed: envelope length [drive periods] (default 3)");
+  if (with_search) {
+    o_scan = cmd.add_option("--scan-step", scan_step_hz, "bed: upward scan step [Hz] (default 2)");
+    o_airborne = cmd.add_option("--airborne-threshold", airborne_threshold,
+                                "bed: fluidized when the top layer's airborne fraction of a period exceeds this "
+                                "(default 0)");
+    o_observe = cmd.add_option("--observe-periods", observe_periods,
+                               "bed: full-amplitude periods observed after the envelope (default 5)");
+  }
+}
+
+void BedOptions::validate() const {
+  if (scenario != "column" && scenario != "bed") keyword_fail("--scenario", scenario, "must be one of column, bed");
+  if (bed()) return;
+  for (const CLI::Option* o : {o_dimension, o_grains, o_radius, o_radius_max, o_width, o_seed, o_threads, o_scan,
+                               o_airborne, o_ramp_periods, o_observe})
+    if (o && o->count() > 0)
+      throw ParameterError(fmt::format("{}: only with --scenario bed", o->get_name()));
+}
+
+BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& so) const {
+  auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
+  BedModel m = default_bed_model();
+  m.bed.material = s.model.column.material;
+  const double dt = m.sim.dt_s;
+  m.sim = s.model.sim;
+  if (!given(so.o_dt)) m.sim.dt_s = dt;
+  if (given(o_dimension)) m.bed.dimension = dimension;
+  if (given(o_grains)) m.bed.grains = grains;
+  if (given(o_grains) && grains < 1) parameter_fail("--grains", grains, "", "must be an integer >= 1");
+  if (given(o_radius)) require_positive("--radius", radius_m, "m"), m.bed.radius_m = radius_m;
+  m.bed.radius_max_m = given(o_radius_max) ? radius_max_m : m.bed.radius_m;
+  if (m.bed.radius_max_m < m.bed.radius_m)
+    parameter_fail("--radius-max", m.bed.radius_max_m, "m",
+                   fmt::format("must be >= --radius = {:g} m", m.bed.radius_m));
+  if (given(o_width)) m.bed.width_m = width_m;
+  if (given(o_width) && !(width_m > 2.0 * m.bed.radius_max_m))
+    parameter_fail("--width", width_m, "m",
+                   fmt::format("must be > one grain diameter {:g} m", 2.0 * m.bed.radius_max_m));
+  if (given(o_seed)) m.bed.seed = seed;
+  if (given(o_threads)) {
+    if (threads < 0) parameter_fail("--threads", threads, "", "must be an integer >= 0 (0: all cores)");
+    m.sim.threads = threads;
+  }
+  m.cache_dir = cache_dir;
+  try {
+    shakedem::validate(m.bed);
+  } catch (const ParameterError& e) {
+    throw ParameterError(std::string("--scenario bed: ") + e.what());
+  }
+  return m;
+}
+
+BedOnsetOptions BedOptions::onset(const ScenarioOptions& so) const {
+  auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
+  BedOnsetOptions o;
+  if (given(so.o_fmin)) o.fmin_hz = so.fmin_hz;
+  if (given(so.o_fmax)) o.fmax_hz = so.fmax_hz;
+  if (given(so.o_tol)) o.tolerance_hz = so.tolerance_hz;
+  if (given(o_scan)) o.scan_step_hz = scan_step_hz;
+  if (given(o_airborne)) o.airborne_threshold = airborne_threshold;
+  if (given(o_ramp_periods)) require_positive("--ramp-periods", ramp_periods, "periods"), o.ramp_periods = ramp_periods;
+  if (given(o_observe)) require_positive("--observe-periods", observe_periods, "periods"), o.observe_periods = observe_periods;
+  o.validate();
+  return o;
+}
+
 Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interrupted_(interrupted) {
   collide_ = app.add_subcommand("collide", "head-on collision of two equal grains: restitution, contact time");
   collide_->add_option("--speed", collide_speed_, "impact speed v [m/s]")->capture_default_str();
@@ -227,6 +306,7 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
   onset_ = app.add_subcommand("onset", "critical frequency at which the top grain of a vibrated column separates");
   onset_sc_.add_to(*onset_, true, true);
   onset_->add_flag("--json", onset_json_, "print one JSON object");
+  onset_bed_.add_to(*onset_, true);
 
   run_ = app.add_subcommand("run", "one driven column as a time series (DIR/series.csv)");
   run_sc_.add_to(*run_, true, false);
@@ -240,6 +320,7 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
                          ->delimiter(',');
   run_->add_flag("--vtk", run_vtk_, "also write a ParaView time series: DIR/column.pvd and DIR/column/*.vtp");
   run_->add_option("--vtk-interval", run_vtk_interval_s_, "time between ParaView frames [s]")->capture_default_str();
+  run_bed_.add_to(*run_, false);
   run_->add_flag("--no-figures", run_no_figures_, "do not draw the figures (gnuplot)");
 
   sweep_ = app.add_subcommand("sweep", "onsets over column sizes x amplitudes x protocols, in parallel");
@@ -386,7 +467,9 @@ int Commands::calibrate() {
 }
 
 int Commands::onset() {
+  onset_bed_.validate();
   Scenario s = onset_sc_.load();
+  if (onset_bed_.bed()) return onset_bed(s);
   check_search_duration(s.onset);
   s.onset.cancel = &interrupted_;
   const StartupReport rep = check_column(s.model);
@@ -417,7 +500,9 @@ int Commands::onset() {
 }
 
 int Commands::run_series() {
+  run_bed_.validate();
   Scenario s = run_sc_.load();
+  if (run_bed_.bed()) return run_bed_series(s);
   require_positive("--frequency", run_frequency_hz_, "Hz");
   const double duration = s.onset.duration_s;
   std::vector<double> snapshots;
@@ -457,6 +542,128 @@ int Commands::run_series() {
     return 130;
   }
   print_figures(draw_or_explain(dir, std::nullopt, !run_no_figures_));
+  return 0;
+}
+
+namespace {
+
+// Settles the bed or loads it, saying which (stderr).
+SettledBed settled_bed_logged(const BedModel& m) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SettledBed b = settle_bed(m);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double r = m.bed.radius_m;
+  const double mgr = 4.0 / 3.0 * std::numbers::pi * r * r * r * m.bed.material.density_kg_m3 * m.sim.gravity_m_s2 * r;
+  fmt::print(stderr,
+             "bed: {}D, {} grains, R = {:g}-{:g} m, W = {:g} m: {} {} (settled in {:.4g} s simulated, kinetic energy "
+             "per grain {:.3g} m g R; {:.2f} s wall); z_cm = {:.6g} m, packing fraction {:.4f}\n",
+             m.bed.dimension, m.bed.grains, m.bed.radius_m, m.bed.radius_max_m, m.bed.width_m,
+             b.from_cache ? "loaded" : "settled and saved", b.cache_file.string(), b.settle_time_s,
+             b.kinetic_energy_per_grain_j / mgr, wall, centre_of_mass_height(b), packing_fraction(b, m.bed.width_m));
+  return b;
+}
+
+}  // namespace
+
+int Commands::onset_bed(const Scenario& s) {
+  const BedModel m = onset_bed_.model(s, onset_sc_);
+  BedOnsetOptions o = onset_bed_.onset(onset_sc_);
+  o.cancel = &interrupted_;
+  const SettledBed b = settled_bed_logged(m);
+  const auto t0 = std::chrono::steady_clock::now();
+  const BedOnsetResult r = find_bed_onset(m, b, s.amplitude_m, o);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (onset_json_) {
+    std::string runs = "[";
+    for (std::size_t k = 0; k < r.runs.size(); ++k) {
+      json::Object jr;
+      jr.num("frequency_hz", r.runs[k].frequency_hz)
+          .boolean("fluidized", r.runs[k].fluidized)
+          .num("max_airborne_fraction", r.runs[k].max_airborne_fraction)
+          .num("max_expansion_m", r.runs[k].max_expansion_m)
+          .num("max_granular_temperature_m2_s2", r.runs[k].max_temperature_m2_s2);
+      runs += (k ? "," : "") + jr.str();
+    }
+    runs += "]";
+    json::Object j;
+    j.str("scenario", "bed")
+        .integer("dimension", m.bed.dimension)
+        .integer("grains", m.bed.grains)
+        .num("amplitude_m", r.amplitude_m)
+        .boolean("found", r.found)
+        .num("critical_frequency_hz", r.critical_frequency_hz)
+        .num("bracket_low_hz", r.bracket_low_hz)
+        .num("gamma", r.gamma)
+        .num("airborne_threshold", o.airborne_threshold)
+        .integer("steps", r.steps)
+        .num("wall_time_s", wall)
+        .str("note", r.note)
+        .raw("runs", runs);
+    fmt::print("{}\n", j.str());
+    return 0;
+  }
+  fmt::print("bed of N = {} grains ({}D), A = {:g} m, range {:g}-{:g} Hz: surface-fluidization onset\n", m.bed.grains,
+             m.bed.dimension, r.amplitude_m, o.fmin_hz, o.fmax_hz);
+  for (const BedOnsetRun& run : r.runs)
+    fmt::print("  f = {:8.4f} Hz  Gamma = {:.4f}  {}  airborne fraction max {:.3f}, expansion max {:.3g} m, T max "
+               "{:.3g} m^2/s^2\n",
+               run.frequency_hz, s.amplitude_m * std::pow(2.0 * std::numbers::pi * run.frequency_hz, 2) / m.sim.gravity_m_s2,
+               run.fluidized ? "fluidized" : "at rest   ", run.max_airborne_fraction, run.max_expansion_m,
+               run.max_temperature_m2_s2);
+  if (r.found) {
+    fmt::print("  onset frequency        {:.4f} Hz (not fluidized at {:.4f} Hz)\n", r.critical_frequency_hz,
+               r.bracket_low_hz);
+    fmt::print("  Gamma = A w^2 / g      {:.5f}\n", r.gamma);
+  } else {
+    fmt::print("  no onset found in range\n");
+  }
+  if (!r.note.empty()) fmt::print("  note: {}\n", r.note);
+  fmt::print("  {} runs, {} steps, {:.2f} s\n", r.runs.size(), r.steps, wall);
+  return 0;
+}
+
+int Commands::run_bed_series(const Scenario& s) {
+  const BedModel m = run_bed_.model(s, run_sc_);
+  require_positive("--frequency", run_frequency_hz_, "Hz");
+  if (run_vtk_) {
+    require_positive("--vtk-interval", run_vtk_interval_s_, "s");
+    if (run_vtk_interval_s_ < m.sim.dt_s)
+      parameter_fail("--vtk-interval", run_vtk_interval_s_, "s",
+                     fmt::format("must be >= the time step dt = {:g} s", m.sim.dt_s));
+  }
+  BedOnsetOptions o;
+  if (run_bed_.o_ramp_periods && run_bed_.o_ramp_periods->count() > 0) {
+    require_positive("--ramp-periods", run_bed_.ramp_periods, "periods");
+    o.ramp_periods = run_bed_.ramp_periods;
+  }
+  const ProtocolRun pr = bed_protocol_run(o, s.amplitude_m, run_frequency_hz_);
+  const std::filesystem::path dir(run_out_);
+  make_output_dir(dir, "--out");
+  const SettledBed b = settled_bed_logged(m);
+  std::optional<VtkSeries> vtk;
+  BedRunOptions ro;
+  ro.cancel = &interrupted_;
+  if (run_vtk_) {
+    vtk.emplace(dir, "bed");
+    ro.frame_every_s = run_vtk_interval_s_;
+    ro.frame_sink = [&](const Frame& f) { vtk->add(f); };
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const BedRunResult r = write_bed_series(m, b, pr.drive, s.onset.duration_s, dir / "bed.csv", ro);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (vtk) vtk->finish();
+  print_startup(r.report, m.sim.dt_s);
+  const double w = 2.0 * std::numbers::pi * run_frequency_hz_;
+  fmt::print("bed driven at f = {:g} Hz, A = {:g} m (Gamma = {:.4f}, envelope {:g} periods), {:g} s: {} periods to "
+             "{} ({} steps, {:.2f} s)\n",
+             run_frequency_hz_, s.amplitude_m, s.amplitude_m * w * w / m.sim.gravity_m_s2, o.ramp_periods,
+             s.onset.duration_s, r.periods.size(), (dir / "bed.csv").string(), r.steps, wall);
+  fmt::print("top layer: {} grains; settled z_cm = {:.6g} m\n", r.top_layer_grains, r.settled_com_height_m);
+  if (vtk) fmt::print("{} ParaView frames to {}\n", vtk->frames(), vtk->pvd_path().string());
+  if (r.interrupted) {
+    fmt::print(stderr, "shakedem: interrupted; the periods up to then are kept\n");
+    return 130;
+  }
   return 0;
 }
 

@@ -10,6 +10,7 @@
 
 #include "shakedem/contact/material.hpp"
 #include "shakedem/contact/model.hpp"
+#include "shakedem/experiment/bed.hpp"
 #include "shakedem/io/scenario.hpp"
 
 namespace shakedem::cli {
@@ -42,6 +43,26 @@ struct ScenarioOptions {
   Scenario load() const;
 };
 
+// --scenario column|bed and the bed's own options (onset and run).
+struct BedOptions {
+  std::string scenario = "column";
+  int dimension = 2, grains = 0, threads = 1;
+  double radius_m = 0, radius_max_m = 0, width_m = 0;
+  std::uint64_t seed = 1;
+  std::string cache_dir = "results/cache";
+  double scan_step_hz = 0, airborne_threshold = 0, ramp_periods = 0, observe_periods = 0;
+  CLI::Option *o_dimension = nullptr, *o_grains = nullptr, *o_radius = nullptr, *o_radius_max = nullptr,
+              *o_width = nullptr, *o_seed = nullptr, *o_threads = nullptr, *o_scan = nullptr, *o_airborne = nullptr,
+              *o_ramp_periods = nullptr, *o_observe = nullptr;
+  void add_to(CLI::App& cmd, bool with_search);
+  bool bed() const { return scenario == "bed"; }  // after validate()
+  void validate() const;                          // --scenario keyword
+  // The bed: defaults, then the scenario's grain material and contact laws
+  // (and its --dt if given), then these options.
+  BedModel model(const Scenario& s, const ScenarioOptions& so) const;
+  BedOnsetOptions onset(const ScenarioOptions& so) const;
+};
+
 class Commands {
  public:
   Commands(CLI::App& app, const std::atomic<bool>& interrupted);
@@ -56,6 +77,8 @@ class Commands {
   int reproduce();
   int plot();
   int scenario();
+  int onset_bed(const Scenario& s);
+  int run_bed_series(const Scenario& s);
 
   const std::atomic<bool>& interrupted_;
   CLI::App *collide_ = nullptr, *calibrate_ = nullptr, *onset_ = nullptr, *run_ = nullptr, *sweep_ = nullptr,
@@ -66,6 +89,7 @@ class Commands {
   bool collide_json_ = false, cal_json_ = false;
 
   ScenarioOptions onset_sc_, run_sc_, sweep_sc_, reproduce_sc_;
+  BedOptions onset_bed_, run_bed_;
   bool onset_json_ = false;
   double run_frequency_hz_ = 0;
   std::string run_out_, sweep_out_, reproduce_out_ = "results/paper";

@@ -418,7 +418,7 @@ BedRunResult run_bed_in(const BedModel& m, const SettledBed& settled, const Driv
   if (settled.dimension != D || settled.size() != static_cast<std::size_t>(m.bed.grains))
     throw ParameterError("bed: the settled bed does not match the spec (dimension or grains)");
   SimulationOptions so = m.sim;
-  so.report_restitution = false;
+  so.report_restitution = so.report_restitution && opt.report_restitution;
   Simulation<D> sim(so, {m.bed.material});
   add_box<D>(sim, m.bed.width_m, drive);
   add_grains<D>(sim, settled);
@@ -509,6 +509,29 @@ std::string bed_csv_row(const BedPeriod& p) {
                      p.samples);
 }
 
+BedRunResult write_bed_series(const BedModel& m, const SettledBed& settled, const Drive& drive, double duration_s,
+                              const std::filesystem::path& csv_path, BedRunOptions opt) {
+  const auto tmp = csv_path.parent_path() / (csv_path.filename().string() + ".tmp");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(tmp.c_str(), "w"), &std::fclose);
+  if (!f) throw ParameterError(fmt::format("--out = {}: cannot write {}", csv_path.parent_path().string(), tmp.string()));
+  std::fputs(kBedCsvHeader, f.get());
+  std::fputc('\n', f.get());
+  auto user = opt.on_period;
+  std::string line;
+  opt.on_period = [&](const BedPeriod& p) {
+    line = bed_csv_row(p);
+    line += '\n';
+    std::fputs(line.c_str(), f.get());
+    std::fflush(f.get());
+    if (user) user(p);
+  };
+  BedRunResult r = run_bed(m, settled, drive, duration_s, opt);
+  if (std::fflush(f.get()) != 0) throw std::runtime_error("writing the bed series failed (disk full?)");
+  f.reset();
+  std::filesystem::rename(tmp, csv_path);
+  return r;
+}
+
 // --- onset -----------------------------------------------------------------------
 
 void BedOnsetOptions::validate() const {
@@ -540,6 +563,7 @@ BedOnsetRun observe_bed(const BedModel& m, const SettledBed& settled, double amp
   BedRunOptions ro;
   ro.samples_per_period = opt.samples_per_period;
   ro.cancel = opt.cancel;
+  ro.report_restitution = false;
   const BedRunResult r = run_bed(m, settled, pr.drive, pr.duration_s, ro);
   if (r.interrupted) throw Cancelled{};
   BedOnsetRun out;

@@ -139,6 +139,7 @@ struct BedRunOptions {
   double frame_every_s = 0;                // > 0: frames to frame_sink at this interval [s]
   std::function<void(const Frame&)> frame_sink;
   const std::atomic<bool>* cancel = nullptr;  // set -> the run stops after the period in progress is dropped
+  bool report_restitution = true;          // StartupReport's restitution (theory; off in searches)
 };
 
 struct BedRunResult {
@@ -161,6 +162,10 @@ inline constexpr const char* kBedCsvHeader =
     "period,t_start_s,t_end_s,envelope,com_height_m,expansion_m,granular_temperature_m2_s2,airborne_fraction,"
     "contacts_mean,samples";
 std::string bed_csv_row(const BedPeriod& p);
+// run_bed with each completed period appended to csv_path's temporary file at
+// once; renamed to csv_path at the end (completed rows kept when interrupted).
+BedRunResult write_bed_series(const BedModel& m, const SettledBed& settled, const Drive& drive, double duration_s,
+                              const std::filesystem::path& csv_path, BedRunOptions opt);
 
 // --- onset of surface fluidization ------------------------------------------
 
