@@ -86,8 +86,11 @@ SettledBed random_fill(const BedSpec& b) {
     s.radius[i] = b.radius_m + (b.radius_max_m - b.radius_m) * uniform01(rng);
     solid += solid_measure(dim, s.radius[i]);
   }
-  const double footprint = dim == 2 ? b.width_m : b.width_m * b.width_m;
-  const double height = std::max(solid / (b.fill_fraction * footprint), 4.0 * b.radius_max_m);
+  // The centres keep R_max from the side walls: the fill fraction refers to
+  // the region the grains can reach, (W - 2 R_max)^(D-1) x (H - 2 R_max).
+  const double side = b.width_m - 2.0 * b.radius_max_m;
+  const double footprint = dim == 2 ? side : side * side;
+  const double height = solid / (b.fill_fraction * footprint) + 2.0 * b.radius_max_m;
   s.pos.assign(static_cast<std::size_t>(dim) * n, 0.0);
   // Random sequential placement with rejection (O(n^2) per grain: fine for the
   // beds this is for; the fill fraction 0.3 is far below jamming).

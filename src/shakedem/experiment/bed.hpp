@@ -26,7 +26,7 @@ namespace shakedem {
 
 // Bump when the fill, the settling or the cache layout changes: old cache
 // files then no longer match and are settled anew.
-inline constexpr int kBedCacheFormat = 1;
+inline constexpr int kBedCacheFormat = 2;
 
 struct BedSpec {
   int dimension = 2;               // 2: discs in the x-y plane (y up); 3: spheres (z up)
@@ -37,7 +37,9 @@ struct BedSpec {
   Material material{};             // the grains' (and walls') material
   std::uint64_t seed = 1;          // fill RNG (std::mt19937_64)
   // Random fill: grains placed without overlap in x in [R, W - R] (and y),
-  // z in [R, H - R], H chosen so that the grains fill this solid fraction of the region.
+  // z in [R, H - R], H chosen so that the grains fill this solid fraction of
+  // (W - 2 R_max)^(D-1) x (H - 2 R_max) (random sequential addition jams near
+  // 0.55 in 2D and 0.38 in 3D: 0.3 leaves room).
   double fill_fraction = 0.3;
   // Settled when the kinetic energy per grain (translation + rotation) is
   // below settle_energy_fraction * m g R (m, R of a grain of radius radius_m),

@@ -1,0 +1,72 @@
+// `shakedem run --scenario bed` and `onset --scenario bed` as a user runs them:
+// bad bed input exits 2 naming the option; a run writes bed.csv (header with
+// units, one row per period) and a ParaView series, settles once and loads the
+// settled bed from the cache the second time.
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cli_test_support.hpp"
+
+namespace {
+
+using cli_test::run;
+using cli_test::ScratchDir;
+
+std::vector<std::string> small_bed(const ScratchDir& d) {
+  return {"--scenario", "bed", "--grains", "30", "--width", "0.05", "--cache-dir", (d / "cache").string()};
+}
+
+void expect_exit2_naming(std::vector<std::string> args, const std::string& key) {
+  ScratchDir d;
+  const std::vector<std::string> base = {"run", "--scenario", "bed", "--frequency", "20", "--duration", "0.1",
+                                         "--out", (d / "out").string(), "--cache-dir", (d / "cache").string()};
+  args.insert(args.begin(), base.begin(), base.end());
+  const cli_test::Result r = run(args, d.path());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(key), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "cache")) << "nothing settled for bad input";
+}
+
+TEST(CliBed, BadInputExits2NamingTheOption) {
+  expect_exit2_naming({"--grains", "-3"}, "--grains");
+  expect_exit2_naming({"--radius-max", "0.004"}, "--radius-max");
+  expect_exit2_naming({"--width", "0.005"}, "--width");
+  expect_exit2_naming({"--dimension", "4"}, "bed.dimension");
+  ScratchDir d;
+  const cli_test::Result r = run({"onset", "--scenario", "heap"}, d.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--scenario"), std::string::npos) << r.err;
+  const cli_test::Result c = run({"onset", "--grains", "20"}, d.path());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_NE(c.err.find("--scenario bed"), std::string::npos) << c.err;
+}
+
+TEST(CliBed, RunWritesPeriodsAndReusesTheSettledBed) {
+  ScratchDir d;
+  std::vector<std::string> args = {"run", "--frequency", "20", "--amplitude", "1e-3", "--duration", "0.2",
+                                   "--out", (d / "out").string(), "--vtk", "--vtk-interval", "0.05"};
+  for (const std::string& a : small_bed(d)) args.push_back(a);
+  const cli_test::Result first = run(args, d.path());
+  ASSERT_EQ(first.code, 0) << first.err;
+  EXPECT_NE(first.err.find("settled and saved"), std::string::npos) << first.err;
+  const std::string csv = cli_test::read_file(d / "out" / "bed.csv");
+  EXPECT_EQ(csv.rfind("period,t_start_s,t_end_s,envelope,com_height_m,expansion_m,granular_temperature_m2_s2,"
+                      "airborne_fraction,contacts_mean,samples\n",
+                      0),
+            0u)
+      << csv;
+  int lines = 0;
+  for (char c : csv) lines += c == '\n';
+  EXPECT_EQ(lines, 1 + 4) << csv;  // header + 4 periods of 50 ms
+  EXPECT_TRUE(std::filesystem::exists(d / "out" / "bed.pvd"));
+  EXPECT_FALSE(std::filesystem::exists(d / "out" / "bed.csv.tmp"));
+
+  const cli_test::Result second = run(args, d.path());
+  ASSERT_EQ(second.code, 0) << second.err;
+  EXPECT_NE(second.err.find("loaded"), std::string::npos) << second.err;
+  EXPECT_EQ(cli_test::read_file(d / "out" / "bed.csv"), csv) << "same input, same numbers";
+}
+
+}  // namespace

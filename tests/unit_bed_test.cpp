@@ -1,0 +1,214 @@
+// The bed's observables on hand-built states (closed forms), its top-layer
+// rule, the fill, and the validation of its spec.
+//
+//  - centre of mass: mass-weighted (m proportional to R^3) mean height;
+//  - granular temperature: (1 / (D N)) sum |v - V_cm|^2 of a known velocity
+//    set, unchanged by a common velocity (Galilean invariance);
+//  - top layer airborne: false while it rests on the layer below, true once
+//    lifted, also when it touches a side wall or its grains touch each other;
+//  - the random fill has no overlaps and is reproducible from the seed;
+//  - bad specs name the key.
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "shakedem/experiment/bed.hpp"
+
+namespace {
+
+using shakedem::BedSpec;
+using shakedem::ParameterError;
+using shakedem::SettledBed;
+using shakedem::Simulation;
+using V2 = shakedem::Vec<2>;
+using V3 = shakedem::Vec<3>;
+
+constexpr double kR = 5e-3;
+
+shakedem::SimulationOptions options() {
+  shakedem::SimulationOptions o = shakedem::default_bed_model().sim;
+  o.report_restitution = false;
+  return o;
+}
+
+TEST(BedObservables, CentreOfMassIsMassWeighted) {
+  Simulation<2> sim(options());
+  sim.add_wall(shakedem::horizontal_plate<2>("floor", 0.0));
+  sim.add_particle(V2{0.0, 0.1}, kR);
+  sim.add_particle(V2{0.1, 0.2}, 2.0 * kR);  // 8 times the mass
+  sim.initialize();
+  EXPECT_NEAR(shakedem::centre_of_mass_height(sim), (1.0 * 0.1 + 8.0 * 0.2) / 9.0, 1e-15);
+  SettledBed s;
+  s.dimension = 2;
+  s.pos = {0.0, 0.1, 0.1, 0.2};
+  s.radius = {kR, 2.0 * kR};
+  EXPECT_NEAR(shakedem::centre_of_mass_height(s), (1.0 * 0.1 + 8.0 * 0.2) / 9.0, 1e-15);
+}
+
+// Four grains far apart with velocities (1, 0), (-1, 0), (0, 2), (0, -2) m/s
+// plus a common u: V_cm = u, sum |v - V_cm|^2 = 10 m^2/s^2, T = 10 / (2 * 4).
+TEST(BedObservables, GranularTemperatureOfKnownVelocities) {
+  for (const V2 u : {V2{0.0, 0.0}, V2{3.0, -1.5}}) {
+    shakedem::SimulationOptions o = options();
+    o.gravity_m_s2 = 0.0;
+    Simulation<2> sim(o);
+    const V2 v[4] = {{1.0, 0.0}, {-1.0, 0.0}, {0.0, 2.0}, {0.0, -2.0}};
+    for (int i = 0; i < 4; ++i) sim.add_particle(V2{0.1 * i, 0.5}, kR, 0, v[i] + u);
+    sim.initialize();
+    EXPECT_NEAR(shakedem::granular_temperature(sim), 1.25, 1e-14);
+  }
+  // 3D: (1, 2, 3) and -(1, 2, 3): T = 2 * 14 / (3 * 2).
+  Simulation<3> sim3(options());
+  sim3.add_particle(V3{0.0, 0.0, 0.5}, kR, 0, V3{1.0, 2.0, 3.0});
+  sim3.add_particle(V3{0.1, 0.0, 0.5}, kR, 0, V3{-1.0, -2.0, -3.0});
+  sim3.initialize();
+  EXPECT_NEAR(shakedem::granular_temperature(sim3), 28.0 / 6.0, 1e-14);
+}
+
+// Two layers of three grains stacked squarely on the floor (overlaps delta),
+// the top layer resting on the bottom one, then lifted by 2 delta + 1 um.
+struct Stack {
+  double delta = 1e-7;  // m
+  std::vector<std::size_t> top{3, 4, 5};
+  std::vector<char> in_top{0, 0, 0, 1, 1, 1};
+  Simulation<2> build(double lift_m, bool top_touch_each_other, bool top_touch_wall) const {
+    Simulation<2> sim(options());
+    sim.add_wall(shakedem::horizontal_plate<2>("floor", 0.0));
+    const double w = 0.1;
+    sim.add_wall(shakedem::side_wall<2>("left", 0, 0.0, +1.0));
+    sim.add_wall(shakedem::side_wall<2>("right", 0, w, -1.0));
+    const double step = 2.0 * kR - (top_touch_each_other ? delta : 0.0);
+    const double x0 = top_touch_wall ? w - kR + delta - 2.0 * step : 0.05;
+    for (int layer = 0; layer < 2; ++layer)
+      for (int k = 0; k < 3; ++k) {
+        const double z = layer == 0 ? kR - delta : 3.0 * kR - 2.0 * delta + lift_m;
+        sim.add_particle(V2{x0 + k * step, z}, kR);  // square stacking: grain k + 3 on grain k
+      }
+    sim.initialize();
+    return sim;
+  }
+};
+
+TEST(BedObservables, TopLayerAirborneOnlyWhenLifted) {
+  const Stack st;
+  {
+    const Simulation<2> sim = st.build(0.0, false, false);
+    EXPECT_GT(sim.overlap(0, 3), 0.0);
+    EXPECT_FALSE(shakedem::top_layer_airborne(sim, st.top, st.in_top));
+  }
+  const double lift = 2.0 * st.delta + 1e-6;
+  {
+    const Simulation<2> sim = st.build(lift, false, false);
+    EXPECT_LT(sim.overlap(0, 3), 0.0);
+    EXPECT_TRUE(shakedem::top_layer_airborne(sim, st.top, st.in_top));
+  }
+  {  // contacts inside the layer and with a side wall do not hold it up
+    const Simulation<2> sim = st.build(lift, true, true);
+    EXPECT_GT(sim.overlap(3, 4), 0.0);
+    EXPECT_GT(sim.wall_overlap(5, 2), 0.0);
+    EXPECT_TRUE(shakedem::top_layer_airborne(sim, st.top, st.in_top));
+  }
+  {  // one grain of the layer resting on the floor holds it
+    Stack one = st;
+    one.in_top = {1, 0, 0, 1, 1, 1};
+    one.top = {0, 3, 4, 5};
+    const Simulation<2> sim = st.build(lift, false, false);
+    EXPECT_GT(sim.wall_overlap(0, 0), 0.0);
+    EXPECT_FALSE(shakedem::top_layer_airborne(sim, one.top, one.in_top));
+  }
+}
+
+// Tops at 2R, 4R and 6.1R: only the last lies within one diameter of the highest.
+TEST(BedObservables, TopLayerIsWithinOneDiameterOfTheHighestTop) {
+  SettledBed s;
+  s.dimension = 2;
+  s.pos = {0.01, 0.01, 0.03, kR, 3 * kR, 5.1 * kR};
+  s.radius = {kR, kR, kR};
+  const std::vector<std::size_t> top = shakedem::top_layer(s);
+  ASSERT_EQ(top.size(), 1u);
+  EXPECT_EQ(top[0], 2u);
+}
+
+TEST(BedFill, NoOverlapsAndReproducible) {
+  for (int dim : {2, 3}) {
+    BedSpec b;
+    b.dimension = dim;
+    b.grains = 60;
+    b.radius_max_m = 1.3 * b.radius_m;
+    b.width_m = 0.06;
+    const SettledBed f = shakedem::random_fill(b), g = shakedem::random_fill(b);
+    EXPECT_EQ(f.pos, g.pos);
+    EXPECT_EQ(f.radius, g.radius);
+    const std::size_t n = f.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_GE(f.radius[i], b.radius_m);
+      EXPECT_LE(f.radius[i], b.radius_max_m);
+      for (int d = 0; d < dim - 1; ++d) {
+        const double x = f.pos[static_cast<std::size_t>(d) * n + i];
+        EXPECT_GE(x, f.radius[i]);
+        EXPECT_LE(x, b.width_m - f.radius[i]);
+      }
+      EXPECT_GE(f.z(i), f.radius[i]);
+      for (std::size_t j = 0; j < i; ++j) {
+        double d2 = 0;
+        for (int d = 0; d < dim; ++d) {
+          const double dx = f.pos[static_cast<std::size_t>(d) * n + i] - f.pos[static_cast<std::size_t>(d) * n + j];
+          d2 += dx * dx;
+        }
+        EXPECT_GT(std::sqrt(d2), f.radius[i] + f.radius[j]);
+      }
+    }
+    b.seed = 2;
+    EXPECT_NE(shakedem::random_fill(b).pos, f.pos);
+  }
+}
+
+void expect_rejected(BedSpec b, const std::string& key) {
+  try {
+    shakedem::validate(b);
+    ADD_FAILURE() << "accepted; expected an error naming " << key;
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+  }
+}
+
+TEST(BedValidation, BadSpecsNameTheKey) {
+  BedSpec b;
+  b.grains = -3;
+  expect_rejected(b, "bed.grains");
+  b = BedSpec{};
+  b.radius_max_m = 0.5 * b.radius_m;
+  expect_rejected(b, "bed.radius_max_m");
+  b = BedSpec{};
+  b.width_m = 1.5 * b.radius_m;
+  expect_rejected(b, "bed.width_m");
+  b = BedSpec{};
+  b.dimension = 4;
+  expect_rejected(b, "bed.dimension");
+  b = BedSpec{};
+  b.radius_m = -1e-3;
+  expect_rejected(b, "bed.radius_m");
+}
+
+TEST(BedCache, KeyChangesWithWhatDeterminesTheBed) {
+  const shakedem::BedModel m = shakedem::default_bed_model();
+  const std::string k = shakedem::bed_cache_key(m);
+  EXPECT_EQ(k, shakedem::bed_cache_key(m));
+  shakedem::BedModel o = m;
+  o.bed.seed = 2;
+  EXPECT_NE(shakedem::bed_cache_key(o), k);
+  o = m;
+  o.sim.dt_s = 1e-6;
+  EXPECT_NE(shakedem::bed_cache_key(o), k);
+  o = m;
+  o.sim.contact.friction = 0.3;
+  EXPECT_NE(shakedem::bed_cache_key(o), k);
+  o = m;
+  o.sim.threads = 2;  // results do not depend on it
+  EXPECT_EQ(shakedem::bed_cache_key(o), k);
+}
+
+}  // namespace
