@@ -222,6 +222,10 @@ void BedOptions::add_to(CLI::App& cmd, bool with_search) {
   o_seed = cmd.add_option("--seed", seed, "bed: seed of the random fill (default 1)");
   cmd.add_option("--cache-dir", cache_dir, "bed: folder of the settled beds")->capture_default_str();
   o_threads = cmd.add_option("--threads", threads, "bed: OpenMP threads (0 all cores; results do not depend on it)");
+  o_settle_energy = cmd.add_option("--settle-energy", settle_energy,
+                                   "bed: settled when the translational kinetic energy per grain < this x m g R (default 1e-9)");
+  o_settle_max = cmd.add_option("--settle-max-time", settle_max_time_s,
+                                "bed: give up settling after this simulated time [s] (default 10)");
   o_ramp_periods = cmd.add_option("--ramp-periods", ramp_periods, "bed: envelope length [drive periods] (default 3)");
   if (with_search) {
     o_scan = cmd.add_option("--scan-step", scan_step_hz, "bed: upward scan step [Hz] (default 2)");
@@ -237,7 +241,7 @@ void BedOptions::validate() const {
   if (scenario != "column" && scenario != "bed") keyword_fail("--scenario", scenario, "must be one of column, bed");
   if (bed()) return;
   for (const CLI::Option* o : {o_dimension, o_grains, o_radius, o_radius_max, o_width, o_seed, o_threads, o_scan,
-                               o_airborne, o_ramp_periods, o_observe})
+                               o_airborne, o_ramp_periods, o_observe, o_settle_energy, o_settle_max})
     if (o && o->count() > 0)
       throw ParameterError(fmt::format("{}: only with --scenario bed", o->get_name()));
 }
@@ -262,6 +266,8 @@ BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& so) const {
     parameter_fail("--width", width_m, "m",
                    fmt::format("must be > one grain diameter {:g} m", 2.0 * m.bed.radius_max_m));
   if (given(o_seed)) m.bed.seed = seed;
+  if (given(o_settle_energy)) require_positive("--settle-energy", settle_energy, ""), m.bed.settle_energy_fraction = settle_energy;
+  if (given(o_settle_max)) require_positive("--settle-max-time", settle_max_time_s, "s"), m.bed.settle_max_time_s = settle_max_time_s;
   if (given(o_threads)) {
     if (threads < 0) parameter_fail("--threads", threads, "", "must be an integer >= 0 (0: all cores)");
     m.sim.threads = threads;

@@ -230,6 +230,20 @@ void add_grains(Simulation<D>& sim, const SettledBed& s) {
   }
 }
 
+// Translation only: a sphere spinning about its contact normal (a "drilling"
+// spin, e.g. about z on the floor) has no contact-point velocity, so no law
+// of the engine damps it (there is no torsional friction), and it does not
+// move the grain. Rotation does not count for "at rest".
+template <int D>
+double translational_kinetic_energy(const Simulation<D>& sim) {
+  double e = 0;
+  for (std::size_t i = 0; i < sim.size(); ++i) {
+    const Vec<D> v = sim.state().velocity(i);
+    e += 0.5 * sim.state().mass[i] * dot(v, v);
+  }
+  return e;
+}
+
 template <int D>
 SettledBed settle_in(const BedModel& m, SettledBed fill) {
   const BedSpec& b = m.bed;
@@ -251,15 +265,22 @@ SettledBed settle_in(const BedModel& m, SettledBed fill) {
   bool settled = false;
   sim.run(max_steps, [&](const Simulation<D>& s) {
     if (s.step_count() % every != 0) return true;
-    ke = s.kinetic_energy() / n;
+    ke = translational_kinetic_energy(s) / n;
     settled = s.time() >= t_fall && ke < threshold;
     return !settled;
   });
-  if (!settled)
+  if (!settled) {
+    std::size_t fastest = 0;
+    double vmax = 0;
+    for (std::size_t i = 0; i < sim.size(); ++i)
+      if (const double v = norm(sim.state().velocity(i)); v > vmax) vmax = v, fastest = i;
     throw SimulationError(fmt::format(
-        "bed: not settled after settle_max_time_s = {:g} s: kinetic energy per grain {:.3g} J = {:.3g} m g R "
-        "(threshold {:g} m g R); raise bed.settle_max_time_s or bed.settle_energy_fraction",
-        b.settle_max_time_s, ke, ke / (threshold / b.settle_energy_fraction), b.settle_energy_fraction));
+        "bed: not settled after settle_max_time_s = {:g} s (--settle-max-time): kinetic energy per grain {:.3g} J = "
+        "{:.3g} m g R, threshold {:g} m g R (--settle-energy); fastest grain {} at height {:.4g} m, {:.3g} m/s "
+        "(slow impacts are nearly elastic with Hertz-Brilliantov, and rolling spheres lose little energy)",
+        b.settle_max_time_s, ke, ke / (threshold / b.settle_energy_fraction), b.settle_energy_fraction, fastest,
+        sim.state().position(fastest)[D - 1], vmax));
+  }
   SettledBed out;
   out.dimension = D;
   out.pos = sim.state().pos;

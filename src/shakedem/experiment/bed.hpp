@@ -26,7 +26,7 @@ namespace shakedem {
 
 // Bump when the fill, the settling or the cache layout changes: old cache
 // files then no longer match and are settled anew.
-inline constexpr int kBedCacheFormat = 2;
+inline constexpr int kBedCacheFormat = 3;
 
 struct BedSpec {
   int dimension = 2;               // 2: discs in the x-y plane (y up); 3: spheres (z up)
@@ -41,7 +41,7 @@ struct BedSpec {
   // (W - 2 R_max)^(D-1) x (H - 2 R_max) (random sequential addition jams near
   // 0.55 in 2D and 0.38 in 3D: 0.3 leaves room).
   double fill_fraction = 0.3;
-  // Settled when the kinetic energy per grain (translation + rotation) is
+  // Settled when the translational kinetic energy per grain is
   // below settle_energy_fraction * m g R (m, R of a grain of radius radius_m),
   // checked every settle_check_s, and not before the free-fall time from the
   // top of the fill region, sqrt(2 H / g).
@@ -70,7 +70,7 @@ struct SettledBed {
   std::vector<double> pos;     // component-major, pos[d * n + i] [m]
   std::vector<double> radius;  // [m]
   double settle_time_s = 0;            // simulated settling time [s] (as when it was settled)
-  double kinetic_energy_per_grain_j = 0;  // at the end of settling [J]
+  double kinetic_energy_per_grain_j = 0;  // translational, at the end of settling [J]
   double max_speed_m_s = 0;            // largest grain speed at the end of settling [m/s]
   bool from_cache = false;             // loaded rather than settled now
   std::filesystem::path cache_file;
