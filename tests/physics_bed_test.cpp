@@ -159,12 +159,14 @@ TEST(Bed, OneAndTwoThreadsGiveTheSameObservables) {
     m.sim.threads = threads;
     m.sim.gather_min_grains = 1;
     shakedem::DriveSpec d;
-    d.amplitude_m = 1e-3;
-    d.frequency_hz = 50.0;
-    d.ramp_time_s = 1.0 / 50.0;
+    // 2 periods of 2.5 ms (2500 steps): few, because OpenMP's spin-waiting makes
+    // 2 threads 10-50 times slower on the busy shared machine (bench/RESULTS.md).
+    d.amplitude_m = 20e-6;
+    d.frequency_hz = 400.0;  // Gamma = 12.9: the grains move and collide within the few steps
+    d.ramp_time_s = 1.0 / 400.0;
     shakedem::BedRunOptions ro;
     ro.samples_per_period = 50;
-    runs.push_back(shakedem::run_bed(m, bed, shakedem::Drive(d), 2.0 / 50.0, ro));
+    runs.push_back(shakedem::run_bed(m, bed, shakedem::Drive(d), 2.0 / 400.0, ro));
   }
   ASSERT_EQ(runs[0].periods.size(), 2u);
   ASSERT_EQ(runs[1].periods.size(), 2u);
