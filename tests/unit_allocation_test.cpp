@@ -20,6 +20,7 @@
 
 #include <gtest/gtest.h>
 
+#include "shakedem/experiment/bed.hpp"
 #include "shakedem/experiment/column.hpp"
 
 namespace {
@@ -163,6 +164,35 @@ TEST(Allocation, PairSearchRebuildsAllocateNothing) {
     EXPECT_EQ(c.allocations, 0) << search;
     EXPECT_GT(c.max_displacement_m, c.skin_m) << search;
   }
+}
+
+// The bed's per-sample observables (centre of mass, granular temperature,
+// top layer airborne) allocate nothing: counted around their calls only,
+// inside the time-step loop of a falling 2D fill of 80 discs.
+TEST(Allocation, BedObservablesAllocateNothing) {
+  shakedem::BedSpec b;
+  b.grains = 80;
+  const shakedem::SettledBed fill = shakedem::random_fill(b);
+  shakedem::SimulationOptions o = shakedem::default_bed_model().sim;
+  shakedem::Simulation<2> sim(o, {b.material});
+  sim.add_wall(shakedem::horizontal_plate<2>("floor", 0.0));
+  for (std::size_t i = 0; i < fill.size(); ++i)
+    sim.add_particle(shakedem::Vec<2>{fill.pos[i], fill.pos[fill.size() + i]}, fill.radius[i]);
+  sim.initialize();
+  const std::vector<std::size_t> top = shakedem::top_layer(fill);
+  std::vector<char> in_top(fill.size(), 0);
+  for (std::size_t i : top) in_top[i] = 1;
+  double sink = 0;
+  g_allocations.store(0);
+  sim.run(2000, [&](const shakedem::Simulation<2>& s) {
+    g_counting.store(true);
+    sink += shakedem::centre_of_mass_height(s) + shakedem::granular_temperature(s);
+    sink += shakedem::top_layer_airborne(s, top, in_top) ? 1.0 : 0.0;
+    g_counting.store(false);
+    return true;
+  });
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_GT(sink, 0.0);
 }
 
 }  // namespace
