@@ -167,7 +167,7 @@ void ScenarioOptions::add_to(CLI::App& cmd, bool with_balls_amplitude, bool with
   o_dt = cmd.add_option("--dt", dt_s, "time step [s] (default 1e-6)");
 }
 
-Scenario ScenarioOptions::load() const {
+Scenario ScenarioOptions::load(bool column_range) const {
   Scenario s = file.empty() ? default_scenario() : load_scenario(file);
   auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
   if (given(o_balls)) {
@@ -185,9 +185,9 @@ Scenario ScenarioOptions::load() const {
       keyword_fail("--protocol", protocol, "must be one of " + protocol_keywords());
     }
   }
-  if (given(o_fmin)) require_positive("--fmin", fmin_hz, "Hz"), s.onset.fmin_hz = fmin_hz;
-  if (given(o_fmax)) require_positive("--fmax", fmax_hz, "Hz"), s.onset.fmax_hz = fmax_hz;
-  if (!(s.onset.fmin_hz < s.onset.fmax_hz))
+  if (given(o_fmin) && column_range) require_positive("--fmin", fmin_hz, "Hz"), s.onset.fmin_hz = fmin_hz;
+  if (given(o_fmax) && column_range) require_positive("--fmax", fmax_hz, "Hz"), s.onset.fmax_hz = fmax_hz;
+  if (column_range && !(s.onset.fmin_hz < s.onset.fmax_hz))
     throw ParameterError(fmt::format("--fmin = {:g} Hz, --fmax = {:g} Hz: fmin must be < fmax", s.onset.fmin_hz,
                                      s.onset.fmax_hz));
   if (given(o_tol)) require_positive("--tolerance", tolerance_hz, "Hz"), s.onset.tolerance_hz = tolerance_hz;
@@ -474,7 +474,7 @@ int Commands::calibrate() {
 
 int Commands::onset() {
   onset_bed_.validate();
-  Scenario s = onset_sc_.load();
+  Scenario s = onset_sc_.load(!onset_bed_.bed());
   if (onset_bed_.bed()) return onset_bed(s);
   check_search_duration(s.onset);
   s.onset.cancel = &interrupted_;
@@ -617,8 +617,10 @@ int Commands::onset_bed(const Scenario& s) {
                run.fluidized ? "fluidized" : "at rest   ", run.max_airborne_fraction, run.max_expansion_m,
                run.max_temperature_m2_s2);
   if (r.found) {
-    fmt::print("  onset frequency        {:.4f} Hz (not fluidized at {:.4f} Hz)\n", r.critical_frequency_hz,
-               r.bracket_low_hz);
+    if (std::isnan(r.bracket_low_hz)) fmt::print("  onset frequency        <= {:.4f} Hz\n", r.critical_frequency_hz);
+    else
+      fmt::print("  onset frequency        {:.4f} Hz (not fluidized at {:.4f} Hz)\n", r.critical_frequency_hz,
+                 r.bracket_low_hz);
     fmt::print("  Gamma = A w^2 / g      {:.5f}\n", r.gamma);
   } else {
     fmt::print("  no onset found in range\n");

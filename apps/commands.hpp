@@ -40,7 +40,9 @@ struct ScenarioOptions {
   // which: the subset of overrides the command offers.
   void add_to(CLI::App& cmd, bool with_balls_amplitude, bool with_search, bool with_protocol = true);
   // The scenario: defaults, then the file, then the options (validated by name).
-  Scenario load() const;
+  // column_range = false: --fmin/--fmax are not checked against the column's
+  // search range (the bed checks them against its own defaults).
+  Scenario load(bool column_range = true) const;
 };
 
 // --scenario column|bed and the bed's own options (onset and run).
