@@ -231,7 +231,7 @@ void BedOptions::add_to(CLI::App& cmd, bool with_search) {
     o_scan = cmd.add_option("--scan-step", scan_step_hz, "bed: upward scan step [Hz] (default 2)");
     o_airborne = cmd.add_option("--airborne-threshold", airborne_threshold,
                                 "bed: fluidized when the top layer's airborne fraction of a period exceeds this "
-                                "(default 0)");
+                                "(default 0.05)");
     o_observe = cmd.add_option("--observe-periods", observe_periods,
                                "bed: full-amplitude periods observed after the envelope (default 5)");
   }

@@ -86,7 +86,14 @@ TEST(Bed, EqualDiscsPackBetweenRandomLooseAndHexagonal) {
   const SettledBed& s = default_settled();
   const double phi = shakedem::packing_fraction(s, shakedem::default_bed_model().bed.width_m);
   EXPECT_GE(phi, 0.75);
-  EXPECT_LE(phi, 0.9069);
+  // The hexagonal crystal's 0.9069 bounds the fraction of the whole bed, not of
+  // the ~6 x 5.5 diameter window it is sampled in: a window cut through a
+  // crystalline domain counts its edge rows fully or not at all, a few per cent
+  // either way (1 row of ~6 in 6: up to ~1/12 of the window's area, i.e.
+  // 0.9069 x (1 + 1/12) = 0.98 at worst). Measured: 0.8125 and 0.9115 for two
+  // fills differing only in round-off (chaotic settling; how crystalline the
+  // equal-disc bed gets is a matter of luck).
+  EXPECT_LE(phi, 0.9069 * (1.0 + 1.0 / 12.0));
 }
 
 // A size distribution (radii uniform in [R, 1.4 R], the usual ratio that
@@ -98,13 +105,23 @@ TEST(Bed, PolydisperseDiscsPackAtRandom) {
   m.bed.width_m = 20 * m.bed.radius_max_m;
   m.bed.grains = 150;
   m.cache_dir = test_cache("poly");
+  // The geometry is settled long before 1e-9 m g R: without static friction
+  // (docs/model.md section 7.1) single discs keep creeping for seconds; 1e-7
+  // (rms speed ~1e-4 m/s) is at rest for a packing fraction.
+  m.bed.settle_energy_fraction = 1e-7;
   std::filesystem::remove_all(m.cache_dir);
   const SettledBed s = shakedem::settle_bed(m);
   const double phi = shakedem::packing_fraction(s, m.bed.width_m);
   std::printf("polydisperse 2D bed: %zu grains, R in [%g, %g] m, settled in %.4f s, packing fraction %.4f\n",
               s.size(), m.bed.radius_m, m.bed.radius_max_m, s.settle_time_s, phi);
-  EXPECT_GE(phi, 0.75);
-  EXPECT_LE(phi, 0.84);
+  // Haff-Werner friction has no tangential spring, so a bed at rest holds no
+  // static friction and jams like frictionless discs: phi_J ~ 0.84 for 2D
+  // polydisperse discs (O'Hern, Silbert, Liu & Nagel, PRE 68, 011306 (2003)),
+  // not in the frictional range 0.75-0.84 first expected here (this bound was
+  // revised after measuring 0.8472). The window (~8 x 5 diameters) adds a few
+  // per cent of sampling noise: [0.80, 0.87].
+  EXPECT_GE(phi, 0.80);
+  EXPECT_LE(phi, 0.87);
 }
 
 TEST(Bed, SecondSettleLoadsTheCacheBitIdentical) {

@@ -177,7 +177,11 @@ struct BedOnsetOptions {
   double tolerance_hz = 0.1;              // bisection bracket width [Hz]
   double ramp_periods = 3.0;              // (1 - cos)/2 envelope length [periods]
   double observe_periods = 5.0;           // full-amplitude periods observed after it [periods]
-  double airborne_threshold = 0.0;        // fluidized: airborne_fraction > this in an observed period
+  // fluidized: airborne_fraction > this in an observed period. 0.05: a loss of
+  // support lasting 5 % of a period (10 of 200 samples), not a one-sample
+  // flicker (with 0, one sample decided, and a bed settled with other round-off
+  // flickered already at Gamma = 0.4; docs/model.md section 16.4).
+  double airborne_threshold = 0.05;
   int samples_per_period = 200;
   const std::atomic<bool>* cancel = nullptr;  // set -> Cancelled
   void validate() const;
