@@ -66,15 +66,15 @@ struct SimulationOptions {
   bool chain_fast_path = true;            // ... and the chain kernel when they are numbered bottom to top
   bool report_restitution = true;         // initialize() computes the restitution at the typical speed (theory)
   // OpenMP threads of the force loop and the integrator: 1 serial (default),
-  // 0 all cores, n > 1 that many. Used only from gather_min_grains grains on;
-  // the results never depend on it (see gather_min_grains).
+  // 0 all cores, n > 1 that many. Used only with 2+ threads and from
+  // gather_min_grains grains on; the results never depend on it.
   int threads = 1;
-  // From this many grains on, the general contact loop computes every listed
-  // pair's force and torques into per-pair slots (in parallel over pairs) and
-  // then sums them per grain in ascending pair order (in parallel over
-  // grains): the same bits for any thread count. Below it the direct serial
-  // scatter loop (cheaper for small systems such as the column; never
-  // threaded). The two schemes differ by the summation order only (round-off).
+  // With 2+ threads and from this many grains on, the general contact loop
+  // computes every listed pair's force and torques into per-pair slots (in
+  // parallel over pairs) and then sums them per grain in ascending pair order
+  // (in parallel over grains). Otherwise the direct serial scatter loop (one
+  // pass, cheaper; never threaded). Both add each grain's terms in the same
+  // order, so they give the same bits: the choice is about speed only.
   std::size_t gather_min_grains = 1000;
   // Verlet-list builder: auto (all_pairs below kPairSearchCrossover grains,
   // cell_list from it on), all_pairs, cell_list. Same pairs, same order, same
@@ -236,8 +236,8 @@ class Simulation {
   bool chain() const { return chain_; }
   std::size_t first_moving_component() const { return axial_ ? D - 1 : 0; }
   bool rotation_moves() const { return !axial_; }
-  // Threads the integrator may use for its element-wise loops (1 below
-  // gather_min_grains: small systems never thread).
+  // Threads the integrator may use for its element-wise loops (1 unless the
+  // forces are gathered: small systems and one thread never open a region).
   int parallel_threads() const { return gather_ ? threads_ : 1; }
   // Threads resolved from SimulationOptions::threads (0 -> the core count).
   int threads() const { return threads_; }
@@ -822,7 +822,7 @@ class Simulation {
     max_rel_overlap_ = max_rel;
   }
 
-  // The thread-count independent scheme (SimulationOptions::gather_min_grains).
+  // The thread-count independent scheme, with 2+ threads (SimulationOptions::gather_min_grains).
   // 1. every listed pair writes its force on i and torques on i and j into its
   //    own slot (pairs in parallel: no two threads write one slot);
   // 2. every grain starts from gravity and adds its pairs' slots in ascending
