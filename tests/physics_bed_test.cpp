@@ -174,7 +174,7 @@ TEST(Bed, OneAndTwoThreadsGiveTheSameObservables) {
   std::vector<shakedem::BedRunResult> runs;
   for (int threads : {1, 2}) {
     m.sim.threads = threads;
-    m.sim.gather_min_grains = 1;
+    m.sim.parallel_min_grains = 1;
     shakedem::DriveSpec d;
     // 2 periods of 2.5 ms (2500 steps): few, because OpenMP's spin-waiting makes
     // 2 threads 10-50 times slower on the busy shared machine (bench/RESULTS.md).

@@ -1,13 +1,13 @@
 // OpenMP threads (SimulationOptions::threads): validation, and determinism.
 //
-// From gather_min_grains grains on, the general contact loop computes each
-// listed pair into its own slot and sums per grain in ascending pair order, so
-// a run gives the same bits for 1, 2 or all threads (EXPECT_EQ on doubles).
-// That scheme and the direct serial scatter (the reference, used below the
-// threshold) add each grain's terms in the same order (gravity, pairs in
-// ascending list order, walls in order), so they give the same bits too; the
-// test also prints how the difference compares with the round-off bound of a
-// reordered sum, which is what a change of order would be allowed.
+// From parallel_min_grains grains on, the general contact loop splits the
+// grains into one block per thread; the pairs between blocks go through slots
+// and every grain's force is summed in the serial loop's order (gravity, pairs
+// in ascending list order, walls in order), so a run gives the same bits for
+// 1, 2, 3 or all threads (EXPECT_EQ on doubles), and the same bits as the
+// serial loop (the reference, used below the threshold); the test also prints
+// how the difference compares with the round-off bound of a reordered sum,
+// which is what a change of order would be allowed.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -67,7 +67,7 @@ struct Snapshot {
   std::vector<double> pos, vel, angvel;
   std::size_t contacts;
   int threads;
-  bool gathered;
+  bool parallel;
 };
 
 Snapshot run_box(int threads, std::int64_t steps, const std::string& integrator = "gear5") {
@@ -78,7 +78,7 @@ Snapshot run_box(int threads, std::int64_t steps, const std::string& integrator 
   sim.initialize();
   sim.run(steps);
   return {sim.state().pos, sim.state().vel, sim.state().angvel, sim.contact_count(), sim.threads(),
-          sim.gathers_forces()};
+          sim.runs_parallel()};
 }
 
 long mismatches(const std::vector<double>& a, const std::vector<double>& b) {
@@ -119,8 +119,8 @@ TEST(SlowThreads, OneAndTwoThreadsGiveTheSameBits) {
   for (const std::string integrator : {"gear5", "velocity_verlet"}) {
     const std::int64_t steps = 1000;
     const Snapshot one = run_box(1, steps, integrator), two = run_box(2, steps, integrator);
-    ASSERT_FALSE(one.gathered) << "one thread scatters directly";
-    ASSERT_TRUE(two.gathered);
+    ASSERT_FALSE(one.parallel) << "one thread runs the serial loop";
+    ASSERT_TRUE(two.parallel);
     ASSERT_EQ(two.threads, 2);
     std::printf("%s, %zu spheres, %lld steps: %zu contacts at the end; mismatching values 1 vs 2 threads: "
                 "positions %ld, velocities %ld, angular velocities %ld\n",
@@ -134,59 +134,62 @@ TEST(SlowThreads, OneAndTwoThreadsGiveTheSameBits) {
   }
 }
 
-// The gathered forces against the direct serial scatter (the reference) at
+// The threaded forces (2 and 3 blocks) against the serial loop (the reference) at
 // t = 0, where every neighbour pair is in contact. A grain's force is a sum of
 // m terms (gravity, up to 6 lattice neighbours, walls) summed in another
 // order; the two results differ by at most (m - 1) eps sum |terms| (Higham,
 // Accuracy and Stability of Numerical Algorithms, 2002, eq. 4.4, to first
 // order). |term| <= (1 + mu) F_n for a contact (Coulomb caps F_t at mu F_n)
 // and m g for gravity; torques R mu F_n.
-TEST(Threads, GatheredForcesMatchTheDirectScatter) {
-  shakedem::SimulationOptions ref_opt = box_options(1);
-  ref_opt.gather_min_grains = std::numeric_limits<std::size_t>::max();  // direct scatter
-  Simulation<3> ref(ref_opt), gathered(box_options(2));
-  fill_box(ref);
-  fill_box(gathered);
-  ref.initialize();
-  gathered.initialize();
-  ASSERT_FALSE(ref.gathers_forces());
-  ASSERT_TRUE(gathered.gathers_forces());
-  ASSERT_EQ(ref.contact_count(), gathered.contact_count());
-  const std::size_t n = ref.size();
-  const double mu = 0.5, g = 9.81;
-  std::vector<double> sum_f(n, 0.0), sum_t(n, 0.0);
-  std::vector<int> terms(n, 1);
-  for (std::size_t i = 0; i < n; ++i) sum_f[i] = ref.state().mass[i] * g;
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      if (ref.overlap(i, j) <= 0.0) continue;
-      const double fn = std::abs(ref.normal_force(i, j));
-      for (std::size_t k : {i, j}) sum_f[k] += (1.0 + mu) * fn, sum_t[k] += kRadius * mu * fn, ++terms[k];
-    }
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t w = 0; w < ref.walls().size(); ++w)
-      if (ref.wall_overlap(i, w) > 0.0) {
-        const double fn = std::abs(ref.wall_normal_force(i, w));
-        sum_f[i] += (1.0 + mu) * fn, sum_t[i] += kRadius * mu * fn, ++terms[i];
+TEST(Threads, ThreadedForcesMatchTheSerialLoop) {
+  for (const int threads : {2, 3}) {
+    shakedem::SimulationOptions ref_opt = box_options(1);
+    ref_opt.parallel_min_grains = std::numeric_limits<std::size_t>::max();  // the serial loop
+    Simulation<3> ref(ref_opt), threaded(box_options(threads));
+    fill_box(ref);
+    fill_box(threaded);
+    ref.initialize();
+    threaded.initialize();
+    ASSERT_FALSE(ref.runs_parallel());
+    ASSERT_TRUE(threaded.runs_parallel());
+    ASSERT_GT(threaded.boundary_pairs(), 100u) << "the pairs between blocks must be exercised";
+    ASSERT_EQ(ref.contact_count(), threaded.contact_count());
+    const std::size_t n = ref.size();
+    const double mu = 0.5, g = 9.81;
+    std::vector<double> sum_f(n, 0.0), sum_t(n, 0.0);
+    std::vector<int> terms(n, 1);
+    for (std::size_t i = 0; i < n; ++i) sum_f[i] = ref.state().mass[i] * g;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) {
+        if (ref.overlap(i, j) <= 0.0) continue;
+        const double fn = std::abs(ref.normal_force(i, j));
+        for (std::size_t k : {i, j}) sum_f[k] += (1.0 + mu) * fn, sum_t[k] += kRadius * mu * fn, ++terms[k];
       }
-  double worst_f = 0.0, worst_t = 0.0;  // in units of the bound
-  long differing = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double bound_f = (terms[i] - 1) * kEps * sum_f[i], bound_t = (terms[i] - 1) * kEps * sum_t[i];
-    for (int d = 0; d < 3; ++d) {
-      const double df = std::abs(ref.state().force[d * n + i] - gathered.state().force[d * n + i]);
-      const double dt = std::abs(ref.state().torque[d * n + i] - gathered.state().torque[d * n + i]);
-      differing += df != 0.0;
-      worst_f = std::max(worst_f, bound_f > 0 ? df / bound_f : (df > 0 ? INFINITY : 0.0));
-      worst_t = std::max(worst_t, bound_t > 0 ? dt / bound_t : (dt > 0 ? INFINITY : 0.0));
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t w = 0; w < ref.walls().size(); ++w)
+        if (ref.wall_overlap(i, w) > 0.0) {
+          const double fn = std::abs(ref.wall_normal_force(i, w));
+          sum_f[i] += (1.0 + mu) * fn, sum_t[i] += kRadius * mu * fn, ++terms[i];
+        }
+    double worst_f = 0.0, worst_t = 0.0;  // in units of the bound
+    long differing = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double bound_f = (terms[i] - 1) * kEps * sum_f[i], bound_t = (terms[i] - 1) * kEps * sum_t[i];
+      for (int d = 0; d < 3; ++d) {
+        const double df = std::abs(ref.state().force[d * n + i] - threaded.state().force[d * n + i]);
+        const double dt = std::abs(ref.state().torque[d * n + i] - threaded.state().torque[d * n + i]);
+        differing += df != 0.0;
+        worst_f = std::max(worst_f, bound_f > 0 ? df / bound_f : (df > 0 ? INFINITY : 0.0));
+        worst_t = std::max(worst_t, bound_t > 0 ? dt / bound_t : (dt > 0 ? INFINITY : 0.0));
+      }
     }
+    std::printf("%d threads (%zu boundary pairs) vs the serial loop, %zu spheres, %zu contacts: %ld force components "
+                "differ; worst difference %.3g (force) and %.3g (torque) of the reordered-sum bound\n",
+                threads, threaded.boundary_pairs(), n, ref.contact_count(), differing, worst_f, worst_t);
+    EXPECT_EQ(differing, 0);  // same order, same bits
+    EXPECT_LE(worst_f, 1.0);
+    EXPECT_LE(worst_t, 1.0);
   }
-  std::printf("gathered vs direct scatter, %zu spheres, %zu contacts: %ld force components differ; worst "
-              "difference %.3g (force) and %.3g (torque) of the reordered-sum bound\n",
-              n, ref.contact_count(), differing, worst_f, worst_t);
-  EXPECT_EQ(differing, 0);  // same order, same bits
-  EXPECT_LE(worst_f, 1.0);
-  EXPECT_LE(worst_t, 1.0);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
@@ -67,15 +68,16 @@ struct SimulationOptions {
   bool report_restitution = true;         // initialize() computes the restitution at the typical speed (theory)
   // OpenMP threads of the force loop and the integrator: 1 serial (default),
   // 0 all cores, n > 1 that many. Used only with 2+ threads and from
-  // gather_min_grains grains on; the results never depend on it.
+  // parallel_min_grains grains on; the results never depend on it.
   int threads = 1;
   // With 2+ threads and from this many grains on, the general contact loop
-  // computes every listed pair's force and torques into per-pair slots (in
-  // parallel over pairs) and then sums them per grain in ascending pair order
-  // (in parallel over grains). Otherwise the direct serial scatter loop (one
-  // pass, cheaper; never threaded). Both add each grain's terms in the same
-  // order, so they give the same bits: the choice is about speed only.
-  std::size_t gather_min_grains = 1000;
+  // and the integrator run in parallel: the grains are split into one block
+  // of consecutive indices per thread, each thread sums its own grains' forces
+  // in the serial loop's order, and the few pairs that join two blocks are
+  // computed first into slots (core/simulation.hpp, threaded_contact_loop).
+  // Same bits as the serial loop for any thread count: the choice is about
+  // speed only (small systems do not pay for a parallel region).
+  std::size_t parallel_min_grains = 1000;
   // Verlet-list builder: auto (all_pairs below kPairSearchCrossover grains,
   // cell_list from it on), all_pairs, cell_list. Same pairs, same order, same
   // results; only the cost of a rebuild differs.
@@ -237,12 +239,20 @@ class Simulation {
   std::size_t first_moving_component() const { return axial_ ? D - 1 : 0; }
   bool rotation_moves() const { return !axial_; }
   // Threads the integrator may use for its element-wise loops (1 unless the
-  // forces are gathered: small systems and one thread never open a region).
-  int parallel_threads() const { return gather_ ? threads_ : 1; }
+  // loop runs in parallel: small systems and one thread never open a region).
+  int parallel_threads() const { return parallel_ ? threads_ : 1; }
+  // Thread t's block of grains [a, e) in a parallel run (runs_parallel()):
+  // its share of the contact loop, and of the integrator, which updates the
+  // same grains so that every core works on the lines it wrote.
+  std::pair<std::size_t, std::size_t> thread_block(int t) const {
+    return {part_[static_cast<std::size_t>(t)], part_[static_cast<std::size_t>(t) + 1]};
+  }
+  // Pairs between two blocks of a parallel run (computed into slots), at the last rebuild.
+  std::size_t boundary_pairs() const { return bnd_.size(); }
   // Threads resolved from SimulationOptions::threads (0 -> the core count).
   int threads() const { return threads_; }
-  // Whether the general contact loop uses the per-pair-then-gather scheme.
-  bool gathers_forces() const { return gather_; }
+  // Whether the general contact loop and the integrator run on threads_ threads.
+  bool runs_parallel() const { return parallel_; }
   void advance_time() {
     ++step_;
     time_ = t_origin_ + static_cast<double>(step_) * opt_.dt_s;  // no drift from summing dt
@@ -421,20 +431,18 @@ class Simulation {
     pairs_.reserve(4 * n);
     pair_coef_.reserve(4 * n);
     pair_inv_rmin_.reserve(4 * n);
-    // One thread scatters directly: the same sums in the same order as the
-    // gather (each grain: weight, its pairs ascending, its walls), so the same
-    // bits, with one pass over the pairs instead of two.
-    gather_ = threads_ > 1 && n >= opt_.gather_min_grains;
-    if (gather_) {
-      pair_out_.reserve(4 * n * kPairSlot);
-      grain_pairs_.reserve(8 * n);
-      grain_pairs_begin_.reserve(n + 1);
-      grain_pairs_fill_.reserve(n);
-      grain_walls_.reserve(walls_.size() * n);
-      grain_walls_begin_.reserve(n + 1);
+    pair_row_.assign(n + 1, 0);
+    parallel_ = threads_ > 1 && n >= opt_.parallel_min_grains;
+    if (parallel_) {
+      bnd_.reserve(n);
+      bnd_out_.reserve(n * kPairSlot);
+      bnd_hit_.reserve(n);
+      incoming_.reserve(n);
+      part_.assign(static_cast<std::size_t>(threads_) + 1, 0);
+      part_bnd_.assign(static_cast<std::size_t>(threads_) + 1, 0);
+      incoming_begin_.assign(static_cast<std::size_t>(threads_) + 1, 0);
+      wall_part_.assign(walls_.size() * (static_cast<std::size_t>(threads_) + 1), 0);
     }
-    wall_level_now_.assign(walls_.size(), 0.0);
-    wall_vel_now_.assign(walls_.size(), V{});
     wall_cand_.reserve(walls_.size() * n);
     wall_cand_begin_.assign(walls_.size() + 1, 0);
     wall_level_at_build_.assign(walls_.size(), 0.0);
@@ -560,6 +568,19 @@ class Simulation {
       pair_coef_[k] = pair_coefficients(pairs_[k].i, pairs_[k].j);
       pair_inv_rmin_[k] = 1.0 / std::min(s_.radius[pairs_[k].i], s_.radius[pairs_[k].j]);
     }
+    // Rows of the list by first grain (both searches list the pairs sorted by
+    // (i, j)): grain i's pairs (i, j > i) are pair_row_[i] .. pair_row_[i + 1].
+    {
+      std::fill(pair_row_.begin(), pair_row_.end(), 0);
+      std::uint32_t prev = 0;
+      for (const Pair& p : pairs_) {
+        if (p.i < prev || p.j <= p.i)
+          throw std::logic_error("rebuild_pairs: the pair search must list pairs (i < j) sorted by i");
+        prev = p.i;
+        ++pair_row_[p.i + 1];
+      }
+      for (std::size_t i = 0; i < s_.n; ++i) pair_row_[i + 1] += pair_row_[i];
+    }
     pos_at_build_ = s_.pos;  // same size: copies without allocating
     // Per wall, the grains within R + skin of it.
     wall_cand_.clear();
@@ -573,7 +594,7 @@ class Simulation {
           wall_cand_.push_back(static_cast<std::uint32_t>(i));
     }
     wall_cand_begin_[walls_.size()] = wall_cand_.size();
-    if (gather_) build_grain_pairs();
+    if (parallel_) build_parts();
   }
 
   bool detect_axial() const {
@@ -780,151 +801,212 @@ class Simulation {
 
   template <class NL, class TL>
   void contact_loop(const NL& nl, const TL& tl) {
-    if (gather_) return gathered_contact_loop(nl, tl);
-    const std::size_t n = s_.n;
-    // Gravity.
-    for (int d = 0; d < D; ++d)
-      for (std::size_t i = 0; i < n; ++i) s_.force[d * n + i] = s_.mass[i] * gravity_[d];
-    std::fill(s_.torque.begin(), s_.torque.end(), 0.0);
+    if (parallel_) return threaded_contact_loop(nl, tl);
     std::size_t contacts = 0;
     double max_rel = 0.0;
-    // Grain-grain contacts, scattered to both grains in list order.
-    for (std::size_t k = 0; k < pairs_.size(); ++k) {
-      V fi;
-      A ti, tj;
-      double rel;
-      if (!pair_contact(k, nl, tl, fi, ti, tj, rel)) continue;
-      const std::size_t i = pairs_[k].i, j = pairs_[k].j;
-      add_force(i, fi);
-      add_force(j, -fi);
-      add_torque(i, ti);
-      add_torque(j, tj);
-      ++contacts;
-      max_rel = std::max(max_rel, rel);
-    }
-    // Grain-wall contacts.
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-      const double level = walls_[w].offset_m + wall_kin_[w].position_m;
-      const V wall_vel = walls_[w].normal * wall_kin_[w].velocity_m_s;
-      for (std::size_t c = wall_cand_begin_[w]; c < wall_cand_begin_[w + 1]; ++c) {
-        const std::size_t i = wall_cand_[c];
-        V f;
-        A t;
+    block_forces(nl, tl, 0, s_.n, 0, contacts, max_rel);
+    for (std::size_t w = 0; w < walls_.size(); ++w)
+      block_walls(nl, tl, w, wall_cand_begin_[w], wall_cand_begin_[w + 1], contacts, max_rel);
+    contacts_ = contacts;
+    max_rel_overlap_ = max_rel;
+  }
+
+  // The grain-grain forces of the block of grains [a, e): gravity, then the
+  // pairs in list order, row by row. Grain i's own terms are summed in
+  // registers, starting from what it had received (every pair (h, i) has
+  // h < i and comes first), its partner's added in memory: the same
+  // additions in the same order as one scatter per pair, so the same bits.
+  // A pair whose j lies beyond the block (threaded loop only) was computed
+  // into boundary slot `cursor` (the next one, in list order): i takes its
+  // share from there, j's block added j's before.
+  template <class NL, class TL>
+  [[gnu::always_inline]] void block_forces(const NL& nl, const TL& tl, std::size_t a, std::size_t e,
+                                           std::size_t cursor, std::size_t& contacts, double& max_rel) {
+    const std::size_t n = s_.n;
+    for (int d = 0; d < D; ++d)
+      for (std::size_t i = a; i < e; ++i) s_.force[d * n + i] = s_.mass[i] * gravity_[d];
+    for (int d = 0; d < kR; ++d)
+      for (std::size_t i = a; i < e; ++i) s_.torque[d * n + i] = 0.0;
+    if (parallel_) add_incoming(a);
+    for (std::size_t i = a; i < e; ++i) {
+      const std::size_t k0 = pair_row_[i], k1 = pair_row_[i + 1];
+      if (k0 == k1) continue;
+      V facc = s_.force_on(i);
+      A tacc = s_.template gather<kR>(s_.torque, i);
+      for (std::size_t k = k0; k < k1; ++k) {
+        const std::size_t j = pairs_[k].j;
+        if (j >= e) {  // a boundary pair: computed into its slot
+          const std::size_t b = cursor++;
+          if (!bnd_hit_[b]) continue;
+          const double* o = bnd_out_.data() + b * kPairSlot;
+          for (int d = 0; d < D; ++d) facc[d] += o[d];
+          for (int d = 0; d < kR; ++d) tacc[d] += o[D + d];
+          continue;
+        }
+        V fi;
+        A ti, tj;
         double rel;
-        if (!wall_contact(w, i, nl, tl, level, wall_vel, f, t, rel)) continue;
-        add_force(i, f);
-        add_torque(i, t);
+        if (!pair_contact(k, nl, tl, fi, ti, tj, rel)) continue;
+        facc += fi;
+        add_force(j, -fi);
+        tacc += ti;
+        add_torque(j, tj);
         ++contacts;
         max_rel = std::max(max_rel, rel);
       }
+      s_.template scatter<D>(s_.force, i, facc);
+      s_.template scatter<kR>(s_.torque, i, tacc);
     }
-    contacts_ = contacts;
-    max_rel_overlap_ = max_rel;
   }
 
-  // The thread-count independent scheme, with 2+ threads (SimulationOptions::gather_min_grains).
-  // 1. every listed pair writes its force on i and torques on i and j into its
-  //    own slot (pairs in parallel: no two threads write one slot);
-  // 2. every grain starts from gravity and adds its pairs' slots in ascending
-  //    pair order (grain_pairs_, built with the list), then its wall contacts
-  //    in wall order (grain_walls_) (grains in parallel: no two threads write
-  //    one grain, and each grain's sum has a fixed order).
-  // That is also the order in which the direct scatter loop adds a grain's
-  // terms, so the two schemes give the same bits (tests/unit_threads_test.cpp);
-  // the threshold only chooses the faster one. Two barriers a step.
-  // The contact count and the largest overlap are reduced by + on integers
-  // and max, both exact. So the bits depend on n and the list, not on threads.
-  template <class NL, class TL>
-  void gathered_contact_loop(const NL& nl, const TL& tl) {
-    const std::size_t n = s_.n, np = pairs_.size();
-    double* __restrict out = pair_out_.data();
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-      wall_level_now_[w] = walls_[w].offset_m + wall_kin_[w].position_m;
-      wall_vel_now_[w] = walls_[w].normal * wall_kin_[w].velocity_m_s;
+  // The boundary pairs whose j lies in the block starting at grain a, in list
+  // order: j's share (-F on j, its torque), before any of the block's own pairs.
+  void add_incoming(std::size_t a) {
+    const std::size_t t = static_cast<std::size_t>(std::upper_bound(part_.begin(), part_.end(), a) - part_.begin()) - 1;
+    for (std::size_t c = incoming_begin_[t]; c < incoming_begin_[t + 1]; ++c) {
+      const std::size_t b = incoming_[c];
+      if (!bnd_hit_[b]) continue;
+      const std::size_t j = pairs_[bnd_[b]].j;
+      const double* o = bnd_out_.data() + b * kPairSlot;
+      for (int d = 0; d < D; ++d) s_.force[d * s_.n + j] += -o[d];
+      for (int d = 0; d < kR; ++d) s_.torque[d * s_.n + j] += o[D + kR + d];
     }
+  }
+
+  // Wall w against its candidates c0 .. c1 (ascending grains), after the pairs.
+  template <class NL, class TL>
+  [[gnu::always_inline]] void block_walls(const NL& nl, const TL& tl, std::size_t w, std::size_t c0, std::size_t c1,
+                                          std::size_t& contacts, double& max_rel) {
+    const double level = walls_[w].offset_m + wall_kin_[w].position_m;
+    const V wall_vel = walls_[w].normal * wall_kin_[w].velocity_m_s;
+    for (std::size_t c = c0; c < c1; ++c) {
+      const std::size_t i = wall_cand_[c];
+      V f;
+      A t;
+      double rel;
+      if (!wall_contact(w, i, nl, tl, level, wall_vel, f, t, rel)) continue;
+      add_force(i, f);
+      add_torque(i, t);
+      ++contacts;
+      max_rel = std::max(max_rel, rel);
+    }
+  }
+
+  // The threaded loop (2+ threads, from SimulationOptions::parallel_min_grains
+  // grains on). The grains are split into one block of consecutive indices
+  // per thread (part_, balanced by pairs + grains at every rebuild); a block
+  // owns its grains' forces and torques and no other thread writes them.
+  // 1. the boundary pairs (i and j in different blocks, a small fraction when
+  //    the numbering follows space) are computed into their slots, in
+  //    parallel over the pairs;
+  // 2. every block, in parallel: gravity, the boundary slots of its grains as
+  //    j (in list order: they come from earlier blocks, before all of the
+  //    block's own pairs), then its rows as in the serial loop (taking the
+  //    slots of its boundary pairs as i), then its grains' wall contacts in
+  //    wall order.
+  // Every grain's force is thus the serial loop's sum in the serial loop's
+  // order: the same bits for any thread count (tests/unit_threads_test.cpp).
+  // The contact count and the largest overlap are reduced by + on integers
+  // and max, both exact. One barrier a step.
+  template <class NL, class TL>
+  void threaded_contact_loop(const NL& nl, const TL& tl) {
+    const std::size_t nb = bnd_.size(), nw = walls_.size();
+    const int nt = threads_;
     std::size_t contacts = 0;
     double max_rel = 0.0;
-    const int nt = threads_;
-#pragma omp parallel num_threads(nt) if (nt > 1)
+#pragma omp parallel num_threads(nt) reduction(+ : contacts) reduction(max : max_rel)
     {
-#pragma omp for schedule(static) reduction(+ : contacts) reduction(max : max_rel)
-      for (std::size_t k = 0; k < np; ++k) {
-        V fi{};
-        A ti{}, tj{};
-        double rel = 0.0;
-        if (pair_contact(k, nl, tl, fi, ti, tj, rel)) {
-          ++contacts;
-          max_rel = std::max(max_rel, rel);
-        } else {
-          fi = V{}, ti = A{}, tj = A{};
-        }
-        double* o = out + k * kPairSlot;
+#pragma omp for schedule(static)
+      for (std::size_t b = 0; b < nb; ++b) {
+        V fi;
+        A ti, tj;
+        double rel;
+        const bool hit = pair_contact(bnd_[b], nl, tl, fi, ti, tj, rel);
+        bnd_hit_[b] = hit;
+        if (!hit) continue;
+        double* o = bnd_out_.data() + b * kPairSlot;
         for (int d = 0; d < D; ++d) o[d] = fi[d];
         for (int d = 0; d < kR; ++d) o[D + d] = ti[d], o[D + kR + d] = tj[d];
+        ++contacts;
+        max_rel = std::max(max_rel, rel);
       }
-#pragma omp for schedule(static) reduction(+ : contacts) reduction(max : max_rel)
-      for (std::size_t g = 0; g < n; ++g) {
-        V f = gravity_ * s_.mass[g];
-        A t{};
-        for (std::size_t c = grain_pairs_begin_[g]; c < grain_pairs_begin_[g + 1]; ++c) {
-          const std::uint32_t e = grain_pairs_[c];
-          const double* o = out + static_cast<std::size_t>(e >> 1) * kPairSlot;
-          if (e & 1u) {  // g is the pair's j: the opposite force, its own torque
-            for (int d = 0; d < D; ++d) f[d] -= o[d];
-            for (int d = 0; d < kR; ++d) t[d] += o[D + kR + d];
-          } else {
-            for (int d = 0; d < D; ++d) f[d] += o[d];
-            for (int d = 0; d < kR; ++d) t[d] += o[D + d];
-          }
+      // (the barrier of the omp for: every slot is written)
+      for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
+        const std::size_t a = part_[t], e = part_[t + 1];
+        block_forces(nl, tl, a, e, part_bnd_[t], contacts, max_rel);
+        for (std::size_t w = 0; w < nw; ++w) {
+          const std::size_t* wp = wall_part_.data() + w * (static_cast<std::size_t>(nt) + 1);
+          block_walls(nl, tl, w, wp[t], wp[t + 1], contacts, max_rel);
         }
-        // Then the walls near g, in wall order.
-        for (std::size_t c = grain_walls_begin_[g]; c < grain_walls_begin_[g + 1]; ++c) {
-          const std::size_t w = grain_walls_[c];
-          V fw;
-          A tw;
-          double rel;
-          if (!wall_contact(w, g, nl, tl, wall_level_now_[w], wall_vel_now_[w], fw, tw, rel)) continue;
-          f += fw;
-          t += tw;
-          ++contacts;
-          max_rel = std::max(max_rel, rel);
-        }
-        s_.template scatter<D>(s_.force, g, f);
-        s_.template scatter<kR>(s_.torque, g, t);
       }
     }
     contacts_ = contacts;
     max_rel_overlap_ = max_rel;
   }
 
-  // For every grain, the pairs that touch it in ascending pair order, as
-  // (k << 1 | role) with role 1 when the grain is the pair's j (CSR: grain g's
-  // entries are grain_pairs_[grain_pairs_begin_[g] .. grain_pairs_begin_[g+1])).
-  // Built with the list; the buffers were reserved for 4 n pairs in layout()
-  // (more pairs than that grow them once, at a rebuild).
-  void build_grain_pairs() {
-    const std::size_t n = s_.n, np = pairs_.size();
-    grain_pairs_begin_.assign(n + 1, 0);
-    for (const Pair& p : pairs_) ++grain_pairs_begin_[p.i + 1], ++grain_pairs_begin_[p.j + 1];
-    for (std::size_t g = 0; g < n; ++g) grain_pairs_begin_[g + 1] += grain_pairs_begin_[g];
-    grain_pairs_fill_.assign(grain_pairs_begin_.begin(), grain_pairs_begin_.end() - 1);
-    grain_pairs_.resize(2 * np);
-    for (std::size_t k = 0; k < np; ++k) {
-      const auto key = static_cast<std::uint32_t>(k << 1);
-      grain_pairs_[grain_pairs_fill_[pairs_[k].i]++] = key;
-      grain_pairs_[grain_pairs_fill_[pairs_[k].j]++] = key | 1u;
+  bool pair_touches(std::size_t k) const {
+    const std::size_t i = pairs_[k].i, j = pairs_[k].j;
+    const V d = s_.position(j) - s_.position(i);
+    const double reach = s_.radius[i] + s_.radius[j];
+    return dot(d, d) < reach * reach;
+  }
+
+  // The blocks of the threaded loop, at every rebuild: part_[t] .. part_[t+1]
+  // are thread t's grains, cut where the running count of pairs + grains
+  // passes t / threads of the total; then the boundary pairs, their slots,
+  // each block's first boundary pair as i (part_bnd_) and its boundary pairs
+  // as j (incoming_), and each wall's candidates per block (wall_part_).
+  void build_parts() {
+    const std::size_t n = s_.n, np = pairs_.size(), nt = static_cast<std::size_t>(threads_);
+    // The cost of a grain's row, in units of one contact: a pair in contact
+    // now 1, a listed pair without contact 0.2 (its distance test only), the
+    // grain itself 0.5 (gravity, the row). Only the speed depends on it.
+    part_[0] = 0;
+    double total = 0.0;
+    for (std::size_t k = 0; k < np; ++k) total += pair_touches(k) ? 1.0 : 0.2;
+    total += 0.5 * static_cast<double>(n);
+    double run = 0.0;
+    std::size_t g = 0;
+    for (std::size_t t = 1; t < nt; ++t) {
+      const double target = total * static_cast<double>(t) / static_cast<double>(nt);
+      while (g < n && run < target) {
+        run += 0.5;
+        for (std::size_t k = pair_row_[g]; k < pair_row_[g + 1]; ++k) run += pair_touches(k) ? 1.0 : 0.2;
+        ++g;
+      }
+      part_[t] = g;
     }
-    pair_out_.resize(np * kPairSlot);
-    // The walls near each grain, in wall order, from the per-wall lists.
-    const std::size_t nw = walls_.size();
-    grain_walls_begin_.assign(n + 1, 0);
-    for (std::size_t c = 0; c < wall_cand_.size(); ++c) ++grain_walls_begin_[wall_cand_[c] + 1];
-    for (std::size_t g = 0; g < n; ++g) grain_walls_begin_[g + 1] += grain_walls_begin_[g];
-    grain_pairs_fill_.assign(grain_walls_begin_.begin(), grain_walls_begin_.end() - 1);
-    grain_walls_.resize(wall_cand_.size());
-    for (std::size_t w = 0; w < nw; ++w)
-      for (std::size_t c = wall_cand_begin_[w]; c < wall_cand_begin_[w + 1]; ++c)
-        grain_walls_[grain_pairs_fill_[wall_cand_[c]]++] = static_cast<std::uint32_t>(w);
+    part_[nt] = n;
+    bnd_.clear();
+    for (std::size_t t = 0; t < nt; ++t) {
+      part_bnd_[t] = bnd_.size();
+      for (std::size_t k = pair_row_[part_[t]]; k < pair_row_[part_[t + 1]]; ++k)
+        if (pairs_[k].j >= part_[t + 1]) bnd_.push_back(static_cast<std::uint32_t>(k));
+    }
+    part_bnd_[nt] = bnd_.size();
+    bnd_out_.resize(bnd_.size() * kPairSlot);
+    bnd_hit_.resize(bnd_.size());
+    // Incoming: grouped by j's block, in list order within each group.
+    std::fill(incoming_begin_.begin(), incoming_begin_.end(), 0);
+    const auto block_of = [&](std::size_t grain) {
+      return static_cast<std::size_t>(std::upper_bound(part_.begin(), part_.end(), grain) - part_.begin()) - 1;
+    };
+    for (const std::uint32_t k : bnd_) ++incoming_begin_[block_of(pairs_[k].j) + 1];
+    for (std::size_t t = 0; t < nt; ++t) incoming_begin_[t + 1] += incoming_begin_[t];
+    incoming_fill_.assign(incoming_begin_.begin(), incoming_begin_.end() - 1);
+    incoming_.resize(bnd_.size());
+    for (std::size_t b = 0; b < bnd_.size(); ++b)
+      incoming_[incoming_fill_[block_of(pairs_[bnd_[b]].j)]++] = static_cast<std::uint32_t>(b);
+    // Each wall's candidates (ascending grains) cut at the block borders.
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const auto first = wall_cand_.begin() + static_cast<std::ptrdiff_t>(wall_cand_begin_[w]);
+      const auto last = wall_cand_.begin() + static_cast<std::ptrdiff_t>(wall_cand_begin_[w + 1]);
+      std::size_t* wp = wall_part_.data() + w * (nt + 1);
+      for (std::size_t t = 0; t <= nt; ++t)
+        wp[t] = static_cast<std::size_t>(
+            std::lower_bound(first, last, static_cast<std::uint32_t>(std::min(part_[t], n))) - wall_cand_.begin());
+      wp[nt] = wall_cand_begin_[w + 1];
+    }
   }
 
   void add_force(std::size_t i, const V& f) {
@@ -987,18 +1069,20 @@ class Simulation {
   std::vector<std::size_t> wall_cand_begin_;
   std::vector<double> wall_level_at_build_;   // drive displacement of each wall at the last build
   std::vector<double> pos_at_build_;
-  // The per-pair-then-gather scheme (gathered_contact_loop).
+  std::vector<std::size_t> pair_row_;  // n + 1: grain i's pairs are pair_row_[i] .. pair_row_[i + 1]
+  // The threaded loop (threaded_contact_loop), rebuilt with the list.
   static constexpr std::size_t kPairSlot = D + 2 * kR;  // force on i, torque on i, torque on j
-  std::vector<double> pair_out_;                // [k * kPairSlot + ...], parallel to pairs_
-  std::vector<std::uint32_t> grain_pairs_;      // CSR entries k << 1 | role
-  std::vector<std::size_t> grain_pairs_begin_;  // n + 1
-  std::vector<std::size_t> grain_pairs_fill_;   // n, scratch of the build
-  std::vector<std::uint32_t> grain_walls_;      // CSR: the walls near each grain, in wall order
-  std::vector<std::size_t> grain_walls_begin_;  // n + 1
-  std::vector<double> wall_level_now_;          // per wall: offset + s(t) [m] of this evaluation
-  std::vector<V> wall_vel_now_;                 // per wall: s'(t) m [m/s]
+  std::vector<std::size_t> part_;            // threads + 1: the blocks of grains
+  std::vector<std::uint32_t> bnd_;           // the boundary pairs (list indices, ascending)
+  std::vector<std::size_t> part_bnd_;        // threads + 1: block t's boundary pairs as i start here in bnd_
+  std::vector<double> bnd_out_;              // [b * kPairSlot + ...]: their forces and torques
+  std::vector<std::uint8_t> bnd_hit_;        // whether boundary pair b is in contact
+  std::vector<std::uint32_t> incoming_;      // slots b grouped by j's block, ascending within a block
+  std::vector<std::size_t> incoming_begin_;  // threads + 1
+  std::vector<std::size_t> incoming_fill_;   // threads, scratch of the build
+  std::vector<std::size_t> wall_part_;       // [w * (threads + 1) + t]: wall w's candidates of block t start here
   int threads_ = 1;
-  bool gather_ = false;
+  bool parallel_ = false;
   double max_radius_ = 0, skin_ = 0;
 
   bool initialized_ = false;

@@ -17,6 +17,8 @@
 #include <array>
 #include <vector>
 
+#include <omp.h>
+
 #include "shakedem/core/error.hpp"
 #include "shakedem/integrate/integrator_threads.hpp"
 
@@ -62,28 +64,36 @@ class Gear5 {
     // value is updated on its own, so the bits do not depend on the count.
     const int nt = integrator_threads(sim);
     const std::size_t r1 = rot ? s.angle.size() : 0;
-    // One parallel region for both blocks (serial: no region at all, small
-    // systems pay nothing).
-    const auto predict_all = [&] {
-      predict(tr_, s.pos, s.vel, t0, t1, dt, nt);
-      predict(rot_, s.angle, s.angvel, 0, r1, dt, nt);
-    };
-    const auto correct_all = [&] {
-      correct(tr_, s.pos, s.vel, s.force, s.inv_mass, s.n, t0, t1, dt, h2, nt);
-      correct(rot_, s.angle, s.angvel, s.torque, s.inv_inertia, s.n, 0, r1, dt, h2, nt);
-    };
+    // Serial: the plain kernels, no parallel region (small systems pay nothing).
+    // Threads: every thread updates the grains of its block of the contact
+    // loop (Simulation::thread_block), all components, so each core keeps
+    // working on the cache lines it wrote; any split gives the same bits.
     if (nt > 1) {
 #pragma omp parallel num_threads(nt)
-      predict_all();
+      for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
+        const auto [a, e] = integrator_block(sim, t, s.n);
+        for (std::size_t base = t0; base < t1; base += s.n) predict_range(tr_, s.pos, s.vel, base + a, base + e, dt);
+        for (std::size_t base = 0; base < r1; base += s.n) predict_range(rot_, s.angle, s.angvel, base + a, base + e, dt);
+      }
     } else {
-      predict_all();
+      predict_range(tr_, s.pos, s.vel, t0, t1, dt);
+      predict_range(rot_, s.angle, s.angvel, 0, r1, dt);
     }
     sim.compute_forces(sim.time() + dt);
     if (nt > 1) {
 #pragma omp parallel num_threads(nt)
-      correct_all();
+      for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
+        const auto [a, e] = integrator_block(sim, t, s.n);
+        for (std::size_t base = t0; base < t1; base += s.n)
+          correct_range(tr_, s.pos, s.vel, s.force, s.inv_mass, base, a, e, dt, h2);
+        for (std::size_t base = 0; base < r1; base += s.n)
+          correct_range(rot_, s.angle, s.angvel, s.torque, s.inv_inertia, base, a, e, dt, h2);
+      }
     } else {
-      correct_all();
+      for (std::size_t base = t0; base < t1; base += s.n)
+        correct_range(tr_, s.pos, s.vel, s.force, s.inv_mass, base, 0, s.n, dt, h2);
+      for (std::size_t base = 0; base < r1; base += s.n)
+        correct_range(rot_, s.angle, s.angvel, s.torque, s.inv_inertia, base, 0, s.n, dt, h2);
     }
     sim.advance_time();
   }
@@ -101,47 +111,20 @@ class Gear5 {
     for (std::size_t k = 0; k < f.size(); ++k) b.r2[k] = h2 * f[k] * inv_m[k % n];
   }
 
-  // Chunks of the element-wise kernels for the threads (any split gives the
-  // same bits). predict / correct run inside the step's parallel region (the
-  // loops are orphaned `omp for nowait`: no barrier between the translation
-  // and rotation blocks, which touch different arrays); with nt = 1 they are
-  // the plain kernels.
-  static constexpr std::size_t kChunk = 4096;
-
-  static void predict(Block& b, std::vector<double>& x, std::vector<double>& v, std::size_t k0, std::size_t k1,
-                      double dt, int nt) {
+  // Values k0 .. k1 of one block (any split gives the same bits).
+  static void predict_range(Block& b, std::vector<double>& x, std::vector<double>& v, std::size_t k0, std::size_t k1,
+                            double dt) {
     if (k1 <= k0) return;
-    if (nt <= 1) {
-      gear5_predict(x.data() + k0, v.data() + k0, b.r2.data() + k0, b.r3.data() + k0, b.r4.data() + k0, k1 - k0, dt);
-      return;
-    }
-    const std::size_t chunks = (k1 - k0 + kChunk - 1) / kChunk;
-#pragma omp for schedule(static) nowait
-    for (std::size_t c = 0; c < chunks; ++c) {
-      const std::size_t a = k0 + c * kChunk, m = std::min(kChunk, k1 - a);
-      gear5_predict(x.data() + a, v.data() + a, b.r2.data() + a, b.r3.data() + a, b.r4.data() + a, m, dt);
-    }
+    gear5_predict(x.data() + k0, v.data() + k0, b.r2.data() + k0, b.r3.data() + k0, b.r4.data() + k0, k1 - k0, dt);
   }
-
-  void correct(Block& b, std::vector<double>& x, std::vector<double>& v, const std::vector<double>& f,
-               const std::vector<double>& inv_m, std::size_t n, std::size_t k0, std::size_t k1, double dt,
-               double h2, int nt) const {
-    if (k1 <= k0) return;
-    if (nt <= 1) {
-      for (std::size_t base = k0; base < k1; base += n)
-        gear5_correct(x.data() + base, v.data() + base, b.r2.data() + base, b.r3.data() + base, b.r4.data() + base,
-                      f.data() + base, inv_m.data(), n, c_.data(), dt, h2);
-      return;
-    }
-    // (component, chunk of grains) blocks.
-    const std::size_t per = (n + kChunk - 1) / kChunk, blocks = (k1 - k0) / n * per;
-#pragma omp for schedule(static) nowait
-    for (std::size_t blk = 0; blk < blocks; ++blk) {
-      const std::size_t base = k0 + blk / per * n, a = blk % per * kChunk, m = std::min(kChunk, n - a);
-      const std::size_t o = base + a;
-      gear5_correct(x.data() + o, v.data() + o, b.r2.data() + o, b.r3.data() + o, b.r4.data() + o, f.data() + o,
-                    inv_m.data() + a, m, c_.data(), dt, h2);
-    }
+  // Grains a .. e of the component starting at value `base`.
+  void correct_range(Block& b, std::vector<double>& x, std::vector<double>& v, const std::vector<double>& f,
+                     const std::vector<double>& inv_m, std::size_t base, std::size_t a, std::size_t e, double dt,
+                     double h2) const {
+    if (e <= a) return;
+    const std::size_t o = base + a;
+    gear5_correct(x.data() + o, v.data() + o, b.r2.data() + o, b.r3.data() + o, b.r4.data() + o, f.data() + o,
+                  inv_m.data() + a, e - a, c_.data(), dt, h2);
   }
 
   std::array<double, 5> c_;

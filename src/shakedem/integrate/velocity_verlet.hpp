@@ -9,6 +9,8 @@
 
 #include <vector>
 
+#include <omp.h>
+
 #include "shakedem/integrate/integrator_threads.hpp"
 
 namespace shakedem {
@@ -29,38 +31,54 @@ class VelocityVerlet {
     const double dt = sim.dt();
     const std::size_t c0 = sim.first_moving_component();  // see Gear5::step
     const bool rot = sim.rotation_moves();
-    const int nt = integrator_threads(sim);  // element-wise: the same bits for any count
-    drift(s.pos, s.vel, s.force, s.inv_mass, s.n, c0, dt, old_tr_, nt);
-    if (rot) drift(s.angle, s.angvel, s.torque, s.inv_inertia, s.n, 0, dt, old_rot_, nt);
+    // Element-wise: the same bits for any split. With threads, each thread
+    // updates the grains of its block of the contact loop (see Gear5::step).
+    const int nt = integrator_threads(sim);
+    const auto each_block = [&](auto&& body) {
+      if (nt > 1) {
+#pragma omp parallel num_threads(nt)
+        for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
+          const auto [a, e] = integrator_block(sim, t, s.n);
+          body(a, e);
+        }
+      } else {
+        body(std::size_t{0}, s.n);
+      }
+    };
+    each_block([&](std::size_t a, std::size_t e) {
+      drift(s.pos, s.vel, s.force, s.inv_mass, s.n, c0, a, e, dt, old_tr_);
+      if (rot) drift(s.angle, s.angvel, s.torque, s.inv_inertia, s.n, 0, a, e, dt, old_rot_);
+    });
     sim.compute_forces(sim.time() + dt);
-    kick(s.vel, s.force, s.inv_mass, s.n, c0, dt, old_tr_, nt);
-    if (rot) kick(s.angvel, s.torque, s.inv_inertia, s.n, 0, dt, old_rot_, nt);
+    each_block([&](std::size_t a, std::size_t e) {
+      kick(s.vel, s.force, s.inv_mass, s.n, c0, a, e, dt, old_tr_);
+      if (rot) kick(s.angvel, s.torque, s.inv_inertia, s.n, 0, a, e, dt, old_rot_);
+    });
     sim.advance_time();
   }
 
  private:
-  // Half kick, drift, and the full-step velocity estimate seen by the forces.
+  // Half kick, drift, and the full-step velocity estimate seen by the forces
+  // (grains a .. e of every component from c0 on).
   static void drift(std::vector<double>& x, std::vector<double>& v, const std::vector<double>& f,
-                    const std::vector<double>& inv_m, std::size_t n, std::size_t c0, double dt,
-                    std::vector<double>& old, int nt) {
-    for (std::size_t c = c0; c * n < x.size(); ++c) {
-#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
+                    const std::vector<double>& inv_m, std::size_t n, std::size_t c0, std::size_t a, std::size_t e,
+                    double dt, std::vector<double>& old) {
+    for (std::size_t c = c0; c * n < x.size(); ++c)
+      for (std::size_t i = a; i < e; ++i) {
         const std::size_t k = c * n + i;
-        const double a = f[k] * inv_m[i];
-        old[k] = a;
-        v[k] += 0.5 * dt * a;
+        const double acc = f[k] * inv_m[i];
+        old[k] = acc;
+        v[k] += 0.5 * dt * acc;
         x[k] += v[k] * dt;
-        v[k] += 0.5 * dt * a;
+        v[k] += 0.5 * dt * acc;
       }
-    }
   }
   // Replace the estimate's second half kick by the one with the new acceleration.
   static void kick(std::vector<double>& v, const std::vector<double>& f, const std::vector<double>& inv_m,
-                   std::size_t n, std::size_t c0, double dt, const std::vector<double>& old, int nt) {
+                   std::size_t n, std::size_t c0, std::size_t a, std::size_t e, double dt,
+                   const std::vector<double>& old) {
     for (std::size_t c = c0; c * n < v.size(); ++c)
-#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t i = a; i < e; ++i) {
         const std::size_t k = c * n + i;
         v[k] += 0.5 * dt * (f[k] * inv_m[i] - old[k]);
       }
