@@ -237,9 +237,20 @@ void BedOptions::add_to(CLI::App& cmd, bool with_search) {
   }
 }
 
-void BedOptions::validate() const {
+void BedOptions::validate(const ScenarioOptions& so, const CLI::Option* column_only) const {
   if (scenario != "column" && scenario != "bed") keyword_fail("--scenario", scenario, "must be one of column, bed");
-  if (bed()) return;
+  if (bed()) {
+    const std::pair<const CLI::Option*, const char*> column_options[] = {
+        {so.o_balls, "the bed's size is --grains"},
+        {so.o_protocol, "the bed is always ramped up, then observed"},
+        {so.o_chirp, "the bed is not chirped"},
+        {so.o_ramp, "the bed's envelope is --ramp-periods"},
+        {column_only, "the bed writes bed.csv and, with --vtk, ParaView frames"}};
+    for (const auto& [o, hint] : column_options)
+      if (o && o->count() > 0)
+        throw ParameterError(fmt::format("{}: only with --scenario column ({})", o->get_name(), hint));
+    return;
+  }
   for (const CLI::Option* o : {o_dimension, o_grains, o_radius, o_radius_max, o_width, o_seed, o_threads, o_scan,
                                o_airborne, o_ramp_periods, o_observe, o_settle_energy, o_settle_max})
     if (o && o->count() > 0)
@@ -473,7 +484,7 @@ int Commands::calibrate() {
 }
 
 int Commands::onset() {
-  onset_bed_.validate();
+  onset_bed_.validate(onset_sc_);
   Scenario s = onset_sc_.load(!onset_bed_.bed());
   if (onset_bed_.bed()) return onset_bed(s);
   check_search_duration(s.onset);
@@ -506,7 +517,7 @@ int Commands::onset() {
 }
 
 int Commands::run_series() {
-  run_bed_.validate();
+  run_bed_.validate(run_sc_, o_run_snapshots_);
   Scenario s = run_sc_.load();
   if (run_bed_.bed()) return run_bed_series(s);
   require_positive("--frequency", run_frequency_hz_, "Hz");

@@ -60,7 +60,10 @@ struct BedOptions {
               *o_settle_max = nullptr;
   void add_to(CLI::App& cmd, bool with_search);
   bool bed() const { return scenario == "bed"; }  // after validate()
-  void validate() const;                          // --scenario keyword
+  // The --scenario keyword; bed-only options without it; and with it the
+  // column-only options of `so` (and `column_only`, e.g. run's --snapshots),
+  // which the bed would otherwise silently ignore.
+  void validate(const ScenarioOptions& so, const CLI::Option* column_only = nullptr) const;
   // The bed: defaults, then the scenario's grain material and contact laws
   // (and its --dt if given), then these options.
   BedModel model(const Scenario& s, const ScenarioOptions& so) const;

@@ -43,6 +43,23 @@ TEST(CliBed, BadInputExits2NamingTheOption) {
   EXPECT_NE(c.err.find("--scenario bed"), std::string::npos) << c.err;
 }
 
+// The column's own options would be silently ignored by the bed: refused.
+TEST(CliBed, ColumnOnlyOptionsAreRefusedWithTheBed) {
+  expect_exit2_naming({"--balls", "5"}, "--balls: only with --scenario column");
+  expect_exit2_naming({"--ramp-time", "1"}, "--ramp-time: only with --scenario column");
+  expect_exit2_naming({"--snapshots", "0.05"}, "--snapshots: only with --scenario column");
+  ScratchDir d;
+  for (const std::string opt : {"--protocol", "--chirp-rate"}) {
+    const cli_test::Result r =
+        run({"onset", "--scenario", "bed", opt, opt == "--protocol" ? "paper" : "1", "--cache-dir",
+             (d / "cache").string()},
+            d.path());
+    EXPECT_EQ(r.code, 2) << opt;
+    EXPECT_NE(r.err.find(opt + ": only with --scenario column"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(d / "cache")) << "nothing settled for bad input";
+}
+
 TEST(CliBed, RunWritesPeriodsAndReusesTheSettledBed) {
   ScratchDir d;
   std::vector<std::string> args = {"run", "--frequency", "20", "--amplitude", "1e-3", "--duration", "0.2",
