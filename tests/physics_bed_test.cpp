@@ -141,23 +141,44 @@ TEST(Bed, SecondSettleLoadsTheCacheBitIdentical) {
   EXPECT_LT(wall, 0.5);  // a file read, not a settling
 }
 
-// Spheres: a monodisperse 3D bed, W = 6 diameters, about 10 layers.
-TEST(SlowBed, PackingFractionOfSettledSpheres) {
+// Spheres: a monodisperse 3D bed, W = 6 diameters, about 10 layers, settled
+// afresh with the tangential law `tangential`; its packing fraction.
+double sphere_bed_packing(const std::string& tangential) {
   BedModel m = shakedem::default_bed_model();
   m.bed.dimension = 3;
   m.bed.grains = 400;
   m.bed.width_m = 0.06;
   m.bed.settle_energy_fraction = 1e-6;  // the geometry is settled long before 1e-9 (the spheres creep, rolling)
-  m.cache_dir = test_cache("spheres");
+  m.sim.contact.tangential = tangential;
+  m.cache_dir = test_cache("spheres-" + tangential);
   std::filesystem::remove_all(m.cache_dir);
   const auto t0 = std::chrono::steady_clock::now();
   const SettledBed s = shakedem::settle_bed(m);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double phi = shakedem::packing_fraction(s, m.bed.width_m);
-  std::printf("3D bed: %zu spheres, settled in %.4f s simulated (%.1f s wall), z_cm = %.6f m, packing fraction %.4f\n",
-              s.size(), s.settle_time_s, wall, shakedem::centre_of_mass_height(s), phi);
+  std::printf("3D bed, %s: %zu spheres, settled in %.4f s simulated (%.1f s wall), z_cm = %.6f m, packing "
+              "fraction %.4f\n",
+              tangential.c_str(), s.size(), s.settle_time_s, wall, shakedem::centre_of_mass_height(s), phi);
+  return phi;
+}
+
+// Haff-Werner (no static friction): between random loose packing and the
+// frictionless jamming range (the file's header).
+TEST(SlowBed, PackingFractionOfSettledSpheres) {
+  const double phi = sphere_bed_packing("haff_werner");
   EXPECT_GE(phi, 0.55);
   EXPECT_LE(phi, 0.66);
+}
+
+// With static friction (Cundall-Strack, mu = 0.5): a random packing of
+// frictional spheres, between random loose packing 0.55 (Onoda & Liniger,
+// PRL 64, 2727 (1990); Silbert, Soft Matter 6, 2918 (2010): phi_J -> 0.55 for
+// large mu) and random close packing 0.64 (Scott & Kilgour 1969). Frictional
+// spheres jam looser than frictionless ones (the bed above).
+TEST(SlowBed, PackingFractionOfSettledFrictionalSpheres) {
+  const double phi = sphere_bed_packing("cundall_strack");
+  EXPECT_GE(phi, 0.55);
+  EXPECT_LE(phi, 0.64);
 }
 
 // A small 3D bed, settled once (serial, loose criterion: only a start state),

@@ -70,9 +70,11 @@ struct Snapshot {
   bool parallel;
 };
 
-Snapshot run_box(int threads, std::int64_t steps, const std::string& integrator = "gear5") {
+Snapshot run_box(int threads, std::int64_t steps, const std::string& integrator = "gear5",
+                 const std::string& tangential = "haff_werner") {
   shakedem::SimulationOptions opt = box_options(threads);
   opt.integrator = integrator;
+  opt.contact.tangential = tangential;
   Simulation<3> sim(opt);
   fill_box(sim);
   sim.initialize();
@@ -115,16 +117,19 @@ TEST(Threads, ZeroMeansAllCoresAndDefaultIsSerial) {
 // 1000 steps of the hot box: the fastest grains move by up to ~2 mm, more
 // than half the skin (1.25 mm), so the pair list and the per-grain pair lists are rebuilt
 // during the run. The same bits with 1 and 2 threads, for both integrators.
+// Cundall-Strack adds the tangential displacements, carried over at the rebuilds.
 TEST(SlowThreads, OneAndTwoThreadsGiveTheSameBits) {
-  for (const std::string integrator : {"gear5", "velocity_verlet"}) {
+  for (const auto& [integrator, tangential] : {std::pair<std::string, std::string>{"gear5", "haff_werner"},
+                                               {"velocity_verlet", "haff_werner"},
+                                               {"gear5", "cundall_strack"}}) {
     const std::int64_t steps = 1000;
-    const Snapshot one = run_box(1, steps, integrator), two = run_box(2, steps, integrator);
+    const Snapshot one = run_box(1, steps, integrator, tangential), two = run_box(2, steps, integrator, tangential);
     ASSERT_FALSE(one.parallel) << "one thread runs the serial loop";
     ASSERT_TRUE(two.parallel);
     ASSERT_EQ(two.threads, 2);
-    std::printf("%s, %zu spheres, %lld steps: %zu contacts at the end; mismatching values 1 vs 2 threads: "
+    std::printf("%s, %s, %zu spheres, %lld steps: %zu contacts at the end; mismatching values 1 vs 2 threads: "
                 "positions %ld, velocities %ld, angular velocities %ld\n",
-                integrator.c_str(), one.pos.size() / 3, static_cast<long long>(steps), one.contacts,
+                integrator.c_str(), tangential.c_str(), one.pos.size() / 3, static_cast<long long>(steps), one.contacts,
                 mismatches(one.pos, two.pos), mismatches(one.vel, two.vel), mismatches(one.angvel, two.angvel));
     EXPECT_GT(one.contacts, 100u) << "the box must be in contact";
     EXPECT_EQ(one.contacts, two.contacts);

@@ -30,10 +30,16 @@ const std::array<Row<NormalLaw>, 2> kNormalLaws{{
      }},
 }};
 
-const std::array<Row<TangentialLaw>, 2> kTangentialLaws{{
+const std::array<Row<TangentialLaw>, 3> kTangentialLaws{{
     {HaffWerner::keyword, "viscous friction capped by Coulomb, Haff & Werner 1986",
      [](const ContactSpec& s) -> TangentialLaw {
        HaffWerner law{s.tangential_damping_kg_s, s.friction};
+       law.validate();
+       return law;
+     }},
+    {CundallStrack::keyword, "tangential spring and dashpot capped by Coulomb (static friction), Cundall & Strack 1979",
+     [](const ContactSpec& s) -> TangentialLaw {
+       CundallStrack law{s.tangential_stiffness_ratio, s.tangential_damping_kg_s, s.friction};
        law.validate();
        return law;
      }},

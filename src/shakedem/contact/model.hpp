@@ -16,7 +16,7 @@
 namespace shakedem {
 
 using NormalLaw = std::variant<HertzBrilliantov, LinearDashpot>;
-using TangentialLaw = std::variant<HaffWerner, Frictionless>;
+using TangentialLaw = std::variant<HaffWerner, CundallStrack, Frictionless>;
 
 // Plain description of a contact model, as read from a scenario or options.
 // Each law reads only the fields it needs.
@@ -27,8 +27,9 @@ struct ContactSpec {
   bool clamp_attractive = true;     // both normal laws: F_n = max(F_n, 0)
   double stiffness_n_m = 1e7;       // linear_dashpot: k [N/m]
   double restitution = 0.9;         // linear_dashpot: e [-]
-  double tangential_damping_kg_s = 0.3;  // haff_werner: gamma_t [kg/s]
-  double friction = 0.5;            // haff_werner: mu [-]
+  double tangential_damping_kg_s = 0.3;  // haff_werner, cundall_strack: gamma_t [kg/s]
+  double friction = 0.5;            // haff_werner, cundall_strack: mu [-]
+  double tangential_stiffness_ratio = 2.0 / 7.0;  // cundall_strack: kappa = k_t / k_n [-]
 };
 
 // Validated construction; unknown keywords list the valid ones.

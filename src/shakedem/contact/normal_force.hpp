@@ -45,6 +45,8 @@ struct HertzBrilliantov {
   }
   // Elastic energy stored in the contact: (2/5) rho xi^(5/2) [J].
   double elastic_energy(const PairCoefficients& p, double xi) const { return 0.4 * p.rho * xi * xi * std::sqrt(xi); }
+  // Elastic stiffness dF/dxi = (3/2) rho sqrt(xi) [N/m] at overlap xi (sets k_t of cundall_strack).
+  double stiffness(const PairCoefficients& p, double xi) const { return 1.5 * p.rho * std::sqrt(xi); }
 };
 
 // Linear spring-dashpot (Cundall & Strack 1979):
@@ -80,6 +82,7 @@ struct LinearDashpot {
     return linear_dashpot_force(stiffness_n_m, zeta, p.m_eff, xi, xi_rate, clamp_attractive);
   }
   double elastic_energy(const PairCoefficients&, double xi) const { return 0.5 * stiffness_n_m * xi * xi; }
+  double stiffness(const PairCoefficients&, double) const { return stiffness_n_m; }  // k [N/m]
 };
 
 }  // namespace shakedem

@@ -1,9 +1,11 @@
 // Tangential contact force laws: pure functions of the tangential relative
 // velocity v_t [m/s] at the contact point (rotation included) and of the
-// clamped normal force F_n >= 0 [N]. They return the force on the grain whose
-// relative velocity is v_t, opposing it.
+// clamped normal force F_n >= 0 [N] (and, for a law with kHistory, of the
+// contact's tangential displacement, which it updates). They return the force
+// on the grain whose relative velocity is v_t.
 //
-// Keywords (contact/model.hpp registers them): haff_werner, frictionless.
+// Keywords (contact/model.hpp registers them): haff_werner, cundall_strack,
+// frictionless.
 #pragma once
 
 #include <algorithm>
@@ -29,6 +31,7 @@ inline Vec<D> haff_werner_force(double gamma_t, double mu, const Vec<D>& vt, dou
 
 struct HaffWerner {
   static constexpr const char* keyword = "haff_werner";
+  static constexpr bool kHistory = false;
   double gamma_t_kg_s = 0.3;  // gamma_t [kg/s]
   double friction = 0.5;      // mu [-]
 
@@ -45,10 +48,71 @@ struct HaffWerner {
 // No tangential force: smooth grains (used by the energy-conservation test).
 struct Frictionless {
   static constexpr const char* keyword = "frictionless";
+  static constexpr bool kHistory = false;
   void validate() const {}
   template <int D>
   Vec<D> force(const Vec<D>&, double) const {
     return Vec<D>{};
+  }
+};
+
+// Cundall & Strack, Geotechnique 29, 47 (1979): a tangential spring with a
+// viscous dashpot, capped by Coulomb; static friction, which Haff-Werner lacks.
+// xi_t [m] is the contact's tangential displacement (of the grain relative to
+// its partner), kept from step to step while the contact lasts, 0 at its start:
+//   1. xi_t is turned into the current tangent plane, xi_t - (xi_t . n) n,
+//      rescaled to its old length (the contact pair rotates as a whole);
+//   2. xi_t += v_t dt;
+//   3. F_t = -k_t xi_t - gamma_t v_t;
+//   4. sliding, |F_t| > mu F_n: F_t = mu F_n F_t / |F_t|, and the spring is
+//      reset to the cap, xi_t = -(F_t + gamma_t v_t) / k_t (Luding, Granular
+//      Matter 10, 235 (2008), sec. 2.2.3; LAMMPS' linear_history does the same).
+// k_t [N/m] = kappa k_n(xi), k_n = dF_n/dxi the normal law's elastic
+// stiffness. n [-] unit normal, v_t [m/s] tangential velocity, dt [s] the
+// step (0: evaluate without advancing the displacement).
+template <int D>
+inline Vec<D> cundall_strack_force(double kt, double gamma_t, double mu, const Vec<D>& n, const Vec<D>& vt,
+                                   double fn_clamped, double dt, Vec<D>& xi_t) {
+  const double old_len2 = dot(xi_t, xi_t);
+  if (old_len2 > 0.0) {
+    Vec<D> p = xi_t - n * dot(xi_t, n);
+    const double new_len2 = dot(p, p);
+    xi_t = new_len2 > 0.0 ? p * std::sqrt(old_len2 / new_len2) : Vec<D>{};
+  }
+  xi_t += vt * dt;
+  if (!(kt > 0.0)) xi_t = Vec<D>{};  // no spring (a contact at exactly zero overlap)
+  Vec<D> ft = xi_t * (-kt) - vt * gamma_t;
+  const double f2 = dot(ft, ft), cap = mu * fn_clamped;
+  if (f2 > cap * cap) {
+    ft *= cap / std::sqrt(f2);
+    xi_t = kt > 0.0 ? (ft + vt * gamma_t) * (-1.0 / kt) : Vec<D>{};
+  }
+  return ft;
+}
+
+struct CundallStrack {
+  static constexpr const char* keyword = "cundall_strack";
+  static constexpr bool kHistory = true;
+  // The largest kappa: with it a sphere's tangential oscillation (which turns
+  // it too: effective mass 2/7 m for a solid sphere) is exactly as fast as its
+  // normal one, so the time-step check on the normal contact time covers it.
+  static constexpr double kMaxStiffnessRatio = 2.0 / 7.0;
+  double stiffness_ratio = kMaxStiffnessRatio;  // kappa = k_t / k_n [-]
+  double gamma_t_kg_s = 0.3;                    // gamma_t [kg/s]
+  double friction = 0.5;                        // mu [-]
+
+  void validate() const {
+    if (!(stiffness_ratio > 0.0 && stiffness_ratio <= kMaxStiffnessRatio))
+      parameter_fail("contact.tangential_stiffness_ratio", stiffness_ratio, "",
+                     "must be in (0, 2/7 = 0.2857]: above 2/7 a sphere's tangential oscillation is faster than "
+                     "its normal one, which the time-step check does not cover");
+    require_non_negative("contact.tangential_damping_kg_s", gamma_t_kg_s, "kg/s");
+    require_non_negative("contact.friction", friction, "");
+  }
+  // kn: the normal law's stiffness at this overlap [N/m]; xi_t updated.
+  template <int D>
+  Vec<D> force(const Vec<D>& vt, double fn_clamped, const Vec<D>& n, double kn, double dt, Vec<D>& xi_t) const {
+    return cundall_strack_force<D>(stiffness_ratio * kn, gamma_t_kg_s, friction, n, vt, fn_clamped, dt, xi_t);
   }
 };
 

@@ -125,6 +125,7 @@ class Simulation {
     for (std::size_t a = 0; a < nm; ++a)
       for (std::size_t b = 0; b < nm; ++b) estar_[a * nm + b] = effective_modulus(materials_[a], materials_[b]);
     gravity_[D - 1] = -opt_.gravity_m_s2;
+    history_ = std::visit([](const auto& tl) { return std::decay_t<decltype(tl)>::kHistory; }, tangential_);
   }
 
   // Adds a grain; returns its index. Before initialize() only.
@@ -189,7 +190,9 @@ class Simulation {
     rebuild_pairs();
     chain_ = axial_ && opt_.chain_fast_path && detect_chain();
     if (chain_) setup_chain();
+    hist_dt_ = 0.0;  // the forces at t0: no tangential displacement has built up yet
     compute_forces(time_);
+    hist_dt_ = opt_.dt_s;
     std::visit([this](auto& integ) { integ.initialize(*this); }, integrator_);
     initialized_ = true;
     return report_;
@@ -432,6 +435,12 @@ class Simulation {
     pair_coef_.reserve(4 * n);
     pair_inv_rmin_.reserve(4 * n);
     pair_row_.assign(n + 1, 0);
+    if (history_) {
+      for (auto* v : {&pair_hist_, &old_pair_hist_}) v->reserve(4 * n);
+      old_pairs_.reserve(4 * n);
+      for (auto* v : {&wall_hist_, &old_wall_hist_}) v->reserve(walls_.size() * n);
+      old_wall_cand_.reserve(walls_.size() * n);
+    }
     parallel_ = threads_ > 1 && n >= opt_.parallel_min_grains;
     if (parallel_) {
       bnd_.reserve(n);
@@ -559,6 +568,15 @@ class Simulation {
   }
 
   void rebuild_pairs() {
+    // A law with history: the old list and its displacements, carried over
+    // to the pairs that are in both lists (carry_history).
+    if (history_) {
+      old_pairs_.swap(pairs_);
+      old_pair_hist_.swap(pair_hist_);
+      old_wall_cand_.swap(wall_cand_);
+      old_wall_hist_.swap(wall_hist_);
+      old_wall_cand_begin_ = wall_cand_begin_;  // same size: copies without allocating
+    }
     pairs_.clear();
     search_->build(s_.pos.data(), s_.radius.data(), s_.n, skin_, pairs_);
     // The pair coefficients (a sqrt and two divisions each) once per build, not per step.
@@ -594,7 +612,31 @@ class Simulation {
           wall_cand_.push_back(static_cast<std::uint32_t>(i));
     }
     wall_cand_begin_[walls_.size()] = wall_cand_.size();
+    if (history_) carry_history();
     if (parallel_) build_parts();
+  }
+
+  // The tangential displacements of the new lists from the old ones: a pair
+  // (i, j), or a grain near wall w, in both lists keeps its value, a new one
+  // starts at 0. Both lists are sorted ((i, j); grains per wall), so one merge
+  // each. A pair that left the list was more than the skin apart: not in
+  // contact, its displacement was 0 already.
+  void carry_history() {
+    pair_hist_.assign(pairs_.size(), V{});
+    const auto before = [](const Pair& a, const Pair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; };
+    for (std::size_t k = 0, o = 0; k < pairs_.size() && o < old_pairs_.size(); ++k) {
+      while (o < old_pairs_.size() && before(old_pairs_[o], pairs_[k])) ++o;
+      if (o < old_pairs_.size() && old_pairs_[o] == pairs_[k]) pair_hist_[k] = old_pair_hist_[o];
+    }
+    wall_hist_.assign(wall_cand_.size(), V{});
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      std::size_t o = old_wall_cand_begin_[w];
+      const std::size_t o1 = old_wall_cand_begin_[w + 1];
+      for (std::size_t c = wall_cand_begin_[w]; c < wall_cand_begin_[w + 1]; ++c) {
+        while (o < o1 && old_wall_cand_[o] < wall_cand_[c]) ++o;
+        if (o < o1 && old_wall_cand_[o] == wall_cand_[c]) wall_hist_[c] = old_wall_hist_[o];
+      }
+    }
   }
 
   bool detect_axial() const {
@@ -744,14 +786,20 @@ class Simulation {
   // n points from i to j; the force on i is -F_n n + F_t, F_n by the normal
   // law [N], F_t by the tangential law [N] from the contact-point velocity
   // (docs/model.md section 2; the same lines for D = 2 and 3).
+  // A law with history (cundall_strack) keeps the pair's tangential
+  // displacement in pair_hist_[k]: advanced here, reset to 0 without contact.
   template <class NL, class TL>
-  [[gnu::always_inline]] bool pair_contact(std::size_t k, const NL& nl, const TL& tl, V& fi, A& ti, A& tj, double& rel) const {
+  [[gnu::always_inline]] bool pair_contact(std::size_t k, const NL& nl, const TL& tl, V& fi, A& ti, A& tj,
+                                           double& rel) {
     const std::size_t i = pairs_[k].i, j = pairs_[k].j;
     const V xi_pos = s_.position(i), xj_pos = s_.position(j);
     const V d = xj_pos - xi_pos;
     const double dist2 = dot(d, d);
     const double reach = s_.radius[i] + s_.radius[j];
-    if (dist2 >= reach * reach) return false;
+    if (dist2 >= reach * reach) {
+      if constexpr (TL::kHistory) pair_hist_[k] = V{};
+      return false;
+    }
     const double dist = std::sqrt(dist2);
     const double xi = reach - dist;  // overlap [m]
     const V nrm = d * (1.0 / dist);
@@ -766,7 +814,11 @@ class Simulation {
     const double ri = s_.radius[i], rj = s_.radius[j];
     const V vc = vrel + cross(wi * ri + wj * rj, nrm);
     const V vt = vc - nrm * dot(vc, nrm);
-    const V ft = tl.template force<D>(vt, std::max(fn, 0.0));  // capped by mu max(F_n, 0)
+    V ft;  // capped by mu max(F_n, 0)
+    if constexpr (TL::kHistory)
+      ft = tl.template force<D>(vt, std::max(fn, 0.0), nrm, nl.stiffness(pair_coef_[k], xi), hist_dt_, pair_hist_[k]);
+    else
+      ft = tl.template force<D>(vt, std::max(fn, 0.0));
     fi = ft - nrm * fn;
     // (R_i n) x F_t on i and (-R_j n) x (-F_t) on j [N m]: both R (n x F_t).
     const A nxf = torque(nrm, ft);
@@ -779,20 +831,29 @@ class Simulation {
   // Grain i against wall w: false without overlap, else the force and torque
   // on the grain and xi / R. The wall's normal m points into the grains; the
   // contact normal from grain to wall is -m; the wall moves along m only.
+  // Candidate c of the wall lists (wall_cand_[c] = i) holds the history.
   template <class NL, class TL>
-  [[gnu::always_inline]] bool wall_contact(std::size_t w, std::size_t i, const NL& nl, const TL& tl, double level, const V& wall_vel, V& f,
-                    A& t, double& rel) const {
+  [[gnu::always_inline]] bool wall_contact(std::size_t w, std::size_t c, std::size_t i, const NL& nl, const TL& tl,
+                                           double level, const V& wall_vel, V& f, A& t, double& rel) {
     const Wall<D>& wall = walls_[w];
     const V x = s_.position(i);
     const double xi = s_.radius[i] - (dot(wall.normal, x) - level);
-    if (xi <= 0.0) return false;
+    if (xi <= 0.0) {
+      if constexpr (TL::kHistory) wall_hist_[c] = V{};
+      return false;
+    }
     const V nrm = -wall.normal;
     const V vrel = s_.velocity(i) - wall_vel;
     const double rate = dot(vrel, nrm);
     const double fn = nl.force(wall_coef_[w * s_.n + i], xi, rate);
     const V vc = vrel + cross(s_.angular_velocity(i), nrm * s_.radius[i]);
     const V vt = vc - nrm * dot(vc, nrm);
-    const V ft = tl.template force<D>(vt, std::max(fn, 0.0));
+    V ft;
+    if constexpr (TL::kHistory)
+      ft = tl.template force<D>(vt, std::max(fn, 0.0), nrm, nl.stiffness(wall_coef_[w * s_.n + i], xi), hist_dt_,
+                                wall_hist_[c]);
+    else
+      ft = tl.template force<D>(vt, std::max(fn, 0.0));
     f = ft - nrm * fn;
     t = torque(nrm * s_.radius[i], ft);
     rel = xi / s_.radius[i];
@@ -884,7 +945,7 @@ class Simulation {
       V f;
       A t;
       double rel;
-      if (!wall_contact(w, i, nl, tl, level, wall_vel, f, t, rel)) continue;
+      if (!wall_contact(w, c, i, nl, tl, level, wall_vel, f, t, rel)) continue;
       add_force(i, f);
       add_torque(i, t);
       ++contacts;
@@ -1069,6 +1130,14 @@ class Simulation {
   std::vector<std::size_t> wall_cand_begin_;
   std::vector<double> wall_level_at_build_;   // drive displacement of each wall at the last build
   std::vector<double> pos_at_build_;
+  // A tangential law with history (cundall_strack): the displacement of every
+  // listed pair and wall candidate [m], and the old lists at a rebuild.
+  bool history_ = false;
+  double hist_dt_ = 0.0;  // the step the displacements advance by at a force evaluation [s]
+  std::vector<V> pair_hist_, old_pair_hist_, wall_hist_, old_wall_hist_;
+  std::vector<Pair> old_pairs_;
+  std::vector<std::uint32_t> old_wall_cand_;
+  std::vector<std::size_t> old_wall_cand_begin_;
   std::vector<std::size_t> pair_row_;  // n + 1: grain i's pairs are pair_row_[i] .. pair_row_[i + 1]
   // The threaded loop (threaded_contact_loop), rebuilt with the list.
   static constexpr std::size_t kPairSlot = D + 2 * kR;  // force on i, torque on i, torque on j

@@ -137,8 +137,11 @@ std::string bed_cache_key(const BedModel& m) {
       b.settle_check_s, b.settle_max_time_s, c.normal, c.tangential, c.dissipation_s, c.clamp_attractive,
       c.stiffness_n_m, c.restitution, c.tangential_damping_kg_s, c.friction, m.sim.dt_s, m.sim.gravity_m_s2,
       m.sim.integrator, m.sim.gear_c0, m.sim.skin_fraction);
+  // Keys added later are appended only where they matter, so older caches keep their names.
+  const std::string extra =
+      c.tangential == CundallStrack::keyword ? fmt::format(" kt={:a}", c.tangential_stiffness_ratio) : "";
   std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64
-  for (unsigned char ch : text) {
+  for (unsigned char ch : text + extra) {
     h ^= ch;
     h *= 0x100000001b3ULL;
   }
