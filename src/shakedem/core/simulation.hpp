@@ -428,6 +428,8 @@ class Simulation {
     pending_.clear();
     pending_.shrink_to_fit();
     max_radius_ = *std::max_element(s_.radius.begin(), s_.radius.end());
+    inv_radius_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) inv_radius_[i] = 1.0 / s_.radius[i];
     skin_ = opt_.skin_fraction * max_radius_;
     pos_at_build_.assign(D * n, 0.0);
     wall_kin_.assign(walls_.size(), Kinematics{});
@@ -581,10 +583,10 @@ class Simulation {
     search_->build(s_.pos.data(), s_.radius.data(), s_.n, skin_, pairs_);
     // The pair coefficients (a sqrt and two divisions each) once per build, not per step.
     pair_coef_.resize(pairs_.size());
-    pair_inv_rmin_.resize(pairs_.size());
+    pair_inv_rmin_.resize(axial_ ? pairs_.size() : 0);  // the axial loop's; the others use inv_radius_
     for (std::size_t k = 0; k < pairs_.size(); ++k) {
       pair_coef_[k] = pair_coefficients(pairs_[k].i, pairs_[k].j);
-      pair_inv_rmin_[k] = 1.0 / std::min(s_.radius[pairs_[k].i], s_.radius[pairs_[k].j]);
+      if (axial_) pair_inv_rmin_[k] = 1.0 / std::min(s_.radius[pairs_[k].i], s_.radius[pairs_[k].j]);
     }
     // Rows of the list by first grain (both searches list the pairs sorted by
     // (i, j)): grain i's pairs (i, j > i) are pair_row_[i] .. pair_row_[i + 1].
@@ -789,9 +791,8 @@ class Simulation {
   // A law with history (cundall_strack) keeps the pair's tangential
   // displacement in pair_hist_[k]: advanced here, reset to 0 without contact.
   template <class NL, class TL>
-  [[gnu::always_inline]] bool pair_contact(std::size_t k, const NL& nl, const TL& tl, V& fi, A& ti, A& tj,
-                                           double& rel) {
-    const std::size_t i = pairs_[k].i, j = pairs_[k].j;
+  [[gnu::always_inline]] bool pair_contact(std::size_t k, std::size_t i, std::size_t j, const NL& nl, const TL& tl,
+                                           V& fi, A& ti, A& tj, double& rel) {
     const V xi_pos = s_.position(i), xj_pos = s_.position(j);
     const V d = xj_pos - xi_pos;
     const double dist2 = dot(d, d);
@@ -824,7 +825,7 @@ class Simulation {
     const A nxf = torque(nrm, ft);
     ti = nxf * ri;
     tj = nxf * rj;
-    rel = xi * pair_inv_rmin_[k];
+    rel = xi * std::max(inv_radius_[i], inv_radius_[j]);  // = xi / min(R_i, R_j), bit for bit
     return true;
   }
 
@@ -907,7 +908,7 @@ class Simulation {
         V fi;
         A ti, tj;
         double rel;
-        if (!pair_contact(k, nl, tl, fi, ti, tj, rel)) continue;
+        if (!pair_contact(k, i, j, nl, tl, fi, ti, tj, rel)) continue;
         facc += fi;
         add_force(j, -fi);
         tacc += ti;
@@ -982,7 +983,8 @@ class Simulation {
         V fi;
         A ti, tj;
         double rel;
-        const bool hit = pair_contact(bnd_[b], nl, tl, fi, ti, tj, rel);
+        const std::size_t k = bnd_[b];
+        const bool hit = pair_contact(k, pairs_[k].i, pairs_[k].j, nl, tl, fi, ti, tj, rel);
         bnd_hit_[b] = hit;
         if (!hit) continue;
         double* o = bnd_out_.data() + b * kPairSlot;
@@ -1124,7 +1126,8 @@ class Simulation {
   State<D> s_;
   std::vector<Pair> pairs_;
   std::vector<PairCoefficients> pair_coef_;  // parallel to pairs_
-  std::vector<double> pair_inv_rmin_;        // 1 / min(R_i, R_j), parallel to pairs_
+  std::vector<double> pair_inv_rmin_;        // 1 / min(R_i, R_j), parallel to pairs_ (axial mode)
+  std::vector<double> inv_radius_;           // 1 / R_i per grain [1/m]
   std::vector<PairCoefficients> wall_coef_;  // [w * n + i]
   std::vector<std::uint32_t> wall_cand_;      // grains near wall w: [wall_cand_begin_[w], wall_cand_begin_[w+1])
   std::vector<std::size_t> wall_cand_begin_;
