@@ -591,17 +591,16 @@ int Commands::onset_bed(const Scenario& s) {
   const BedOnsetResult r = find_bed_onset(m, b, s.amplitude_m, o);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (onset_json_) {
-    std::string runs = "[";
-    for (std::size_t k = 0; k < r.runs.size(); ++k) {
+    std::vector<std::string> runs;
+    for (const BedOnsetRun& run : r.runs) {
       json::Object jr;
-      jr.num("frequency_hz", r.runs[k].frequency_hz)
-          .boolean("fluidized", r.runs[k].fluidized)
-          .num("max_airborne_fraction", r.runs[k].max_airborne_fraction)
-          .num("max_expansion_m", r.runs[k].max_expansion_m)
-          .num("max_granular_temperature_m2_s2", r.runs[k].max_temperature_m2_s2);
-      runs += (k ? "," : "") + jr.str();
+      jr.num("frequency_hz", run.frequency_hz)
+          .boolean("fluidized", run.fluidized)
+          .num("max_airborne_fraction", run.max_airborne_fraction)
+          .num("max_expansion_m", run.max_expansion_m)
+          .num("max_granular_temperature_m2_s2", run.max_temperature_m2_s2);
+      runs.push_back(jr.str());
     }
-    runs += "]";
     json::Object j;
     j.str("scenario", "bed")
         .integer("dimension", m.bed.dimension)
@@ -615,7 +614,7 @@ int Commands::onset_bed(const Scenario& s) {
         .integer("steps", r.steps)
         .num("wall_time_s", wall)
         .str("note", r.note)
-        .raw("runs", runs);
+        .raw("runs", json::array(runs));
     fmt::print("{}\n", j.str());
     return 0;
   }

@@ -14,6 +14,7 @@
 
 #include "cli_test_support.hpp"
 #include "shakedem/io/onset_table.hpp"
+#include "shakedem/io/record.hpp"
 
 namespace {
 
@@ -146,6 +147,39 @@ TEST(OnsetTable, CsvHeaderHasTheContractColumns) {
   // One row per point, as many cells as the header (the note is quoted).
   const std::string two = shakedem::onset_csv(sample_rows());
   EXPECT_EQ(cli_test::count_lines(two), 1 + 4);
+}
+
+// The file format to the byte: the header, a row (shortest numbers, "" for a
+// missing one, the note quoted with its quotes doubled) and the JSON layout.
+TEST(OnsetTable, BytesOfTheFormat) {
+  const auto rows = sample_rows();
+  const auto lines = cli_test::lines_of(shakedem::onset_csv(rows));
+  EXPECT_EQ(lines.at(0),
+            "balls,amplitude_m,protocol,detached,critical_frequency_hz,critical_acceleration_m_s2,gamma,bracket_low_hz,"
+            "separation_time_s,force_zero_time_s,separation_phase_rad,plate_acceleration_m_s2,runs,steps,wall_time_s,"
+            "note");
+  EXPECT_EQ(lines.at(2),
+            "20,0.006,paper,false,,,,,,,,,3,1,2.2250738585072014e-308,"
+            "\"no separation up to fmax = 10 Hz, said \"\"the scan\"\", twice\"");
+  EXPECT_EQ(lines.at(3), "1,0.00062121,chirp,true,19.98,1e+300,-0,19.9,12.216088,,,,0,0,0,\"\"");
+  const std::string json = shakedem::onset_json(rows);
+  EXPECT_EQ(json.rfind("[\n  {\"balls\": 2, \"amplitude_m\": 0.001, \"protocol\": \"ramp\", ", 0), 0u) << json;
+  EXPECT_NE(json.find("\"note\": \"\"},\n  {\"balls\": 20, "), std::string::npos) << json;
+  EXPECT_EQ(json.substr(json.size() - 6), "\"\"}\n]\n") << json;  // the last note is ""
+  EXPECT_EQ(shakedem::onset_json({}), "[\n]\n");
+}
+
+TEST(Record, OneListGivesTheCsvAndTheJson) {
+  shakedem::Record r;
+  r.integer("n", -3).num("x_m", 0.1).num("missing", kNaN).boolean("ok", true).word("kind", "ramp")
+      .word("odd", "a,b").text("note", "say \"hi\"");
+  EXPECT_EQ(r.csv_header(), "n,x_m,missing,ok,kind,odd,note");
+  EXPECT_EQ(r.csv_row(), "-3,0.1,,true,ramp,\"a,b\",\"say \"\"hi\"\"\"");
+  EXPECT_EQ(r.json(), "{\"n\": -3, \"x_m\": 0.10000000000000001, \"missing\": null, \"ok\": true, \"kind\": \"ramp\", "
+                      "\"odd\": \"a,b\", \"note\": \"say \\\"hi\\\"\"}");
+  EXPECT_EQ(shakedem::json::array({"1", "{}"}), "[1,{}]");
+  EXPECT_EQ(shakedem::json::array({}), "[]");
+  EXPECT_EQ(shakedem::json::array({"1", "2"}, true), "[\n  1,\n  2\n]");
 }
 
 TEST(OnsetTable, ReadRefusesOtherFiles) {

@@ -1,12 +1,14 @@
 // A minimal JSON object writer (flat or nested objects of numbers, strings,
-// booleans and null). Non-finite numbers are written as null, as JSON has no
-// NaN. Numbers keep 17 significant digits, so they read back bit for bit.
+// booleans and null; arrays of rendered values). Non-finite numbers are written
+// as null, as JSON has no NaN. Numbers keep 17 significant digits, so they read
+// back bit for bit.
 #pragma once
 
 #include <cmath>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -29,6 +31,16 @@ inline std::string quote(std::string_view s) {
 }
 
 inline std::string number(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : "null"; }
+
+// An array of pre-rendered values: "[a,b]"; one_per_line: "[\n  a,\n  b\n]" (empty: "[\n]").
+inline std::string array(const std::vector<std::string>& values, bool one_per_line = false) {
+  std::string out = one_per_line ? "[\n" : "[";
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (one_per_line) out += "  " + values[k] + (k + 1 < values.size() ? ",\n" : "\n");
+    else out += (k ? "," : "") + values[k];
+  }
+  return out + "]";
+}
 
 class Object {
  public:

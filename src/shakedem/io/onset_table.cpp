@@ -4,22 +4,11 @@
 #include <sstream>
 
 #include "shakedem/io/json.hpp"
+#include "shakedem/io/record.hpp"
 
 namespace shakedem {
 
 namespace {
-
-const char* kHeader =
-    "balls,amplitude_m,protocol,detached,critical_frequency_hz,critical_acceleration_m_s2,gamma,bracket_low_hz,"
-    "separation_time_s,force_zero_time_s,separation_phase_rad,plate_acceleration_m_s2,runs,steps,wall_time_s,note";
-
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{}", v) : ""; }
-
-std::string csv_quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> cells(1);
@@ -43,28 +32,14 @@ std::vector<std::string> split_csv(const std::string& line) {
 
 double parse_num(const std::string& s) { return s.empty() ? kNaN : std::stod(s); }
 
-}  // namespace
-
-std::string onset_csv(const std::vector<OnsetRow>& rows) {
-  std::string out = std::string(kHeader) + "\n";
-  for (const OnsetRow& row : rows) {
-    const OnsetResult& r = row.result;
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.balls, num(r.amplitude_m),
-                       keyword(r.protocol), r.detached ? "true" : "false", num(r.critical_frequency_hz),
-                       num(r.critical_acceleration_m_s2), num(r.gamma), num(r.bracket_low_hz), num(r.at_onset.time_s),
-                       num(r.at_onset.force_zero_time_s), num(r.at_onset.phase_rad),
-                       num(r.at_onset.plate_acceleration_m_s2), r.runs, r.steps, num(row.wall_time_s),
-                       csv_quote(r.note));
-  }
-  return out;
-}
-
-std::string onset_row_json(const OnsetRow& row) {
+// The table's columns, in order: the CSV header and rows and the JSON objects all come from this list
+// (read_onset_csv reads them back by position).
+Record onset_record(const OnsetRow& row) {
   const OnsetResult& r = row.result;
-  json::Object o;
+  Record o;
   o.integer("balls", r.balls)
       .num("amplitude_m", r.amplitude_m)
-      .str("protocol", keyword(r.protocol))
+      .word("protocol", keyword(r.protocol))
       .boolean("detached", r.detached)
       .num("critical_frequency_hz", r.critical_frequency_hz)
       .num("critical_acceleration_m_s2", r.critical_acceleration_m_s2)
@@ -77,14 +52,29 @@ std::string onset_row_json(const OnsetRow& row) {
       .integer("runs", r.runs)
       .integer("steps", r.steps)
       .num("wall_time_s", row.wall_time_s)
-      .str("note", r.note);
-  return o.str();
+      .text("note", r.note);
+  return o;
 }
 
+const std::string& csv_header() {
+  static const std::string header = onset_record(OnsetRow{}).csv_header();
+  return header;
+}
+
+}  // namespace
+
+std::string onset_csv(const std::vector<OnsetRow>& rows) {
+  std::string out = csv_header() + "\n";
+  for (const OnsetRow& row : rows) out += onset_record(row).csv_row() + "\n";
+  return out;
+}
+
+std::string onset_row_json(const OnsetRow& row) { return onset_record(row).json(); }
+
 std::string onset_json(const std::vector<OnsetRow>& rows) {
-  std::string out = "[\n";
-  for (std::size_t k = 0; k < rows.size(); ++k) out += "  " + onset_row_json(rows[k]) + (k + 1 < rows.size() ? ",\n" : "\n");
-  return out + "]\n";
+  std::vector<std::string> objects;
+  for (const OnsetRow& row : rows) objects.push_back(onset_row_json(row));
+  return json::array(objects, true) + "\n";
 }
 
 std::vector<OnsetRow> read_onset_csv(const std::filesystem::path& path) {
@@ -92,7 +82,8 @@ std::vector<OnsetRow> read_onset_csv(const std::filesystem::path& path) {
   if (!in) throw ParameterError(fmt::format("{}: cannot read", path.string()));
   std::string line;
   std::getline(in, line);
-  if (line != kHeader) throw ParameterError(fmt::format("{}:1: not an onset table written by shakedem", path.string()));
+  if (line != csv_header())
+    throw ParameterError(fmt::format("{}:1: not an onset table written by shakedem", path.string()));
   std::vector<OnsetRow> rows;
   int lineno = 1;
   while (std::getline(in, line)) {
