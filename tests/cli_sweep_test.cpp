@@ -140,10 +140,15 @@ TEST(CliSweep, NumbersDoNotDependOnJobs) {
   EXPECT_EQ(data_rows(cli_test::read_file(dir / "three" / "onset.csv"), true), rows);
 }
 
+// One cheap point: the sweep that the rerun tests start from.
+std::vector<std::string> one_point_sweep(const fs::path& out) {
+  return {"sweep", "--balls", "1", "--amplitudes", "2e-3", "--protocols", "ramp", "--tolerance", "0.5",
+          "--out", out.string()};
+}
+
 TEST(CliSweep, RefusesResultsOfAnotherScenario) {
   ScratchDir dir;
-  const std::vector<std::string> base{"sweep", "--balls", "1", "--amplitudes", "2e-3", "--protocols", "ramp",
-                                      "--tolerance", "0.5", "--out", (dir / "out").string()};
+  const std::vector<std::string> base = one_point_sweep(dir / "out");
   const auto first = cli_test::run(base, dir.path());
   ASSERT_EQ(first.code, 0) << first.err;
   const std::string csv = cli_test::read_file(dir / "out" / "onset.csv");
@@ -154,6 +159,26 @@ TEST(CliSweep, RefusesResultsOfAnotherScenario) {
   EXPECT_EQ(cli_test::count_lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
   EXPECT_EQ(cli_test::read_file(dir / "out" / "onset.csv"), csv);
+}
+
+// [integrator] threads and pair_search change the speed, not the numbers: a
+// sweep resumes with other values of them (they are not in its scenario.toml,
+// so a folder written before they were scenario keys resumes too).
+TEST(CliSweep, ThreadsAndPairSearchDoNotMakeAnotherScenario) {
+  ScratchDir dir;
+  const std::vector<std::string> base = one_point_sweep(dir / "out");
+  const auto first = cli_test::run(base, dir.path());
+  ASSERT_EQ(first.code, 0) << first.err;
+  cli_test::write_file(dir / "fast.toml", "[integrator]\nthreads = 2\npair_search = \"cell_list\"\n");
+  auto again = base;
+  again.push_back((dir / "fast.toml").string());
+  const auto r = cli_test::run(again, dir.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("1 points (0 computed, 1 reused)"), std::string::npos) << r.out;
+  const std::string toml = cli_test::read_file(dir / "out" / "scenario.toml");
+  EXPECT_EQ(toml.find("\nthreads = "), std::string::npos) << toml;
+  EXPECT_EQ(toml.find("\npair_search = "), std::string::npos) << toml;
+  EXPECT_NE(toml.find("\ntypical_speed_m_s = 1  # "), std::string::npos) << toml;  // the rest of [integrator] is kept
 }
 
 // Starts the program without waiting; stdout and stderr to files.

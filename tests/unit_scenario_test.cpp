@@ -78,6 +78,27 @@ TEST(Scenario, DefaultRoundTrips) {
   EXPECT_EQ(back.model.sim.contact.dissipation_s, d.model.sim.contact.dissipation_s);
   EXPECT_EQ(back.model.sim.gear_c0, d.model.sim.gear_c0);  // 19/90 to the last bit
   EXPECT_EQ(back.source, "default.toml");
+  // The speed-only simulation options are written with their defaults and read back.
+  EXPECT_TRUE(contains(text, "\n[integrator]\n")) << text;
+  EXPECT_TRUE(contains(text, "\nthreads = 1  # ")) << text;
+  EXPECT_TRUE(contains(text, "\npair_search = \"auto\"  # ")) << text;
+  EXPECT_EQ(back.model.sim.threads, shakedem::SimulationOptions{}.threads);
+  EXPECT_EQ(back.model.sim.pair_search, shakedem::SimulationOptions{}.pair_search);
+}
+
+TEST(Scenario, ThreadsAndPairSearchAreRead) {
+  Scenario s = shakedem::parse_scenario("[integrator]\nthreads = 3\npair_search = \"cell_list\"\n", "t.toml");
+  shakedem::finalize(s);
+  EXPECT_EQ(s.model.sim.threads, 3);
+  EXPECT_EQ(s.model.sim.pair_search, "cell_list");
+  EXPECT_TRUE(contains(shakedem::to_toml(s), "\nthreads = 3  # "));
+  EXPECT_TRUE(contains(shakedem::to_toml(s), "\npair_search = \"cell_list\"  # "));
+  Scenario all = shakedem::parse_scenario("[integrator]\nthreads = 0\npair_search = \"all_pairs\"\n", "a.toml");
+  EXPECT_EQ(all.model.sim.threads, 0);  // 0: all cores
+  EXPECT_EQ(all.model.sim.pair_search, "all_pairs");
+  // Only these two keys: the rest of the simulation options keep the defaults.
+  EXPECT_EQ(all.model.sim.dt_s, 1e-6);
+  EXPECT_EQ(all.model.sim.integrator, "gear5");
 }
 
 TEST(Scenario, EveryKeyRoundTripsBitForBit) {
@@ -96,6 +117,8 @@ TEST(Scenario, EveryKeyRoundTripsBitForBit) {
   s.model.sim.integrator = "velocity_verlet";
   s.model.sim.gear_c0 = 19.0 / 120.0;
   s.model.sim.gravity_m_s2 = 9.80665;
+  s.model.sim.threads = 0;
+  s.model.sim.pair_search = "cell_list";
   s.amplitude_m = 1.5e-3;
   s.onset.protocol = shakedem::Protocol::chirp;
   s.onset.fmin_hz = 5.5;
@@ -117,6 +140,8 @@ TEST(Scenario, EveryKeyRoundTripsBitForBit) {
   EXPECT_EQ(b.model.sim.integrator, "velocity_verlet");
   EXPECT_EQ(b.model.sim.gear_c0, 19.0 / 120.0);
   EXPECT_EQ(b.model.sim.gravity_m_s2, 9.80665);
+  EXPECT_EQ(b.model.sim.threads, 0);
+  EXPECT_EQ(b.model.sim.pair_search, "cell_list");
   EXPECT_EQ(b.amplitude_m, 1.5e-3);
   EXPECT_EQ(b.onset.protocol, shakedem::Protocol::chirp);
   EXPECT_EQ(b.onset.tolerance_hz, 1e-3 / 7.0);
@@ -143,6 +168,8 @@ TEST(Scenario, UnknownKeyListsTheValidOnes) {
   EXPECT_TRUE(contains(msg2, "onset.fmax")) << msg2;
   EXPECT_TRUE(contains(msg2, "fmin_hz")) << msg2;
   EXPECT_TRUE(contains(msg2, "chirp_rate_hz_s")) << msg2;
+  const std::string msg3 = error_of_parse("[integrator]\nthread = 2\n");
+  EXPECT_TRUE(contains(msg3, "valid keys: kind, dt_s, gear_c0, typical_speed_m_s, threads, pair_search")) << msg3;
 }
 
 TEST(Scenario, UnknownSectionListsTheValidOnes) {
@@ -176,6 +203,13 @@ TEST(Scenario, WrongTypesNameTheKey) {
            Case{"[onset]\nprotocol = \"rmp\"\n", "onset.protocol = rmp", "ramp, paper, wiggle, chirp"},
            Case{"[grains]\ninertia = \"cube\"\n", "grains.inertia = cube", "sphere, disc"},
            Case{"[onset]\nfmin_hz = [6, 7]\n", "onset.fmin_hz", "number"},
+           Case{"[integrator]\nthreads = -1\n", "integrator.threads = -1", "integer number of threads in [0, 1024]"},
+           Case{"[integrator]\nthreads = 2.5\n", "integrator.threads = 2.5", "integer number of threads"},
+           Case{"[integrator]\nthreads = \"all\"\n", "integrator.threads = \"all\"", "0: all cores"},
+           Case{"[integrator]\nthreads = 5000\n", "integrator.threads = 5000", "[0, 1024]"},
+           Case{"[integrator]\npair_search = \"cells\"\n", "integrator.pair_search = cells",
+                "must be one of auto, all_pairs, cell_list"},
+           Case{"[integrator]\npair_search = 1\n", "integrator.pair_search = 1", "string"},
        }) {
     const std::string msg = error_of_parse(c.toml);
     EXPECT_TRUE(contains(msg, c.key)) << c.toml << " -> " << msg;

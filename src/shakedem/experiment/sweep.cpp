@@ -30,7 +30,13 @@ std::string scenario_fingerprint(const Scenario& s) {
   copy.model.column.balls = 1;
   copy.amplitude_m = 1.0;
   copy.onset.protocol = Protocol::ramp;
-  return to_toml(copy);
+  // [integrator] threads and pair_search change the speed, never the numbers: left out, so that a sweep
+  // resumes with other values of them, also in a folder written before they were scenario keys.
+  std::istringstream in(to_toml(copy));
+  std::string out;
+  for (std::string line; std::getline(in, line);)
+    if (!line.starts_with("threads = ") && !line.starts_with("pair_search = ")) out += line + "\n";
+  return out;
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {

@@ -7,6 +7,7 @@
 #include <toml++/toml.h>
 
 #include "shakedem/contact/restitution_theory.hpp"
+#include "shakedem/geometry/pair_search_choice.hpp"
 #include "shakedem/io/json.hpp"
 
 namespace shakedem {
@@ -126,6 +127,25 @@ const std::vector<Key>& schema() {
       NUM("integrator", "gear_c0", "", model.sim.gear_c0, "Gear corrector c0: 19/90 (default) or 19/120"),
       NUM("integrator", "typical_speed_m_s", "m/s", model.sim.typical_speed_m_s,
           "impact speed for the time-step check (dt <= contact time / 10)"),
+      Key{"integrator", "threads", "",
+          [](Scenario& s, const toml::node& n, const std::string& k) {
+            const auto v = n.as_integer();
+            if (!v || v->get() < 0 || v->get() > 1024)
+              throw ParameterError(fmt::format(
+                  "{} = {}: must be an integer number of threads in [0, 1024] (0: all cores, 1: serial)", k,
+                  node_text(n)));
+            s.model.sim.threads = static_cast<int>(v->get());
+          },
+          [](const Scenario& s) { return fmt::format("{}", s.model.sim.threads); },
+          "OpenMP threads (used from 1000 grains on): 1 serial, 0 all cores, n that many; same results"},
+      Key{"integrator", "pair_search", "",
+          [](Scenario& s, const toml::node& n, const std::string& k) {
+            const std::string v = read_text(n, k);
+            (void)make_pair_search<2>(v, k);  // refuses another keyword, naming the key and the valid ones
+            s.model.sim.pair_search = v;
+          },
+          [](const Scenario& s) { return fmt_text(s.model.sim.pair_search); },
+          "Verlet-list builder: auto (by the grain count), all_pairs or cell_list (same results)"},
       NUM("gravity", "g_m_s2", "m/s^2", model.sim.gravity_m_s2, "gravitational acceleration"),
       BOOL("tube", "enabled", model.column.tube, "side walls around the column"),
       NUM("tube", "clearance_m", "m", model.column.tube_clearance_m, "gap between a centred grain and each wall"),
