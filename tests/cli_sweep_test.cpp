@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -179,6 +180,30 @@ TEST(CliSweep, ThreadsAndPairSearchDoNotMakeAnotherScenario) {
   EXPECT_EQ(toml.find("\nthreads = "), std::string::npos) << toml;
   EXPECT_EQ(toml.find("\npair_search = "), std::string::npos) << toml;
   EXPECT_NE(toml.find("\ntypical_speed_m_s = 1  # "), std::string::npos) << toml;  // the rest of [integrator] is kept
+}
+
+// A folder written by an older version, whose scenario.toml lacks a key added
+// since (here contact.tangential_stiffness_ratio) and has other comments,
+// resumes: the file reads back as the same scenario. A changed value does not.
+TEST(CliSweep, FolderOfAnOlderVersionResumes) {
+  ScratchDir dir;
+  const std::vector<std::string> base = one_point_sweep(dir / "out");
+  ASSERT_EQ(cli_test::run(base, dir.path()).code, 0);
+  const fs::path toml = dir / "out" / "scenario.toml";
+  std::string text = cli_test::read_file(toml), older;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.starts_with("tangential_stiffness_ratio")) older += line.substr(0, line.find("  # ")) + "\n";
+  ASSERT_LT(older.size(), text.size());
+  cli_test::write_file(toml, older);
+  const auto r = cli_test::run(base, dir.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("1 points (0 computed, 1 reused)"), std::string::npos) << r.out;
+  const std::size_t at = older.find("friction = 0.5");
+  ASSERT_NE(at, std::string::npos) << older;
+  cli_test::write_file(toml, older.replace(at, 14, "friction = 0.6"));
+  const auto changed = cli_test::run(base, dir.path());
+  EXPECT_EQ(changed.code, 2) << changed.err;
 }
 
 // Starts the program without waiting; stdout and stderr to files.

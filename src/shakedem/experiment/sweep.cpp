@@ -63,7 +63,15 @@ SweepOutcome run_sweep(const Scenario& scenario, const SweepPlan& plan, const st
     std::ifstream in(scenario_path);
     std::stringstream old;
     old << in.rdbuf();
-    if (!in || old.str() != fingerprint)
+    // The same text, or a file written by an older version that reads back as the same scenario
+    // (a key added since then takes its default; a comment may have changed).
+    bool same = in && old.str() == fingerprint;
+    if (in && !same) try {
+        same = scenario_fingerprint(load_scenario(scenario_path)) == fingerprint;
+      } catch (const ParameterError&) {
+        same = false;
+      }
+    if (!same)
       throw ParameterError(fmt::format(
           "--out = {}: holds results of a different scenario ({} differs or is missing); choose another --out "
           "or remove the folder",
