@@ -263,7 +263,8 @@ BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& so) const {
   m.bed.material = s.model.column.material;
   const double dt = m.sim.dt_s;
   m.sim = s.model.sim;
-  if (!given(so.o_dt)) m.sim.dt_s = dt;
+  // The time step: --dt, else a scenario file's integrator.dt_s, else the bed's own default.
+  if (!given(so.o_dt) && so.file.empty()) m.sim.dt_s = dt;
   if (given(o_dimension)) m.bed.dimension = dimension;
   if (given(o_grains)) m.bed.grains = grains;
   if (given(o_grains) && grains < 1) parameter_fail("--grains", grains, "", "must be an integer >= 1");

@@ -65,7 +65,7 @@ struct BedOptions {
   // which the bed would otherwise silently ignore.
   void validate(const ScenarioOptions& so, const CLI::Option* column_only = nullptr) const;
   // The bed: defaults, then the scenario's grain material and contact laws
-  // (and its --dt if given), then these options.
+  // (and its time step: --dt, else a scenario file's integrator.dt_s), then these options.
   BedModel model(const Scenario& s, const ScenarioOptions& so) const;
   BedOnsetOptions onset(const ScenarioOptions& so) const;
 };

@@ -43,6 +43,25 @@ TEST(CliBed, BadInputExits2NamingTheOption) {
   EXPECT_NE(c.err.find("--scenario bed"), std::string::npos) << c.err;
 }
 
+// The time step: a scenario file's integrator.dt_s is used (not silently
+// replaced by the bed's default 2e-6 s); --dt overrides the file.
+TEST(CliBed, TimeStepFromTheScenarioFileOrDt) {
+  ScratchDir d;
+  cli_test::write_file(d / "dt.toml", "[integrator]\ndt_s = 1.5e-6\n");
+  const std::vector<std::string> base = {"run", "--frequency", "20", "--duration", "0.02", "--out", (d / "out").string()};
+  for (const auto& [extra, expect] :
+       {std::pair<std::vector<std::string>, std::string>{{}, "dt = 2e-06 s"},
+        {{(d / "dt.toml").string()}, "dt = 1.5e-06 s"},
+        {{(d / "dt.toml").string(), "--dt", "1e-6"}, "dt = 1e-06 s"}}) {
+    std::vector<std::string> args = base;
+    for (const std::string& a : small_bed(d)) args.push_back(a);
+    for (const std::string& a : extra) args.push_back(a);
+    const cli_test::Result r = run(args, d.path());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE((r.out + r.err).find(expect), std::string::npos) << expect << "\n" << r.out << r.err;
+  }
+}
+
 // The column's own options would be silently ignored by the bed: refused.
 TEST(CliBed, ColumnOnlyOptionsAreRefusedWithTheBed) {
   expect_exit2_naming({"--balls", "5"}, "--balls: only with --scenario column");
