@@ -48,7 +48,8 @@ TEST(CliBed, BadInputExits2NamingTheOption) {
 TEST(CliBed, TimeStepFromTheScenarioFileOrDt) {
   ScratchDir d;
   cli_test::write_file(d / "dt.toml", "[integrator]\ndt_s = 1.5e-6\n");
-  const std::vector<std::string> base = {"run", "--frequency", "20", "--duration", "0.02", "--out", (d / "out").string()};
+  const std::vector<std::string> base = {"run",    "--frequency", "20", "--duration",
+                                         "0.02", "--out",       (d / "out").string()};
   for (const auto& [extra, expect] :
        {std::pair<std::vector<std::string>, std::string>{{}, "dt = 2e-06 s"},
         {{(d / "dt.toml").string()}, "dt = 1.5e-06 s"},
