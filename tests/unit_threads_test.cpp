@@ -117,6 +117,36 @@ TEST(Threads, ZeroMeansAllCoresAndDefaultIsSerial) {
 // 1000 steps of the hot box: the fastest grains move by up to ~2 mm, more
 // than half the skin (1.25 mm), so the pair list and the per-grain pair lists are rebuilt
 // during the run. The same bits with 1 and 2 threads, for both integrators.
+// More threads than the work can be split into: some blocks are empty (they
+// share their start with the next one), which must neither lose nor repeat
+// the boundary pairs. 12 spheres in a pile of two layers, 16 threads from 1
+// grain on, against the serial loop, for every step of a short run.
+TEST(Threads, EmptyBlocksGiveTheSerialBits) {
+  const auto run_pile = [](int threads) {
+    shakedem::SimulationOptions opt = box_options(threads);
+    opt.parallel_min_grains = 1;
+    Simulation<3> sim(opt);
+    sim.add_wall(shakedem::horizontal_plate<3>("floor", 0.0));
+    for (int k = 0; k < 12; ++k) {
+      const double a = 2.0 * kRadius * (1.0 - 1e-4);
+      const V3 x{{(k % 3) * a + 1e-4 * k, (k / 3 % 2) * a, (0.5 + k / 6) * a}};
+      sim.add_particle(x, kRadius, 0, V3{{0.1 * (k % 2), -0.05 * (k % 3), 0.0}});
+    }
+    sim.initialize();
+    std::vector<double> trace;
+    for (int step = 0; step < 200; ++step) {
+      sim.run(1);
+      trace.insert(trace.end(), sim.state().pos.begin(), sim.state().pos.end());
+    }
+    return std::pair{trace, sim.boundary_pairs()};
+  };
+  const auto [serial, none] = run_pile(1);
+  const auto [threaded, boundary] = run_pile(16);
+  EXPECT_EQ(none, 0u);
+  EXPECT_GT(boundary, 0u) << "the blocks must be joined by pairs";
+  EXPECT_EQ(mismatches(serial, threaded), 0);
+}
+
 // Cundall-Strack adds the tangential displacements, carried over at the rebuilds.
 TEST(SlowThreads, OneAndTwoThreadsGiveTheSameBits) {
   for (const auto& [integrator, tangential] : {std::pair<std::string, std::string>{"gear5", "haff_werner"},

@@ -450,6 +450,7 @@ class Simulation {
       bnd_hit_.reserve(n);
       incoming_.reserve(n);
       part_.assign(static_cast<std::size_t>(threads_) + 1, 0);
+      row_cost_.assign(n + 1, 0.0);
       part_bnd_.assign(static_cast<std::size_t>(threads_) + 1, 0);
       incoming_begin_.assign(static_cast<std::size_t>(threads_) + 1, 0);
       wall_part_.assign(walls_.size() * (static_cast<std::size_t>(threads_) + 1), 0);
@@ -866,7 +867,7 @@ class Simulation {
     if (parallel_) return threaded_contact_loop(nl, tl);
     std::size_t contacts = 0;
     double max_rel = 0.0;
-    block_forces(nl, tl, 0, s_.n, 0, contacts, max_rel);
+    block_forces(nl, tl, kSerial, 0, s_.n, 0, contacts, max_rel);
     for (std::size_t w = 0; w < walls_.size(); ++w)
       block_walls(nl, tl, w, wall_cand_begin_[w], wall_cand_begin_[w + 1], contacts, max_rel);
     contacts_ = contacts;
@@ -880,16 +881,18 @@ class Simulation {
   // additions in the same order as one scatter per pair, so the same bits.
   // A pair whose j lies beyond the block (threaded loop only) was computed
   // into boundary slot `cursor` (the next one, in list order): i takes its
-  // share from there, j's block added j's before.
+  // share from there, j's block added j's before. `block` is the block's
+  // index t in part_ (kSerial for the serial loop: no boundary pairs).
+  static constexpr std::size_t kSerial = static_cast<std::size_t>(-1);
   template <class NL, class TL>
-  [[gnu::always_inline]] void block_forces(const NL& nl, const TL& tl, std::size_t a, std::size_t e,
+  [[gnu::always_inline]] void block_forces(const NL& nl, const TL& tl, std::size_t block, std::size_t a, std::size_t e,
                                            std::size_t cursor, std::size_t& contacts, double& max_rel) {
     const std::size_t n = s_.n;
     for (int d = 0; d < D; ++d)
       for (std::size_t i = a; i < e; ++i) s_.force[d * n + i] = s_.mass[i] * gravity_[d];
     for (int d = 0; d < kR; ++d)
       for (std::size_t i = a; i < e; ++i) s_.torque[d * n + i] = 0.0;
-    if (parallel_) add_incoming(a);
+    if (block != kSerial) add_incoming(block);
     for (std::size_t i = a; i < e; ++i) {
       const std::size_t k0 = pair_row_[i], k1 = pair_row_[i + 1];
       if (k0 == k1) continue;
@@ -921,10 +924,9 @@ class Simulation {
     }
   }
 
-  // The boundary pairs whose j lies in the block starting at grain a, in list
-  // order: j's share (-F on j, its torque), before any of the block's own pairs.
-  void add_incoming(std::size_t a) {
-    const std::size_t t = static_cast<std::size_t>(std::upper_bound(part_.begin(), part_.end(), a) - part_.begin()) - 1;
+  // The boundary pairs whose j lies in block t, in list order: j's share
+  // (-F on j, its torque), before any of the block's own pairs.
+  void add_incoming(std::size_t t) {
     for (std::size_t c = incoming_begin_[t]; c < incoming_begin_[t + 1]; ++c) {
       const std::size_t b = incoming_[c];
       if (!bnd_hit_[b]) continue;
@@ -956,7 +958,7 @@ class Simulation {
 
   // The threaded loop (2+ threads, from SimulationOptions::parallel_min_grains
   // grains on). The grains are split into one block of consecutive indices
-  // per thread (part_, balanced by pairs + grains at every rebuild); a block
+  // per thread (part_, balanced by estimated work at every rebuild); a block
   // owns its grains' forces and torques and no other thread writes them.
   // 1. the boundary pairs (i and j in different blocks, a small fraction when
   //    the numbering follows space) are computed into their slots, in
@@ -996,7 +998,7 @@ class Simulation {
       // (the barrier of the omp for: every slot is written)
       for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
         const std::size_t a = part_[t], e = part_[t + 1];
-        block_forces(nl, tl, a, e, part_bnd_[t], contacts, max_rel);
+        block_forces(nl, tl, static_cast<std::size_t>(t), a, e, part_bnd_[t], contacts, max_rel);
         for (std::size_t w = 0; w < nw; ++w) {
           const std::size_t* wp = wall_part_.data() + w * (static_cast<std::size_t>(nt) + 1);
           block_walls(nl, tl, w, wp[t], wp[t + 1], contacts, max_rel);
@@ -1014,30 +1016,34 @@ class Simulation {
     return dot(d, d) < reach * reach;
   }
 
+  // The block of grain g: the last t with part_[t] <= g (an empty block
+  // shares its start with the next one, which is the one returned).
+  std::size_t block_of(std::size_t g) const {
+    return static_cast<std::size_t>(std::upper_bound(part_.begin(), part_.end(), g) - part_.begin()) - 1;
+  }
+
   // The blocks of the threaded loop, at every rebuild: part_[t] .. part_[t+1]
-  // are thread t's grains, cut where the running count of pairs + grains
-  // passes t / threads of the total; then the boundary pairs, their slots,
+  // are thread t's grains, cut where the running estimate of the work
+  // (row_cost_, a prefix sum over the grains) passes t / threads of the total; then the boundary pairs, their slots,
   // each block's first boundary pair as i (part_bnd_) and its boundary pairs
   // as j (incoming_), and each wall's candidates per block (wall_part_).
   void build_parts() {
-    const std::size_t n = s_.n, np = pairs_.size(), nt = static_cast<std::size_t>(threads_);
+    const std::size_t n = s_.n, nt = static_cast<std::size_t>(threads_);
     // The cost of a grain's row, in units of one contact: a pair in contact
     // now 1, a listed pair without contact 0.2 (its distance test only), the
     // grain itself 0.5 (gravity, the row). Only the speed depends on it.
+    row_cost_[0] = 0.0;
+    for (std::size_t g = 0; g < n; ++g) {
+      double c = 0.5;
+      for (std::size_t k = pair_row_[g]; k < pair_row_[g + 1]; ++k) c += pair_touches(k) ? 1.0 : 0.2;
+      row_cost_[g + 1] = row_cost_[g] + c;
+    }
     part_[0] = 0;
-    double total = 0.0;
-    for (std::size_t k = 0; k < np; ++k) total += pair_touches(k) ? 1.0 : 0.2;
-    total += 0.5 * static_cast<double>(n);
-    double run = 0.0;
-    std::size_t g = 0;
     for (std::size_t t = 1; t < nt; ++t) {
-      const double target = total * static_cast<double>(t) / static_cast<double>(nt);
-      while (g < n && run < target) {
-        run += 0.5;
-        for (std::size_t k = pair_row_[g]; k < pair_row_[g + 1]; ++k) run += pair_touches(k) ? 1.0 : 0.2;
-        ++g;
-      }
-      part_[t] = g;
+      const double target = row_cost_[n] * static_cast<double>(t) / static_cast<double>(nt);
+      part_[t] = static_cast<std::size_t>(std::lower_bound(row_cost_.begin(), row_cost_.end(), target) -
+                                          row_cost_.begin());
+      part_[t] = std::max(part_[t - 1], std::min(part_[t], n));
     }
     part_[nt] = n;
     bnd_.clear();
@@ -1051,9 +1057,6 @@ class Simulation {
     bnd_hit_.resize(bnd_.size());
     // Incoming: grouped by j's block, in list order within each group.
     std::fill(incoming_begin_.begin(), incoming_begin_.end(), 0);
-    const auto block_of = [&](std::size_t grain) {
-      return static_cast<std::size_t>(std::upper_bound(part_.begin(), part_.end(), grain) - part_.begin()) - 1;
-    };
     for (const std::uint32_t k : bnd_) ++incoming_begin_[block_of(pairs_[k].j) + 1];
     for (std::size_t t = 0; t < nt; ++t) incoming_begin_[t + 1] += incoming_begin_[t];
     incoming_fill_.assign(incoming_begin_.begin(), incoming_begin_.end() - 1);
@@ -1145,6 +1148,7 @@ class Simulation {
   // The threaded loop (threaded_contact_loop), rebuilt with the list.
   static constexpr std::size_t kPairSlot = D + 2 * kR;  // force on i, torque on i, torque on j
   std::vector<std::size_t> part_;            // threads + 1: the blocks of grains
+  std::vector<double> row_cost_;             // n + 1: prefix sum of the estimated work per grain (build_parts)
   std::vector<std::uint32_t> bnd_;           // the boundary pairs (list indices, ascending)
   std::vector<std::size_t> part_bnd_;        // threads + 1: block t's boundary pairs as i start here in bnd_
   std::vector<double> bnd_out_;              // [b * kPairSlot + ...]: their forces and torques

@@ -17,8 +17,6 @@
 #include <array>
 #include <vector>
 
-#include <omp.h>
-
 #include "shakedem/core/error.hpp"
 #include "shakedem/integrate/integrator_threads.hpp"
 
@@ -68,33 +66,17 @@ class Gear5 {
     // Threads: every thread updates the grains of its block of the contact
     // loop (Simulation::thread_block), all components, so each core keeps
     // working on the cache lines it wrote; any split gives the same bits.
-    if (nt > 1) {
-#pragma omp parallel num_threads(nt)
-      for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
-        const auto [a, e] = integrator_block(sim, t, s.n);
-        for (std::size_t base = t0; base < t1; base += s.n) predict_range(tr_, s.pos, s.vel, base + a, base + e, dt);
-        for (std::size_t base = 0; base < r1; base += s.n) predict_range(rot_, s.angle, s.angvel, base + a, base + e, dt);
-      }
-    } else {
-      predict_range(tr_, s.pos, s.vel, t0, t1, dt);
-      predict_range(rot_, s.angle, s.angvel, 0, r1, dt);
-    }
+    for_each_block(sim, nt, s.n, [&](std::size_t a, std::size_t e) {
+      for (std::size_t base = t0; base < t1; base += s.n) predict_range(tr_, s.pos, s.vel, base + a, base + e, dt);
+      for (std::size_t base = 0; base < r1; base += s.n) predict_range(rot_, s.angle, s.angvel, base + a, base + e, dt);
+    });
     sim.compute_forces(sim.time() + dt);
-    if (nt > 1) {
-#pragma omp parallel num_threads(nt)
-      for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
-        const auto [a, e] = integrator_block(sim, t, s.n);
-        for (std::size_t base = t0; base < t1; base += s.n)
-          correct_range(tr_, s.pos, s.vel, s.force, s.inv_mass, base, a, e, dt, h2);
-        for (std::size_t base = 0; base < r1; base += s.n)
-          correct_range(rot_, s.angle, s.angvel, s.torque, s.inv_inertia, base, a, e, dt, h2);
-      }
-    } else {
+    for_each_block(sim, nt, s.n, [&](std::size_t a, std::size_t e) {
       for (std::size_t base = t0; base < t1; base += s.n)
-        correct_range(tr_, s.pos, s.vel, s.force, s.inv_mass, base, 0, s.n, dt, h2);
+        correct_range(tr_, s.pos, s.vel, s.force, s.inv_mass, base, a, e, dt, h2);
       for (std::size_t base = 0; base < r1; base += s.n)
-        correct_range(rot_, s.angle, s.angvel, s.torque, s.inv_inertia, base, 0, s.n, dt, h2);
-    }
+        correct_range(rot_, s.angle, s.angvel, s.torque, s.inv_inertia, base, a, e, dt, h2);
+    });
     sim.advance_time();
   }
 

@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <utility>
 
+#include <omp.h>
+
 namespace shakedem {
 
 template <class Sim>
@@ -21,6 +23,23 @@ template <class Sim>
 std::pair<std::size_t, std::size_t> integrator_block(const Sim& sim, int t, std::size_t n) {
   if constexpr (requires { sim.thread_block(t); }) return sim.thread_block(t);
   else return {t == 0 ? 0 : n, n};
+}
+
+// body(a, e) for the grains [a, e) of every thread's block: serially on all
+// n grains when nt = 1 (no parallel region), else one region of nt threads,
+// each taking its own block (integrator_block). Element-wise updates give the
+// same bits for any split.
+template <class Sim, class Body>
+void for_each_block(const Sim& sim, int nt, std::size_t n, Body&& body) {
+  if (nt > 1) {
+#pragma omp parallel num_threads(nt)
+    for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
+      const auto [a, e] = integrator_block(sim, t, n);
+      body(a, e);
+    }
+  } else {
+    body(std::size_t{0}, n);
+  }
 }
 
 }  // namespace shakedem

@@ -9,8 +9,6 @@
 
 #include <vector>
 
-#include <omp.h>
-
 #include "shakedem/integrate/integrator_threads.hpp"
 
 namespace shakedem {
@@ -34,23 +32,12 @@ class VelocityVerlet {
     // Element-wise: the same bits for any split. With threads, each thread
     // updates the grains of its block of the contact loop (see Gear5::step).
     const int nt = integrator_threads(sim);
-    const auto each_block = [&](auto&& body) {
-      if (nt > 1) {
-#pragma omp parallel num_threads(nt)
-        for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
-          const auto [a, e] = integrator_block(sim, t, s.n);
-          body(a, e);
-        }
-      } else {
-        body(std::size_t{0}, s.n);
-      }
-    };
-    each_block([&](std::size_t a, std::size_t e) {
+    for_each_block(sim, nt, s.n, [&](std::size_t a, std::size_t e) {
       drift(s.pos, s.vel, s.force, s.inv_mass, s.n, c0, a, e, dt, old_tr_);
       if (rot) drift(s.angle, s.angvel, s.torque, s.inv_inertia, s.n, 0, a, e, dt, old_rot_);
     });
     sim.compute_forces(sim.time() + dt);
-    each_block([&](std::size_t a, std::size_t e) {
+    for_each_block(sim, nt, s.n, [&](std::size_t a, std::size_t e) {
       kick(s.vel, s.force, s.inv_mass, s.n, c0, a, e, dt, old_tr_);
       if (rot) kick(s.angvel, s.torque, s.inv_inertia, s.n, 0, a, e, dt, old_rot_);
     });
