@@ -76,6 +76,12 @@ LMP_ONLY=${LMP_ONLY:-0}
 CACHE=${CACHE:-$ROOT/build/bed-cache}
 KEEP=${KEEP:-0}
 NPROC=$(nproc --all 2>/dev/null || getconf _NPROCESSORS_ONLN)
+# One-thread runs of BOTH engines on the same CPU (taskset), by default the last one: on a shared
+# host the vCPUs can differ by 20 % in speed at the same moment (a busy neighbour on one of them),
+# and an unpinned run lands on either. PIN_CPU= (empty) leaves them unpinned. 2-thread runs are
+# never pinned.
+PIN_CPU=${PIN_CPU-$((NPROC - 1))}
+pin() { if [ -n "$PIN_CPU" ] && command -v taskset >/dev/null 2>&1; then taskset -c "$PIN_CPU" "$@"; else "$@"; fi; }
 export OMP_NUM_THREADS=1
 
 say() { printf '[compare-lammps-bed] %s\n' "$*" >&2; }
@@ -110,6 +116,7 @@ if [ "$KEEP" = 1 ]; then say "work folder: $WORK"; else trap 'rm -rf "$WORK"' EX
 mkdir -p "$CACHE"
 say "machine: $NPROC cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'); $(date -u '+%Y-%m-%d %H:%M UTC'); load average $(load)"
 say "lammps: ${LMP_VERSION:-unknown} ($(command -v lmp)); bench_bed: $BENCH_BED (git $(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo '?'))"
+say "one-thread runs pinned to CPU ${PIN_CPU:-none} (PIN_CPU); load $(load)"
 
 # ---------------------------------------------------------------- 2. the bed's parameters (bench_bed)
 P=$("$BENCH_BED" --grains 100 --steps 0 --settle-steps 0 --dt "$DT") || die "bench_bed failed: $P"
@@ -256,7 +263,7 @@ lmp_timed() {  # lmp_timed N REP -> "ns_per_particle_step cpu_ns bytes_per_parti
     echo "fix floor all wall/gran $WALL zplane 0 NULL wiggle z $AMP $(calc "printf \"%.17g\", 1 / $FREQ")"
     echo "timestep $DT"; echo "thermo $SETTLE"; echo "run $SETTLE"; echo "thermo $k"; echo "run $k"
   } >"$in"
-  lmp -in "$in" -log "$log" -echo none -nocite >/dev/null 2>&1 || die "LAMMPS timed run failed: $(grep -m3 -E 'ERROR|Illegal' "$log")"
+  pin lmp -in "$in" -log "$log" -echo none -nocite >/dev/null 2>&1 || die "LAMMPS timed run failed: $(grep -m3 -E 'ERROR|Illegal' "$log")"
   awk -v n="$n" -v k="$k" '/^Per MPI rank memory/ { mem = $(NF - 1) } /^Loop time of/ { loop = $4 } / CPU use with / { cpu = $1 + 0 } /^Neighbor list builds/ { nb = $NF }
     /^ *Step/ { on = 1; next } /^Loop/ { on = 0 } on && NF == 4 { a = $2; p = $4 }
     END { printf "%.2f %.2f %.0f %d %d %d\n", loop / (k * n) * 1e9, loop * cpu / 100 / (k * n) * 1e9, mem * 1048576 / n, p, a, nb }' "$log"
@@ -275,8 +282,9 @@ for rep in $(seq 1 "$REPS"); do
     threads="1"; [ "$n" = "$THREAD_N" ] && threads="1 2"
     for t in $threads; do
       l0=$(load)
-      if J=$("$BENCH_BED" --read-lammps-data "${SETTLED[$n]}" --threads "$t" --settle-steps "$SETTLE" --steps "$k" \
-               --dt "$DT" --integrator "$INTEGRATOR" 2>&1); then
+      run=(); [ "$t" = 1 ] && run=(pin)
+      if J=$("${run[@]}" "$BENCH_BED" --read-lammps-data "${SETTLED[$n]}" --threads "$t" --settle-steps "$SETTLE" \
+               --steps "$k" --dt "$DT" --integrator "$INTEGRATOR" 2>&1); then
         ns=$(jget ns_per_particle_step "$J"); cns=$(jget cpu_ns_per_particle_step "$J")
         RES[sd$t,$n]+="$ns "; RES[sdc$t,$n]+="$cns "; RES[sdb$t,$n]=$(jget bytes_per_particle "$J")
         echo "$J" >>"$WORK/bench_bed.jsonl"

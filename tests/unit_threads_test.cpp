@@ -228,3 +228,30 @@ TEST(Threads, ThreadedForcesMatchTheSerialLoop) {
 }
 
 }  // namespace
+
+// The threaded loop checks its own blocks for NaN and inf (each thread sums
+// its grains' forces and positions): an overflowing force stops a threaded
+// run with the serial run's diagnostic, at the same step.
+TEST(Threads, NonFiniteForceStopsAThreadedRunAsASerialOne) {
+  const auto crash_step = [](int threads) -> std::string {
+    shakedem::SimulationOptions opt = box_options(threads);
+    opt.parallel_min_grains = 1;
+    Simulation<3> sim(opt);
+    // Overlapping by R and closing at 2e307 m/s: the dissipative Hertz term
+    // rho sqrt(xi) A_d dxi/dt overflows to inf at the first evaluation.
+    sim.add_particle(V3{{0.0, 0.0, 0.0}}, kRadius, 0, V3{{1e307, 0.0, 0.0}});
+    sim.add_particle(V3{{kRadius, 0.0, 0.0}}, kRadius, 0, V3{{-1e307, 0.0, 0.0}});
+    try {
+      sim.initialize();
+      EXPECT_EQ(sim.runs_parallel(), threads > 1);
+      sim.run(10);
+    } catch (const shakedem::SimulationError& e) {
+      EXPECT_EQ(sim.runs_parallel(), threads > 1);
+      return e.what();
+    }
+    return "no error";
+  };
+  const std::string serial = crash_step(1), threaded = crash_step(2);
+  EXPECT_NE(serial.find("non-finite position or force"), std::string::npos) << serial;
+  EXPECT_EQ(threaded, serial);
+}

@@ -273,7 +273,7 @@ class Simulation {
     if (needs_rebuild()) rebuild_pairs();
     if (axial_) std::visit([this](const auto& nl) { axial_contact_loop(nl); }, normal_);
     else std::visit([this](const auto& nl, const auto& tl) { contact_loop(nl, tl); }, normal_, tangential_);
-    check_sanity(t);
+    check_sanity(t, !axial_ && parallel_);
   }
 
   // --- observation ---------------------------------------------------------
@@ -547,18 +547,33 @@ class Simulation {
     for (std::size_t w = 0; w < walls_.size(); ++w)
       if (std::abs(wall_kin_[w].position_m - wall_level_at_build_[w]) > 0.5 * skin_) return true;
     const double limit2 = 0.25 * skin_ * skin_;
+    double worst = 0.0;  // the largest squared displacement: max is exact in any order
+    if (parallel_) {
+      // Each thread reads its own block, whose lines it wrote in the
+      // predictor: one core reading all of them would pull them across.
+      const int nt = threads_;
+#pragma omp parallel num_threads(nt) reduction(max : worst)
+      for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads())
+        worst = std::max(worst, max_displacement2(part_[t], part_[t + 1]));
+    } else {
+      worst = max_displacement2(0, s_.n);
+    }
+    return worst > limit2;
+  }
+  // The largest squared displacement since the last build of grains [a, e) [m^2].
+  double max_displacement2(std::size_t a, std::size_t e) const {
     const std::size_t n = s_.n;
     const double* __restrict p = s_.pos.data();
     const double* __restrict p0 = pos_at_build_.data();
     double worst = 0.0;  // no early exit: the loop vectorizes
     if (axial_) {
       const std::size_t k0 = (D - 1) * n;
-      for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t i = a; i < e; ++i) {
         const double dx = p[k0 + i] - p0[k0 + i];
         worst = std::max(worst, dx * dx);
       }
     } else {
-      for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t i = a; i < e; ++i) {
         double d2 = 0.0;
         for (int d = 0; d < D; ++d) {
           const double dx = p[d * n + i] - p0[d * n + i];
@@ -567,7 +582,7 @@ class Simulation {
         worst = std::max(worst, d2);
       }
     }
-    return worst > limit2;
+    return worst;
   }
 
   void rebuild_pairs() {
@@ -977,8 +992,8 @@ class Simulation {
     const std::size_t nb = bnd_.size(), nw = walls_.size();
     const int nt = threads_;
     std::size_t contacts = 0;
-    double max_rel = 0.0;
-#pragma omp parallel num_threads(nt) reduction(+ : contacts) reduction(max : max_rel)
+    double max_rel = 0.0, finite = 0.0;
+#pragma omp parallel num_threads(nt) reduction(+ : contacts, finite) reduction(max : max_rel)
     {
 #pragma omp for schedule(static)
       for (std::size_t b = 0; b < nb; ++b) {
@@ -1003,10 +1018,25 @@ class Simulation {
           const std::size_t* wp = wall_part_.data() + w * (static_cast<std::size_t>(nt) + 1);
           block_walls(nl, tl, w, wp[t], wp[t + 1], contacts, max_rel);
         }
+        finite += block_finite_sum(a, e);
       }
     }
     contacts_ = contacts;
     max_rel_overlap_ = max_rel;
+    threaded_finite_check_ = finite;
+  }
+
+  // Sum of the forces and positions of grains [a, e): NaN or inf if any is.
+  double block_finite_sum(std::size_t a, std::size_t e) const {
+    const std::size_t n = s_.n;
+    const double* __restrict f = s_.force.data();
+    const double* __restrict x = s_.pos.data();
+    double sum = 0.0;
+    for (int d = 0; d < D; ++d) {
+#pragma omp simd reduction(+ : sum)
+      for (std::size_t i = a; i < e; ++i) sum += f[d * n + i] + x[d * n + i];
+    }
+    return sum;
   }
 
   bool pair_touches(std::size_t k) const {
@@ -1084,9 +1114,13 @@ class Simulation {
 
   // NaN anywhere, or an overlap far outside the contact law's validity, stops
   // the run with a diagnostic instead of producing garbage.
-  void check_sanity(double t) const {
+  // threaded: the threaded loop summed each block's forces and positions
+  // into threaded_finite_check_ (each thread its own, as for needs_rebuild).
+  void check_sanity(double t, bool threaded = false) const {
     double sum = chain_finite_check_;  // NaN or inf if any term is: the order of the sum does not matter
-    if (!chain_) {
+    if (threaded) {
+      sum = threaded_finite_check_;
+    } else if (!chain_) {
       const std::size_t k0 = first_moving_component() * s_.n;
       const double* __restrict f = s_.force.data();
       const double* __restrict x = s_.pos.data();
@@ -1167,6 +1201,7 @@ class Simulation {
   std::vector<double> chain_rho_, chain_m_eff_, chain_inv_rmin_;  // chain mode: pair (k, k+1)
   std::vector<double> chain_fn_, weight_;
   double chain_finite_check_ = 0.0;  // chain mode: the kernel's sum for check_sanity
+  double threaded_finite_check_ = 0.0;  // the threaded loop's sum for check_sanity
   double time_ = 0.0, t_origin_ = 0.0;
   std::int64_t step_ = 0;
   std::size_t contacts_ = 0;
