@@ -447,3 +447,45 @@ TEST(PairSearchOption, UnknownKeywordIsRefused) {
 }
 
 }  // namespace
+
+// Identical grains keep one set of pair coefficients instead of one per listed
+// pair: a pile of identical spheres gives the same bits as the same pile with
+// one far-away sphere of another radius added (which makes every pair carry
+// its own coefficients).
+TEST(PairCoefficients, KeptOnceForIdenticalGrainsGiveTheSameBits) {
+  const auto run_pile = [](bool odd_one) {
+    shakedem::SimulationOptions opt;
+    opt.dt_s = 1e-7;
+    opt.gravity_m_s2 = 0.0;
+    shakedem::Simulation<3> sim(opt);
+    const double r = 1e-3, a = 2.0 * r * (1.0 - 1e-3);
+    std::uint32_t seed = 11u;
+    const auto uniform = [&seed] {
+      seed = seed * 1664525u + 1013904223u;
+      return static_cast<double>(seed >> 8) / 16777216.0 - 0.5;
+    };
+    for (int k = 0; k < 48; ++k) {
+      const shakedem::Vec<3> x{{(k % 4) * a, (k / 4 % 4) * a, (k / 16) * a}};
+      sim.add_particle(x, r, 0, shakedem::Vec<3>{{0.2 * uniform(), 0.2 * uniform(), 0.2 * uniform()}},
+                       shakedem::Vec<3>{{50.0 * uniform(), 50.0 * uniform(), 50.0 * uniform()}});
+    }
+    if (odd_one) sim.add_particle(shakedem::Vec<3>{{1.0, 1.0, 1.0}}, 1.5 * r, 0);
+    sim.initialize();
+    sim.run(300);
+    const auto& p = sim.state().pos;
+    std::vector<double> first;  // the 48 spheres' positions, component by component
+    for (int d = 0; d < 3; ++d)
+      first.insert(first.end(), p.begin() + d * static_cast<long>(sim.size()),
+                   p.begin() + d * static_cast<long>(sim.size()) + 48);
+    return std::pair{first, sim.identical_grains()};
+  };
+  const auto [same, once] = run_pile(false);
+  const auto [mixed, per_pair] = run_pile(true);
+  EXPECT_TRUE(once);
+  EXPECT_FALSE(per_pair);
+  ASSERT_EQ(same.size(), mixed.size());
+  long differ = 0;
+  for (std::size_t k = 0; k < same.size(); ++k) differ += same[k] != mixed[k];
+  EXPECT_EQ(differ, 0);
+  EXPECT_NE(same[0], 0.0);  // the pile moved
+}

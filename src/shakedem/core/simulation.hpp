@@ -256,6 +256,9 @@ class Simulation {
   int threads() const { return threads_; }
   // Whether the general contact loop and the integrator run on threads_ threads.
   bool runs_parallel() const { return parallel_; }
+  // Whether every grain has the same radius, mass and material (the pair
+  // coefficients are then kept once, not per listed pair).
+  bool identical_grains() const { return uniform_pairs_; }
   void advance_time() {
     ++step_;
     time_ = t_origin_ + static_cast<double>(step_) * opt_.dt_s;  // no drift from summing dt
@@ -434,7 +437,14 @@ class Simulation {
     pos_at_build_.assign(D * n, 0.0);
     wall_kin_.assign(walls_.size(), Kinematics{});
     pairs_.reserve(4 * n);
-    pair_coef_.reserve(4 * n);
+    // Identical grains (one radius, one mass, one material): every pair has
+    // the same coefficients, kept once (coef_mask_ = 0) instead of streamed
+    // with the list (16 B per pair every step).
+    uniform_pairs_ = n > 0;
+    for (std::size_t i = 1; i < n && uniform_pairs_; ++i)
+      uniform_pairs_ = s_.radius[i] == s_.radius[0] && s_.mass[i] == s_.mass[0] && s_.material[i] == s_.material[0];
+    coef_mask_ = uniform_pairs_ ? 0 : ~std::size_t{0};
+    pair_coef_.reserve(uniform_pairs_ ? 1 : 4 * n);
     pair_inv_rmin_.reserve(4 * n);
     pair_row_.assign(n + 1, 0);
     if (history_) {
@@ -598,10 +608,12 @@ class Simulation {
     pairs_.clear();
     search_->build(s_.pos.data(), s_.radius.data(), s_.n, skin_, pairs_);
     // The pair coefficients (a sqrt and two divisions each) once per build, not per step.
-    pair_coef_.resize(pairs_.size());
+    // Identical grains: one entry, the same function of the same inputs (so the same bits).
+    pair_coef_.resize(uniform_pairs_ ? 1 : pairs_.size());
+    if (uniform_pairs_) pair_coef_[0] = pair_coefficients(0, 0);
     pair_inv_rmin_.resize(axial_ ? pairs_.size() : 0);  // the axial loop's; the others use inv_radius_
     for (std::size_t k = 0; k < pairs_.size(); ++k) {
-      pair_coef_[k] = pair_coefficients(pairs_[k].i, pairs_[k].j);
+      if (!uniform_pairs_) pair_coef_[k] = pair_coefficients(pairs_[k].i, pairs_[k].j);
       if (axial_) pair_inv_rmin_[k] = 1.0 / std::min(s_.radius[pairs_[k].i], s_.radius[pairs_[k].j]);
     }
     // Rows of the list by first grain (both searches list the pairs sorted by
@@ -702,7 +714,7 @@ class Simulation {
       if (xi <= 0.0) continue;
       const double nrm = std::copysign(1.0, d);
       const double rate = (vy[i] - vy[j]) * nrm;
-      const double fn = nl.force(pair_coef_[k], xi, rate);
+      const double fn = nl.force(pair_coef(k), xi, rate);
       const double fi = -(nrm * fn);
       fy[i] += fi;
       fy[j] += -fi;
@@ -824,7 +836,7 @@ class Simulation {
     const A wi = s_.angular_velocity(i), wj = s_.angular_velocity(j);
     const V vrel = vi - vj;  // of i relative to j [m/s]
     const double rate = dot(vrel, nrm);  // dxi/dt [m/s]
-    const double fn = nl.force(pair_coef_[k], xi, rate);
+    const double fn = nl.force(pair_coef(k), xi, rate);
     // Contact-point velocity of i relative to j: lever +R_i n on i, -R_j n on j;
     // its tangential part v_t = v_c - (v_c . n) n sets the direction of F_t.
     // w_i x (R_i n) + w_j x (R_j n) = (R_i w_i + R_j w_j) x n: one cross product.
@@ -833,7 +845,7 @@ class Simulation {
     const V vt = vc - nrm * dot(vc, nrm);
     V ft;  // capped by mu max(F_n, 0)
     if constexpr (TL::kHistory)
-      ft = tl.template force<D>(vt, std::max(fn, 0.0), nrm, nl.stiffness(pair_coef_[k], xi), hist_dt_, pair_hist_[k]);
+      ft = tl.template force<D>(vt, std::max(fn, 0.0), nrm, nl.stiffness(pair_coef(k), xi), hist_dt_, pair_hist_[k]);
     else
       ft = tl.template force<D>(vt, std::max(fn, 0.0));
     fi = ft - nrm * fn;
@@ -1162,7 +1174,10 @@ class Simulation {
   std::vector<Kinematics> wall_kin_;
   State<D> s_;
   std::vector<Pair> pairs_;
-  std::vector<PairCoefficients> pair_coef_;  // parallel to pairs_
+  std::vector<PairCoefficients> pair_coef_;  // parallel to pairs_, or one entry for identical grains
+  bool uniform_pairs_ = false;               // every grain has the same radius, mass and material
+  std::size_t coef_mask_ = ~std::size_t{0};  // pair_coef(k) = pair_coef_[k & coef_mask_]: 0 for identical grains
+  const PairCoefficients& pair_coef(std::size_t k) const { return pair_coef_[k & coef_mask_]; }
   std::vector<double> pair_inv_rmin_;        // 1 / min(R_i, R_j), parallel to pairs_ (axial mode)
   std::vector<double> inv_radius_;           // 1 / R_i per grain [1/m]
   std::vector<PairCoefficients> wall_coef_;  // [w * n + i]
