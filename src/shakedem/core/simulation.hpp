@@ -227,7 +227,8 @@ class Simulation {
     return static_cast<std::int64_t>(std::abs(q - r) <= 1e-9 * std::max(1.0, r) ? r : std::ceil(q));
   }
 
-  // --- used by the integrators -------------------------------------------
+  // --- used by the integrators (only they write the State: Gear-5 keeps the
+  // next step's prediction between steps, so a change made between steps would be lost)
   State<D>& state() { return s_; }
   double dt() const { return opt_.dt_s; }
   // Axial mode: every grain on one vertical line, at rest sideways, not

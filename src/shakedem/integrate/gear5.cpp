@@ -20,19 +20,28 @@ __attribute__((target_clones("avx2", "default"))) void gear5_predict(double* __r
   }
 }
 
-// Corrector: Delta = (dt^2/2) a - r2_predicted; r_k += c_k Delta.
-__attribute__((target_clones("avx2", "default"))) void gear5_correct(double* __restrict x, double* __restrict v, double* __restrict r2, double* __restrict r3,
-                   double* __restrict r4, const double* __restrict f, const double* __restrict inv_m, std::size_t n,
-                   const double* c, double dt, double h2) {
+// Corrector: Delta = (dt^2/2) a - r2_predicted; r_k += c_k Delta; then the
+// predictor of the next step on the corrected values (in registers), the same
+// expressions as gear5_predict, so the same bits as two passes.
+__attribute__((target_clones("avx2", "default"))) void gear5_correct_predict(
+    double* __restrict x, double* __restrict v, double* __restrict xc, double* __restrict vc, double* __restrict r2,
+    double* __restrict r3, double* __restrict r4, const double* __restrict f, const double* __restrict inv_m,
+    std::size_t n, const double* c, double dt, double h2) {
   const double c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3], c4 = c[4];
   const double inv_dt = 1.0 / dt;
   for (std::size_t i = 0; i < n; ++i) {
     const double delta = h2 * f[i] * inv_m[i] - r2[i];
-    x[i] += c0 * delta;
-    v[i] += c1 * delta * inv_dt;
-    r2[i] += c2 * delta;
-    r3[i] += c3 * delta;
-    r4[i] += c4 * delta;
+    const double x1 = x[i] + c0 * delta;
+    const double v1 = v[i] + c1 * delta * inv_dt;
+    const double q2 = r2[i] + c2 * delta, q3 = r3[i] + c3 * delta, q4 = r4[i] + c4 * delta;
+    xc[i] = x1;
+    vc[i] = v1;
+    r4[i] = q4;
+    const double r1 = v1 * dt;
+    x[i] = x1 + (r1 + q2 + q3 + q4);
+    v[i] = (r1 + 2.0 * q2 + 3.0 * q3 + 4.0 * q4) * inv_dt;
+    r2[i] = q2 + 3.0 * q3 + 6.0 * q4;
+    r3[i] = q3 + 4.0 * q4;
   }
 }
 

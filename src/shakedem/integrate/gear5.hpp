@@ -10,7 +10,11 @@
 // c = (c0, 3/4, 1, 1/2, 1/12); c0 = 19/90 (Gear's value for forces that depend
 // on velocity, the paper's eq. 24) by default, 19/120 (the textbook value for
 // position-only forces) selectable. r0 and r1 / dt live in the State as
-// positions and velocities; r2..r4 are kept here.
+// positions and velocities; r2..r4 are kept here. The correction of one step
+// and the prediction of the next are one pass (the prediction goes to spare
+// arrays that are swapped in at the next step), so between steps the State
+// holds the corrected values. Only the integrators write the State: a change
+// made to it between two steps would be lost (the next prediction is made).
 #pragma once
 
 #include <algorithm>
@@ -22,12 +26,16 @@
 
 namespace shakedem {
 
-// The two loops of a step over m contiguous values, compiled out of line in
+// The loops of a step over m contiguous values, compiled out of line in
 // gear5.cpp (restrict pointers: the arrays never alias, and the loops vectorize).
+// The predictor alone runs at the first step only; afterwards every step ends
+// with the fused corrector + next predictor.
 void gear5_predict(double* x, double* v, double* r2, double* r3, const double* r4, std::size_t m, double dt);
-// f, inv_m, x, ... for n grains of one component; c = (c0, ..., c4).
-void gear5_correct(double* x, double* v, double* r2, double* r3, double* r4, const double* f, const double* inv_m,
-                   std::size_t n, const double* c, double dt, double h2);
+// Both in one pass: the corrector of one step (x, v in: the prediction;
+// corrected values out to xc, vc) and the predictor of the next (out to x, v,
+// r2, r3); r4 corrected in place.
+void gear5_correct_predict(double* x, double* v, double* xc, double* vc, double* r2, double* r3, double* r4,
+                           const double* f, const double* inv_m, std::size_t n, const double* c, double dt, double h2);
 
 inline constexpr double kGearC0VelocityDependent = 19.0 / 90.0;
 inline constexpr double kGearC0Textbook = 19.0 / 120.0;
@@ -47,6 +55,13 @@ class Gear5 {
     const double h2 = 0.5 * sim.dt() * sim.dt();
     init_block(tr_, s.force, s.inv_mass, s.n, h2);
     init_block(rot_, s.torque, s.inv_inertia, s.n, h2);
+    // The spare arrays start as copies, so the components that never move
+    // (axial mode) hold the same values in both.
+    tr_.x = s.pos;
+    tr_.v = s.vel;
+    rot_.x = s.angle;
+    rot_.v = s.angvel;
+    predicted_ = false;
   }
 
   template <class Sim>
@@ -66,24 +81,53 @@ class Gear5 {
     // Threads: every thread updates the grains of its block of the contact
     // loop (Simulation::thread_block), all components, so each core keeps
     // working on the cache lines it wrote; any split gives the same bits.
-    for_each_block(sim, nt, s.n, [&](std::size_t a, std::size_t e) {
-      for (std::size_t base = t0; base < t1; base += s.n) predict_range(tr_, s.pos, s.vel, base + a, base + e, dt);
-      for (std::size_t base = 0; base < r1; base += s.n) predict_range(rot_, s.angle, s.angvel, base + a, base + e, dt);
-    });
+    // The prediction for this step: made at the end of the last one (the
+    // fused pass below), or, at the first step, now.
+    if (predicted_) {
+      swap_in(s, rot);
+    } else {
+      for_each_block(sim, nt, s.n, [&](std::size_t a, std::size_t e) {
+        for (std::size_t base = t0; base < t1; base += s.n) predict_range(tr_, s.pos, s.vel, base + a, base + e, dt);
+        for (std::size_t base = 0; base < r1; base += s.n)
+          predict_range(rot_, s.angle, s.angvel, base + a, base + e, dt);
+      });
+    }
     sim.compute_forces(sim.time() + dt);
+    // One pass: this step's corrector, written to the spare arrays, and the
+    // next step's predictor from the corrected values (still in registers),
+    // written over the State's; then the two swap, so that observers see the
+    // corrected state between steps. The same operations as a corrector pass
+    // followed by a predictor pass, so the same bits, with one pass over the
+    // state instead of two.
     for_each_block(sim, nt, s.n, [&](std::size_t a, std::size_t e) {
       for (std::size_t base = t0; base < t1; base += s.n)
-        correct_range(tr_, s.pos, s.vel, s.force, s.inv_mass, base, a, e, dt, h2);
+        correct_predict_range(tr_, s.pos, s.vel, s.force, s.inv_mass, base, a, e, dt, h2);
       for (std::size_t base = 0; base < r1; base += s.n)
-        correct_range(rot_, s.angle, s.angvel, s.torque, s.inv_inertia, base, a, e, dt, h2);
+        correct_predict_range(rot_, s.angle, s.angvel, s.torque, s.inv_inertia, base, a, e, dt, h2);
     });
+    swap_in(s, rot);
+    predicted_ = true;
     sim.advance_time();
   }
 
  private:
+  // r2..r4 (between steps: r2 and r3 of the next prediction, r4 corrected),
+  // and the spare positions and velocities (between steps: the next prediction).
   struct Block {
-    std::vector<double> r2, r3, r4;
+    std::vector<double> r2, r3, r4, x, v;
   };
+
+  // Exchanges the State's positions and velocities (and rotations when they
+  // move) with the spare ones, without copying.
+  template <class State>
+  void swap_in(State& s, bool rot) {
+    s.pos.swap(tr_.x);
+    s.vel.swap(tr_.v);
+    if (rot) {
+      s.angle.swap(rot_.x);
+      s.angvel.swap(rot_.v);
+    }
+  }
 
   static void init_block(Block& b, const std::vector<double>& f, const std::vector<double>& inv_m, std::size_t n,
                          double h2) {
@@ -99,18 +143,20 @@ class Gear5 {
     if (k1 <= k0) return;
     gear5_predict(x.data() + k0, v.data() + k0, b.r2.data() + k0, b.r3.data() + k0, b.r4.data() + k0, k1 - k0, dt);
   }
-  // Grains a .. e of the component starting at value `base`.
-  void correct_range(Block& b, std::vector<double>& x, std::vector<double>& v, const std::vector<double>& f,
-                     const std::vector<double>& inv_m, std::size_t base, std::size_t a, std::size_t e, double dt,
-                     double h2) const {
+  // Grains a .. e of the component starting at value `base`: corrected into
+  // b.x, b.v (r4 in place), next prediction into x, v, r2, r3.
+  void correct_predict_range(Block& b, std::vector<double>& x, std::vector<double>& v, const std::vector<double>& f,
+                             const std::vector<double>& inv_m, std::size_t base, std::size_t a, std::size_t e,
+                             double dt, double h2) const {
     if (e <= a) return;
     const std::size_t o = base + a;
-    gear5_correct(x.data() + o, v.data() + o, b.r2.data() + o, b.r3.data() + o, b.r4.data() + o, f.data() + o,
-                  inv_m.data() + a, e - a, c_.data(), dt, h2);
+    gear5_correct_predict(x.data() + o, v.data() + o, b.x.data() + o, b.v.data() + o, b.r2.data() + o,
+                          b.r3.data() + o, b.r4.data() + o, f.data() + o, inv_m.data() + a, e - a, c_.data(), dt, h2);
   }
 
   std::array<double, 5> c_;
   Block tr_, rot_;
+  bool predicted_ = false;  // the State's positions and velocities hold this step's prediction
 };
 
 }  // namespace shakedem
