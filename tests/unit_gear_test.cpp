@@ -216,4 +216,42 @@ TEST(Gear5, CoefficientIsValidated) {
   for (double bad : {0.0, -0.1, 1.0, std::nan("")}) EXPECT_THROW(Gear5{bad}, shakedem::ParameterError) << bad;
 }
 
+// Gear5 does a step's correction and the next step's prediction in one pass,
+// keeping the prediction in spare arrays between steps. Observed between steps
+// (as every observer does), the State must hold the corrected values of the
+// plain scheme: predict, evaluate, correct, written out here step by step with
+// the same operations (so the comparison is exact), on the damped, forced
+// oscillator.
+TEST(Gear5, BetweenStepsTheStateIsThePlainSchemesCorrectedState) {
+  const Oscillator o{1.0, 0.3, true};
+  const double dt = 0.01, h2 = 0.5 * dt * dt, inv_dt = 1.0 / dt;
+  const double c[5] = {19.0 / 90.0, 3.0 / 4.0, 1.0, 1.0 / 2.0, 1.0 / 12.0};
+  TinySim sim(o, dt, 0.2, -0.1);
+  sim.compute_forces(0.0);
+  Gear5 gear;
+  gear.initialize(sim);
+  // The reference: x, v and r2, r3, r4 of the one translational value.
+  double x = 0.2, v = -0.1, r2 = h2 * sim.state().force[0], r3 = 0.0, r4 = 0.0;
+  for (int step = 1; step <= 200; ++step) {
+    gear.step(sim);
+    const double r1 = v * dt;
+    x += r1 + r2 + r3 + r4;
+    v = (r1 + 2.0 * r2 + 3.0 * r3 + 4.0 * r4) * inv_dt;
+    r2 = r2 + 3.0 * r3 + 6.0 * r4;
+    r3 = r3 + 4.0 * r4;
+    const double t = (step - 1) * dt + dt, w = o.omega, z = o.zeta;  // as Gear5: time() + dt
+    double f = -w * w * x - 2.0 * z * w * v;  // as TinySim::compute_forces, term by term
+    f += sin6_d2(w, t) + 2.0 * z * w * sin6_d1(w, t) + w * w * sin6(w, t);
+    const double delta = h2 * f * 1.0 - r2;
+    x += c[0] * delta;
+    v += c[1] * delta * inv_dt;
+    r2 += c[2] * delta;
+    r3 += c[3] * delta;
+    r4 += c[4] * delta;
+    ASSERT_EQ(sim.state().pos[0], x) << "step " << step;
+    ASSERT_EQ(sim.state().vel[0], v) << "step " << step;
+  }
+  EXPECT_NE(x, 0.2);
+}
+
 }  // namespace
