@@ -1031,7 +1031,7 @@ class Simulation {
           const std::size_t* wp = wall_part_.data() + w * (static_cast<std::size_t>(nt) + 1);
           block_walls(nl, tl, w, wp[t], wp[t + 1], contacts, max_rel);
         }
-        finite += block_finite_sum(a, e);
+        finite += finite_sum(0, a, e);
       }
     }
     contacts_ = contacts;
@@ -1039,13 +1039,14 @@ class Simulation {
     threaded_finite_check_ = finite;
   }
 
-  // Sum of the forces and positions of grains [a, e): NaN or inf if any is.
-  double block_finite_sum(std::size_t a, std::size_t e) const {
+  // Sum of the forces and positions of grains [a, e), components d0 .. D-1:
+  // NaN or inf if any is (check_sanity; the threaded loop, per block).
+  double finite_sum(std::size_t d0, std::size_t a, std::size_t e) const {
     const std::size_t n = s_.n;
     const double* __restrict f = s_.force.data();
     const double* __restrict x = s_.pos.data();
     double sum = 0.0;
-    for (int d = 0; d < D; ++d) {
+    for (std::size_t d = d0; d < static_cast<std::size_t>(D); ++d) {
 #pragma omp simd reduction(+ : sum)
       for (std::size_t i = a; i < e; ++i) sum += f[d * n + i] + x[d * n + i];
     }
@@ -1134,12 +1135,7 @@ class Simulation {
     if (threaded) {
       sum = threaded_finite_check_;
     } else if (!chain_) {
-      const std::size_t k0 = first_moving_component() * s_.n;
-      const double* __restrict f = s_.force.data();
-      const double* __restrict x = s_.pos.data();
-      const std::size_t end = s_.pos.size();
-#pragma omp simd reduction(+ : sum)
-      for (std::size_t k = k0; k < end; ++k) sum += f[k] + x[k];
+      sum = finite_sum(first_moving_component(), 0, s_.n);
     }
     if (!std::isfinite(sum)) {
       std::size_t bad = 0;
