@@ -226,6 +226,13 @@ void BedOptions::add_to(CLI::App& cmd, bool with_search) {
                                    "bed: settled when the translational kinetic energy per grain < this x m g R (default 1e-9)");
   o_settle_max = cmd.add_option("--settle-max-time", settle_max_time_s,
                                 "bed: give up settling after this simulated time [s] (default 10)");
+  o_compaction_periods = cmd.add_option(
+      "--compaction-periods", compaction_periods,
+      "bed: after settling, the floor wiggles this many periods, then the bed settles again (default 20; 0: none)");
+  o_compaction_gamma = cmd.add_option("--compaction-gamma", compaction_gamma,
+                                      "bed: the compaction's Gamma = A w^2 / g (default 2)");
+  o_compaction_amplitude = cmd.add_option("--compaction-amplitude", compaction_amplitude_m,
+                                          "bed: the compaction's amplitude A [m] (default 0.001)");
   o_ramp_periods = cmd.add_option("--ramp-periods", ramp_periods, "bed: envelope length [drive periods] (default 3)");
   if (with_search) {
     o_scan = cmd.add_option("--scan-step", scan_step_hz, "bed: upward scan step [Hz] (default 2)");
@@ -252,7 +259,8 @@ void BedOptions::validate(const ScenarioOptions& so, const CLI::Option* column_o
     return;
   }
   for (const CLI::Option* o : {o_dimension, o_grains, o_radius, o_radius_max, o_width, o_seed, o_threads, o_scan,
-                               o_airborne, o_ramp_periods, o_observe, o_settle_energy, o_settle_max})
+                               o_airborne, o_ramp_periods, o_observe, o_settle_energy, o_settle_max,
+                               o_compaction_periods, o_compaction_gamma, o_compaction_amplitude})
     if (o && o->count() > 0)
       throw ParameterError(fmt::format("{}: only with --scenario bed", o->get_name()));
 }
@@ -280,6 +288,16 @@ BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& so) const {
   if (given(o_seed)) m.bed.seed = seed;
   if (given(o_settle_energy)) require_positive("--settle-energy", settle_energy, ""), m.bed.settle_energy_fraction = settle_energy;
   if (given(o_settle_max)) require_positive("--settle-max-time", settle_max_time_s, "s"), m.bed.settle_max_time_s = settle_max_time_s;
+  if (given(o_compaction_periods)) {
+    if (compaction_periods < 0)
+      parameter_fail("--compaction-periods", compaction_periods, "", "must be an integer >= 0 (0: no compaction)");
+    m.bed.compaction_periods = compaction_periods;
+  }
+  if (given(o_compaction_gamma))
+    require_positive("--compaction-gamma", compaction_gamma, ""), m.bed.compaction_gamma = compaction_gamma;
+  if (given(o_compaction_amplitude))
+    require_positive("--compaction-amplitude", compaction_amplitude_m, "m"),
+        m.bed.compaction_amplitude_m = compaction_amplitude_m;
   if (given(o_threads)) {
     if (threads < 0) parameter_fail("--threads", threads, "", "must be an integer >= 0 (0: all cores)");
     m.sim.threads = threads;

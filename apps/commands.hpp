@@ -54,10 +54,13 @@ struct BedOptions {
   std::string cache_dir = "results/cache";
   double scan_step_hz = 0, airborne_threshold = 0, ramp_periods = 0, observe_periods = 0;
   double settle_energy = 0, settle_max_time_s = 0;
+  int compaction_periods = 0;
+  double compaction_gamma = 0, compaction_amplitude_m = 0;
   CLI::Option *o_dimension = nullptr, *o_grains = nullptr, *o_radius = nullptr, *o_radius_max = nullptr,
               *o_width = nullptr, *o_seed = nullptr, *o_threads = nullptr, *o_scan = nullptr, *o_airborne = nullptr,
               *o_ramp_periods = nullptr, *o_observe = nullptr, *o_settle_energy = nullptr,
-              *o_settle_max = nullptr;
+              *o_settle_max = nullptr, *o_compaction_periods = nullptr, *o_compaction_gamma = nullptr,
+              *o_compaction_amplitude = nullptr;
   void add_to(CLI::App& cmd, bool with_search);
   bool bed() const { return scenario == "bed"; }  // after validate()
   // The --scenario keyword; bed-only options without it; and with it the

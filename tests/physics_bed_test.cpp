@@ -1,5 +1,6 @@
-// The bed scenario (issue 6): a box of grains filled by random placement and
-// settling under gravity.
+// The bed scenario (issue 6): a box of grains filled by random placement,
+// settled under gravity, compacted by vibration (20 periods of the floor at
+// Gamma = 2) and settled again (docs/model.md section 16.2).
 //
 //  1. the settled default bed is at rest: kinetic energy per grain below the
 //     settling threshold (1e-9 m g R) and every speed tiny;
@@ -14,15 +15,19 @@
 //     frictionless one because the Haff-Werner tangential force is viscous,
 //     -min(gamma_t v_t, mu F_n): at rest it vanishes, so a settled bed holds
 //     no static friction and packs like frictionless grains (first
-//     measurement 0.646, above random close packing 0.64 of the issue's range);
+//     measurement 0.646, above random close packing 0.64 of the issue's range).
+//     Compaction by vibration moves a random packing up towards random close
+//     packing (Knight, Fandrich, Lau, Jaeger & Nagel, PRE 51, 3957 (1995)), not
+//     past it: the same bounds hold (measured before / after compaction was
+//     added: 3D 0.641 / 0.648, frictional 0.591 / 0.632, polydisperse 2D
+//     0.847 / 0.849);
 //  3. the settled state is cached: a second settle_bed() loads the file and
 //     gives bit-identical positions without settling;
 //  4. 1 vs 2 threads (per-pair-then-gather force loop forced on): the same
 //     settled bed and the same observables, bit for bit (small 3D bed);
-//  5. the surface-fluidization onset of the default bed (Slow): found, with
-//     Gamma in a broad sanity range [0.5, 2] (the rigid bed leaves the plate
-//     at Gamma = 1; an elastic bed's lightly loaded top may lose contact
-//     earlier, as the paper's column does) and printed.
+//  5. the surface-fluidization onset of the default bed and of a second fill
+//     (Slow): found, with Gamma in (1, 1.05], the window of a rigid bed
+//     (expect_onset_of_a_rigid_bed below), and printed.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -220,9 +225,17 @@ TEST(Bed, OneAndTwoThreadsGiveTheSameObservables) {
   EXPECT_GT(runs[0].periods[1].contacts, 0.0);
 }
 
-TEST(SlowBed, OnsetOfSurfaceFluidizationOfTheDefaultBed) {
-  const SettledBed& s = default_settled();
-  BedModel m = shakedem::default_bed_model();
+// The onset of a compacted bed against the rigid bed. A bed of R = 5 mm steel
+// discs ten layers deep has its lowest elastic mode near 400 Hz (Hertz
+// stiffness at the static load), so at 10-30 Hz it follows the floor as one
+// body: it leaves the floor when the floor's downward acceleration reaches g,
+// Gamma = 1, and a completely inelastic rigid bed is then airborne 5 % of a
+// period (the criterion) at Gamma* = 1.0031, 20 % at Gamma = 1.05 (integrated
+// in docs/model.md section 16.5). So the onset must lie in (1, 1.05]: below 1
+// the floor pushes on the bed all period; at 1.05 a bed still at rest would
+// not be moving with the floor. The uncompacted fill of earlier versions gave
+// Gamma = 0.40 after a change of round-off (a metastable top collapsed).
+void expect_onset_of_a_rigid_bed(const BedModel& m, const SettledBed& s, const char* what) {
   const double amplitude = 1e-3;
   const shakedem::BedOnsetOptions opt;
   const auto t0 = std::chrono::steady_clock::now();
@@ -231,13 +244,26 @@ TEST(SlowBed, OnsetOfSurfaceFluidizationOfTheDefaultBed) {
   for (const auto& run : r.runs)
     std::printf("  f = %.4f Hz: %s, airborne fraction max %.3f\n", run.frequency_hz,
                 run.fluidized ? "fluidized" : "at rest", run.max_airborne_fraction);
-  std::printf("default bed, A = %g m: onset %.4f Hz (not at %.4f Hz), Gamma = %.4f; %zu runs, %.1f s wall\n",
+  std::printf("%s, A = %g m: onset %.4f Hz (not at %.4f Hz), Gamma = %.4f; %zu runs, %.1f s wall\n", what,
               amplitude, r.critical_frequency_hz, r.bracket_low_hz, r.gamma, r.runs.size(), wall);
   ASSERT_TRUE(r.found) << r.note;
   EXPECT_FALSE(std::isnan(r.bracket_low_hz)) << r.note;
   EXPECT_LE(r.critical_frequency_hz - r.bracket_low_hz, opt.tolerance_hz + 1e-12);
-  EXPECT_GE(r.gamma, 0.5);
-  EXPECT_LE(r.gamma, 2.0);
+  EXPECT_GT(r.gamma, 1.0) << what;
+  EXPECT_LE(r.gamma, 1.05) << what;
+}
+
+TEST(SlowBed, OnsetOfSurfaceFluidizationOfTheDefaultBed) {
+  expect_onset_of_a_rigid_bed(shakedem::default_bed_model(), default_settled(), "default bed");
+}
+
+// Another fill (seed 2): the onset belongs to the compacted bed, not to one fill.
+TEST(SlowBed, OnsetOfAnotherFillOfTheDefaultBed) {
+  BedModel m = shakedem::default_bed_model();
+  m.bed.seed = 2;
+  m.cache_dir = test_cache("seed2");
+  std::filesystem::remove_all(m.cache_dir);
+  expect_onset_of_a_rigid_bed(m, shakedem::settle_bed(m), "default bed, seed 2");
 }
 
 }  // namespace

@@ -191,6 +191,19 @@ TEST(BedValidation, BadSpecsNameTheKey) {
   b = BedSpec{};
   b.radius_m = -1e-3;
   expect_rejected(b, "bed.radius_m");
+  b = BedSpec{};
+  b.compaction_periods = -1;
+  expect_rejected(b, "bed.compaction_periods");
+  b = BedSpec{};
+  b.compaction_gamma = 0.0;
+  expect_rejected(b, "bed.compaction_gamma");
+  b = BedSpec{};
+  b.compaction_amplitude_m = -1e-3;
+  expect_rejected(b, "bed.compaction_amplitude_m");
+  b = BedSpec{};
+  b.compaction_periods = 0;
+  b.compaction_gamma = 0.0;  // unused without compaction
+  EXPECT_NO_THROW(shakedem::validate(b));
 }
 
 TEST(BedCache, KeyChangesWithWhatDeterminesTheBed) {
@@ -205,6 +218,15 @@ TEST(BedCache, KeyChangesWithWhatDeterminesTheBed) {
   EXPECT_NE(shakedem::bed_cache_key(o), k);
   o = m;
   o.sim.contact.friction = 0.3;
+  EXPECT_NE(shakedem::bed_cache_key(o), k);
+  o = m;
+  o.bed.compaction_periods = 10;
+  EXPECT_NE(shakedem::bed_cache_key(o), k);
+  o = m;
+  o.bed.compaction_gamma = 1.5;
+  EXPECT_NE(shakedem::bed_cache_key(o), k);
+  o = m;
+  o.bed.compaction_amplitude_m = 2e-3;
   EXPECT_NE(shakedem::bed_cache_key(o), k);
   o = m;
   o.sim.threads = 2;  // results do not depend on it

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <memory>
 #include <numbers>
+#include <numbers>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -57,6 +59,12 @@ void validate(const BedSpec& b) {
   require_positive("bed.settle_energy_fraction", b.settle_energy_fraction, "");
   require_positive("bed.settle_check_s", b.settle_check_s, "s");
   require_positive("bed.settle_max_time_s", b.settle_max_time_s, "s");
+  if (b.compaction_periods < 0)
+    parameter_fail("bed.compaction_periods", b.compaction_periods, "", "must be an integer >= 0 (0: no compaction)");
+  if (b.compaction_periods > 0) {
+    require_positive("bed.compaction_gamma", b.compaction_gamma, "");
+    require_positive("bed.compaction_amplitude_m", b.compaction_amplitude_m, "m");
+  }
 }
 
 BedModel default_bed_model() {
@@ -138,8 +146,11 @@ std::string bed_cache_key(const BedModel& m) {
       c.stiffness_n_m, c.restitution, c.tangential_damping_kg_s, c.friction, m.sim.dt_s, m.sim.gravity_m_s2,
       m.sim.integrator, m.sim.gear_c0, m.sim.skin_fraction);
   // Keys added later are appended only where they matter, so older caches keep their names.
-  const std::string extra =
+  std::string extra =
       c.tangential == CundallStrack::keyword ? fmt::format(" kt={:a}", c.tangential_stiffness_ratio) : "";
+  if (b.compaction_periods > 0)
+    extra += fmt::format(" compaction={} gc={:a} ac={:a}", b.compaction_periods, b.compaction_gamma,
+                         b.compaction_amplitude_m);
   std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64
   for (unsigned char ch : text + extra) {
     h ^= ch;
@@ -247,50 +258,98 @@ double translational_kinetic_energy(const Simulation<D>& sim) {
   return e;
 }
 
+// Runs `sim` until the translational kinetic energy per grain is below
+// `threshold` [J] (checked every b.settle_check_s) and t >= min_time_s [s]
+// of this simulation's time; false if b.settle_max_time_s passes first.
+// `ke` gets the last value checked [J].
+template <int D>
+bool run_until_at_rest(Simulation<D>& sim, const BedSpec& b, double threshold, double min_time_s, double& ke) {
+  const double n = static_cast<double>(sim.size());
+  const std::int64_t every = std::max<std::int64_t>(1, sim.steps_for(b.settle_check_s));
+  const std::int64_t max_steps = sim.steps_for(b.settle_max_time_s);
+  ke = INFINITY;
+  bool settled = false;
+  sim.run(max_steps, [&](const Simulation<D>& s) {
+    if (s.step_count() % every != 0) return true;
+    ke = translational_kinetic_energy(s) / n;
+    settled = s.time() >= min_time_s && ke < threshold;
+    return !settled;
+  });
+  return settled;
+}
+
+template <int D>
+[[noreturn]] void not_settled(const Simulation<D>& sim, const BedSpec& b, double threshold, double ke,
+                              const char* phase) {
+  std::size_t fastest = 0;
+  double vmax = 0;
+  for (std::size_t i = 0; i < sim.size(); ++i)
+    if (const double v = norm(sim.state().velocity(i)); v > vmax) vmax = v, fastest = i;
+  throw SimulationError(fmt::format(
+      "bed: not settled {} after settle_max_time_s = {:g} s (--settle-max-time): kinetic energy per grain {:.3g} J = "
+      "{:.3g} m g R, threshold {:g} m g R (--settle-energy); fastest grain {} at height {:.4g} m, {:.3g} m/s "
+      "(slow impacts are nearly elastic with Hertz-Brilliantov, and rolling spheres lose little energy)",
+      phase, b.settle_max_time_s, ke, ke / (threshold / b.settle_energy_fraction), b.settle_energy_fraction, fastest,
+      sim.state().position(fastest)[D - 1], vmax));
+}
+
+// The grains of `from` (positions, velocities, angular velocities) into `to`.
+template <int D>
+void copy_grains(const Simulation<D>& from, Simulation<D>& to) {
+  const State<D>& s = from.state();
+  for (std::size_t i = 0; i < from.size(); ++i)
+    to.add_particle(s.position(i), s.radius[i], 0, s.velocity(i), s.angular_velocity(i), InertiaShape::sphere);
+}
+
 template <int D>
 SettledBed settle_in(const BedModel& m, SettledBed fill) {
   const BedSpec& b = m.bed;
   SimulationOptions so = m.sim;
   so.report_restitution = false;
-  Simulation<D> sim(so, {b.material});
-  add_box<D>(sim, b.width_m, Drive{});
-  add_grains<D>(sim, fill);
-  sim.initialize();
   const double g = m.sim.gravity_m_s2;
-  const double n = static_cast<double>(fill.size());
   const double threshold = b.settle_energy_fraction * grain_mass(b.radius_m, b.material.density_kg_m3) * g * b.radius_m;
   double top = 0;
   for (std::size_t i = 0; i < fill.size(); ++i) top = std::max(top, fill.z(i) + fill.radius[i]);
   const double t_fall = std::sqrt(2.0 * top / g);
-  const std::int64_t every = std::max<std::int64_t>(1, sim.steps_for(b.settle_check_s));
-  const std::int64_t max_steps = sim.steps_for(b.settle_max_time_s);
+  // 1. The fill falls and comes to rest.
+  Simulation<D> sim(so, {b.material});
+  add_box<D>(sim, b.width_m, Drive{});
+  add_grains<D>(sim, fill);
+  sim.initialize();
   double ke = INFINITY;
-  bool settled = false;
-  sim.run(max_steps, [&](const Simulation<D>& s) {
-    if (s.step_count() % every != 0) return true;
-    ke = translational_kinetic_energy(s) / n;
-    settled = s.time() >= t_fall && ke < threshold;
-    return !settled;
-  });
-  if (!settled) {
-    std::size_t fastest = 0;
-    double vmax = 0;
-    for (std::size_t i = 0; i < sim.size(); ++i)
-      if (const double v = norm(sim.state().velocity(i)); v > vmax) vmax = v, fastest = i;
-    throw SimulationError(fmt::format(
-        "bed: not settled after settle_max_time_s = {:g} s (--settle-max-time): kinetic energy per grain {:.3g} J = "
-        "{:.3g} m g R, threshold {:g} m g R (--settle-energy); fastest grain {} at height {:.4g} m, {:.3g} m/s "
-        "(slow impacts are nearly elastic with Hertz-Brilliantov, and rolling spheres lose little energy)",
-        b.settle_max_time_s, ke, ke / (threshold / b.settle_energy_fraction), b.settle_energy_fraction, fastest,
-        sim.state().position(fastest)[D - 1], vmax));
+  if (!run_until_at_rest(sim, b, threshold, t_fall, ke)) not_settled(sim, b, threshold, ke, "after the fill");
+  double settle_time = sim.time();
+  Simulation<D>* at_rest = &sim;
+  // 2. Compaction: the floor wiggles, s = A_c (1 - cos w_c t) (from rest to
+  // rest in each period), for compaction_periods at Gamma_c = A_c w_c^2 / g,
+  // then a fixed floor again until the grains are at rest.
+  std::optional<Simulation<D>> shaken, calm;
+  if (b.compaction_periods > 0) {
+    DriveSpec ds;
+    ds.kind = "wiggle";
+    ds.amplitude_m = b.compaction_amplitude_m;
+    ds.frequency_hz = std::sqrt(b.compaction_gamma * g / b.compaction_amplitude_m) / (2.0 * std::numbers::pi);
+    shaken.emplace(so, std::vector<Material>{b.material});
+    add_box<D>(*shaken, b.width_m, Drive(ds));
+    copy_grains(sim, *shaken);
+    shaken->initialize();
+    shaken->run(shaken->steps_for(b.compaction_periods / ds.frequency_hz));
+    calm.emplace(so, std::vector<Material>{b.material});
+    add_box<D>(*calm, b.width_m, Drive{});
+    copy_grains(*shaken, *calm);
+    calm->initialize();
+    if (!run_until_at_rest(*calm, b, threshold, 0.0, ke)) not_settled(*calm, b, threshold, ke, "after the compaction");
+    settle_time += shaken->time() + calm->time();
+    at_rest = &*calm;
   }
   SettledBed out;
   out.dimension = D;
-  out.pos = sim.state().pos;
-  out.radius = sim.state().radius;
-  out.settle_time_s = sim.time();
+  out.pos = at_rest->state().pos;
+  out.radius = at_rest->state().radius;
+  out.settle_time_s = settle_time;
   out.kinetic_energy_per_grain_j = ke;
-  for (std::size_t i = 0; i < sim.size(); ++i) out.max_speed_m_s = std::max(out.max_speed_m_s, norm(sim.state().velocity(i)));
+  for (std::size_t i = 0; i < at_rest->size(); ++i)
+    out.max_speed_m_s = std::max(out.max_speed_m_s, norm(at_rest->state().velocity(i)));
   return out;
 }
 

@@ -48,6 +48,12 @@ struct BedSpec {
   double settle_energy_fraction = 1e-9;
   double settle_check_s = 1e-3;    // [s]
   double settle_max_time_s = 10.0; // no settling by then: SimulationError [s]
+  // Compaction after the first settling (0 periods: none): the floor wiggles
+  // s = A_c (1 - cos w_c t) for this many periods at Gamma_c = A_c w_c^2 / g,
+  // then stays still until the grains are at rest again (same criterion).
+  int compaction_periods = 20;
+  double compaction_gamma = 2.0;          // Gamma_c [-]
+  double compaction_amplitude_m = 1e-3;   // A_c [m]
 };
 
 // Refuses a bad spec naming the key (ParameterError, exit 2).
