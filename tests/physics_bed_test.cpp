@@ -16,11 +16,14 @@
 //     -min(gamma_t v_t, mu F_n): at rest it vanishes, so a settled bed holds
 //     no static friction and packs like frictionless grains (first
 //     measurement 0.646, above random close packing 0.64 of the range).
-//     Compaction by vibration moves a random packing up towards random close
-//     packing (Knight, Fandrich, Lau, Jaeger & Nagel, PRE 51, 3957 (1995)), not
-//     past it: the same bounds hold (measured before / after compaction was
-//     added: 3D 0.641 / 0.648, frictional 0.591 / 0.632, polydisperse 2D
-//     0.847 / 0.849);
+//     The spheres are tested poured (compaction_periods = 0), against these
+//     ranges of poured packings: vibration moves a random packing up towards
+//     random close packing (Knight, Fandrich, Lau, Jaeger & Nagel, PRE 51,
+//     3957 (1995)), so a compacted bed may reach the upper bounds (compacted,
+//     the frictional bed measured 0.632 and 0.634 for two round-offs, poured
+//     0.591 and 0.612). The discs are tested as compacted (the beds the onset
+//     uses); their ranges held (polydisperse 0.849 and 0.838, poured 0.847 and
+//     0.838);
 //  3. the settled state is cached: a second settle_bed() loads the file and
 //     gives bit-identical positions without settling;
 //  4. 1 vs 2 threads (per-pair-then-gather force loop forced on): the same
@@ -155,6 +158,9 @@ double sphere_bed_packing(const std::string& tangential) {
   m.bed.width_m = 0.06;
   m.bed.settle_energy_fraction = 1e-6;  // the geometry is settled long before 1e-9 (the spheres creep, rolling)
   m.sim.contact.tangential = tangential;
+  // Poured, not compacted: the bounds below are those of poured random packings
+  // (vibration moves a packing up towards random close packing: see the header).
+  m.bed.compaction_periods = 0;
   m.cache_dir = test_cache("spheres-" + tangential);
   std::filesystem::remove_all(m.cache_dir);
   const auto t0 = std::chrono::steady_clock::now();

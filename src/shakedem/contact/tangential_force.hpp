@@ -20,13 +20,14 @@ namespace shakedem {
 //   F_t = -sign(v_t) min(gamma_t |v_t|, mu |F_n|)
 // gamma_t [kg/s] viscous tangential damping, mu [-] Coulomb friction. No
 // tangential spring: a contact at rest carries no static friction.
+// The viscous branch is chosen by comparing squares (both sides >= 0), so the
+// square root |v_t| is taken only when sliding.
 template <int D>
 inline Vec<D> haff_werner_force(double gamma_t, double mu, const Vec<D>& vt, double fn_clamped) {
-  const double speed = norm(vt);
-  const double viscous = gamma_t * speed;
+  const double speed2 = dot(vt, vt);
   const double coulomb = mu * fn_clamped;
-  if (viscous <= coulomb) return vt * (-gamma_t);  // also covers v_t = 0
-  return vt * (-coulomb / speed);
+  if (gamma_t * gamma_t * speed2 <= coulomb * coulomb) return vt * (-gamma_t);  // also covers v_t = 0
+  return vt * (-coulomb / std::sqrt(speed2));
 }
 
 struct HaffWerner {

@@ -832,18 +832,22 @@ class Simulation {
     }
     const double dist = std::sqrt(dist2);
     const double xi = reach - dist;  // overlap [m]
-    const V nrm = d * (1.0 / dist);
+    const double inv_dist = 1.0 / dist;
+    const V nrm = d * inv_dist;
     const V vi = s_.velocity(i), vj = s_.velocity(j);
     const A wi = s_.angular_velocity(i), wj = s_.angular_velocity(j);
     const V vrel = vi - vj;  // of i relative to j [m/s]
-    const double rate = dot(vrel, nrm);  // dxi/dt [m/s]
+    // dxi/dt = v_rel . n [m/s], as (v_rel . d) / |d|: the dot product need not
+    // wait for the square root and the division (a shorter dependency chain).
+    const double rate = dot(vrel, d) * inv_dist;
     const double fn = nl.force(pair_coef(k), xi, rate);
     // Contact-point velocity of i relative to j: lever +R_i n on i, -R_j n on j;
     // its tangential part v_t = v_c - (v_c . n) n sets the direction of F_t.
-    // w_i x (R_i n) + w_j x (R_j n) = (R_i w_i + R_j w_j) x n: one cross product.
+    // w_i x (R_i n) + w_j x (R_j n) = (R_i w_i + R_j w_j) x n: one cross product,
+    // perpendicular to n, so v_c . n = v_rel . n = dxi/dt.
     const double ri = s_.radius[i], rj = s_.radius[j];
     const V vc = vrel + cross(wi * ri + wj * rj, nrm);
-    const V vt = vc - nrm * dot(vc, nrm);
+    const V vt = vc - nrm * rate;
     V ft;  // capped by mu max(F_n, 0)
     if constexpr (TL::kHistory)
       ft = tl.template force<D>(vt, std::max(fn, 0.0), nrm, nl.stiffness(pair_coef(k), xi), hist_dt_, pair_hist_[k]);
@@ -877,7 +881,7 @@ class Simulation {
     const double rate = dot(vrel, nrm);
     const double fn = nl.force(wall_coef_[w * s_.n + i], xi, rate);
     const V vc = vrel + cross(s_.angular_velocity(i), nrm * s_.radius[i]);
-    const V vt = vc - nrm * dot(vc, nrm);
+    const V vt = vc - nrm * rate;  // the rotational part is perpendicular to n
     V ft;
     if constexpr (TL::kHistory)
       ft = tl.template force<D>(vt, std::max(fn, 0.0), nrm, nl.stiffness(wall_coef_[w * s_.n + i], xi), hist_dt_,
