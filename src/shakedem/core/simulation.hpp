@@ -832,7 +832,7 @@ class Simulation {
     }
     const double dist = std::sqrt(dist2);
     const double xi = reach - dist;  // overlap [m]
-    const double inv_dist = 1.0 / dist;
+    const double inv_dist = dist * (1.0 / dist2);  // 1/|d|: the division runs beside the root
     const V nrm = d * inv_dist;
     const V vi = s_.velocity(i), vj = s_.velocity(j);
     const A wi = s_.angular_velocity(i), wj = s_.angular_velocity(j);
@@ -843,10 +843,11 @@ class Simulation {
     const double fn = nl.force(pair_coef(k), xi, rate);
     // Contact-point velocity of i relative to j: lever +R_i n on i, -R_j n on j;
     // its tangential part v_t = v_c - (v_c . n) n sets the direction of F_t.
-    // w_i x (R_i n) + w_j x (R_j n) = (R_i w_i + R_j w_j) x n: one cross product,
-    // perpendicular to n, so v_c . n = v_rel . n = dxi/dt.
+    // w_i x (R_i n) + w_j x (R_j n) = ((R_i w_i + R_j w_j) x d) / |d|: one cross
+    // product, with d so that it need not wait for 1/|d|; it is perpendicular
+    // to n, so v_c . n = v_rel . n = dxi/dt.
     const double ri = s_.radius[i], rj = s_.radius[j];
-    const V vc = vrel + cross(wi * ri + wj * rj, nrm);
+    const V vc = vrel + cross(wi * ri + wj * rj, d) * inv_dist;
     const V vt = vc - nrm * rate;
     V ft;  // capped by mu max(F_n, 0)
     if constexpr (TL::kHistory)
