@@ -44,6 +44,9 @@ TEST(CliBed, BadInputExits2NamingTheOption) {
   const cli_test::Result c = run({"onset", "--grains", "20"}, d.path());
   EXPECT_EQ(c.code, 2);
   EXPECT_NE(c.err.find("--scenario bed"), std::string::npos) << c.err;
+  const cli_test::Result p = run({"onset", "--compaction-periods", "5"}, d.path());
+  EXPECT_EQ(p.code, 2);
+  EXPECT_NE(p.err.find("--compaction-periods: only with --scenario bed"), std::string::npos) << p.err;
 }
 
 // The time step: a scenario file's integrator.dt_s is used (not silently

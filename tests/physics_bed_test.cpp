@@ -1,6 +1,6 @@
 // The bed scenario (issue 6): a box of grains filled by random placement,
 // settled under gravity, compacted by vibration (20 periods of the floor at
-// Gamma = 2) and settled again (docs/model.md section 16.2).
+// Gamma = 2) and settled again (docs/model.md section 16.1).
 //
 //  1. the settled default bed is at rest: kinetic energy per grain below the
 //     settling threshold (1e-9 m g R) and every speed tiny;
@@ -22,8 +22,8 @@
 //     3957 (1995)), so a compacted bed may reach the upper bounds (compacted,
 //     the frictional bed measured 0.632 and 0.634 for two round-offs, poured
 //     0.591 and 0.612). The discs are tested as compacted (the beds the onset
-//     uses); their ranges held (polydisperse 0.849 and 0.838, poured 0.847 and
-//     0.838);
+//     uses); their ranges held (polydisperse 0.849, 0.838 and 0.847 for three
+//     round-offs, poured 0.847, 0.838 and 0.837);
 //  3. the settled state is cached: a second settle_bed() loads the file and
 //     gives bit-identical positions without settling;
 //  4. 1 vs 2 threads (per-pair-then-gather force loop forced on): the same
@@ -98,10 +98,30 @@ TEST(Bed, EqualDiscsPackBetweenRandomLooseAndHexagonal) {
   // the ~6 x 5.5 diameter window it is sampled in: a window cut through a
   // crystalline domain counts its edge rows fully or not at all, a few per cent
   // either way (1 row of ~6 in 6: up to ~1/12 of the window's area, i.e.
-  // 0.9069 x (1 + 1/12) = 0.98 at worst). Measured: 0.8125 and 0.9115 for two
-  // fills differing only in round-off (chaotic settling; how crystalline the
-  // equal-disc bed gets is a matter of luck).
+  // 0.9069 x (1 + 1/12) = 0.98 at worst). Measured: 0.8125 and 0.9115 poured,
+  // 0.9115, 0.8773 and 0.8583 compacted, for one fill with different round-off
+  // (chaotic settling; how crystalline the equal-disc bed gets is a matter of
+  // luck).
   EXPECT_LE(phi, 0.9069 * (1.0 + 1.0 / 12.0));
+}
+
+// Compaction does something: the compacted default bed sits lower than the
+// same fill poured (vibration packs it; measured 0.12-0.66 mm lower for three
+// round-offs), and its settling took the 20 compaction periods more.
+TEST(Bed, CompactionLowersTheBed) {
+  const SettledBed& compacted = default_settled();
+  BedModel m = shakedem::default_bed_model();
+  m.bed.compaction_periods = 0;
+  m.cache_dir = test_cache("poured");
+  std::filesystem::remove_all(m.cache_dir);
+  const SettledBed poured = shakedem::settle_bed(m);
+  const double zc = shakedem::centre_of_mass_height(compacted), zp = shakedem::centre_of_mass_height(poured);
+  std::printf("default bed: z_cm poured %.6f m, compacted %.6f m; settled in %.4f s and %.4f s\n", zp, zc,
+              poured.settle_time_s, compacted.settle_time_s);
+  EXPECT_LT(zc, zp);
+  const BedModel d = shakedem::default_bed_model();
+  const double fc = std::sqrt(d.bed.compaction_gamma * d.sim.gravity_m_s2 / d.bed.compaction_amplitude_m) / (2 * M_PI);
+  EXPECT_GE(compacted.settle_time_s, poured.settle_time_s + d.bed.compaction_periods / fc - 1e-9);
 }
 
 // A size distribution (radii uniform in [R, 1.4 R], the usual ratio that

@@ -198,12 +198,40 @@ TEST(BedValidation, BadSpecsNameTheKey) {
   b.compaction_gamma = 0.0;
   expect_rejected(b, "bed.compaction_gamma");
   b = BedSpec{};
+  b.compaction_gamma = 1.0;  // the floor never lifts the bed
+  expect_rejected(b, "bed.compaction_gamma");
+  b = BedSpec{};
   b.compaction_amplitude_m = -1e-3;
   expect_rejected(b, "bed.compaction_amplitude_m");
   b = BedSpec{};
   b.compaction_periods = 0;
   b.compaction_gamma = 0.0;  // unused without compaction
   EXPECT_NO_THROW(shakedem::validate(b));
+}
+
+// A compaction the time step cannot resolve, or longer than the settling
+// limit, is refused before anything is settled.
+TEST(BedValidation, CompactionMustFitTheStepAndTheTimeLimit) {
+  shakedem::BedModel m = shakedem::default_bed_model();
+  m.cache_dir = std::filesystem::path(::testing::TempDir()) / "shakedem_bed_compaction_refused";
+  std::filesystem::remove_all(m.cache_dir);
+  m.bed.compaction_amplitude_m = 1e-9;  // f_c = 22 kHz: a period of 22 steps of 2e-6 s
+  try {
+    (void)shakedem::settle_bed(m);
+    ADD_FAILURE() << "accepted";
+  } catch (const shakedem::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("bed.compaction_amplitude_m"), std::string::npos) << e.what();
+  }
+  m = shakedem::default_bed_model();
+  m.cache_dir = std::filesystem::path(::testing::TempDir()) / "shakedem_bed_compaction_refused";
+  m.bed.compaction_periods = 1000;  // 45 s at 22.3 Hz, beyond settle_max_time_s = 10 s
+  try {
+    (void)shakedem::settle_bed(m);
+    ADD_FAILURE() << "accepted";
+  } catch (const shakedem::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("bed.compaction_periods"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(m.cache_dir)) << "nothing settled";
 }
 
 TEST(BedCache, KeyChangesWithWhatDeterminesTheBed) {

@@ -23,7 +23,7 @@ constexpr double kGamma = 0.3, kMu = 0.5;  // kg/s, - (the paper's Table 1)
 Vec<3> along(double s) { return Vec<3>{3.0 / 13.0 * s, 4.0 / 13.0 * s, 12.0 / 13.0 * s}; }
 
 TEST(HaffWerner, ViscousBelowTheCoulombCapAndCoulombAbove) {
-  const double fn = 2.0;                   // N: cap mu F_n = 1 N
+  const double fn = 3.0;                   // N: cap mu F_n = 1.5 N (not 1: its square is itself)
   const double s_cap = kMu * fn / kGamma;  // 3.333 m/s: gamma_t s = mu F_n
   for (const double s : {1e-6, 0.5, 0.9 * s_cap}) {
     const Vec<3> f = haff_werner_force<3>(kGamma, kMu, along(s), fn);
@@ -37,7 +37,7 @@ TEST(HaffWerner, ViscousBelowTheCoulombCapAndCoulombAbove) {
 }
 
 TEST(HaffWerner, BranchesMeetAtTheCap) {
-  const double fn = 2.0, s_cap = kMu * fn / kGamma;
+  const double fn = 3.0, s_cap = kMu * fn / kGamma;
   const Vec<3> below = haff_werner_force<3>(kGamma, kMu, along(s_cap * (1 - 1e-12)), fn);
   const Vec<3> above = haff_werner_force<3>(kGamma, kMu, along(s_cap * (1 + 1e-12)), fn);
   for (int d = 0; d < 3; ++d) EXPECT_NEAR(below[d], above[d], 1e-11 * kMu * fn);
@@ -53,6 +53,9 @@ TEST(HaffWerner, NoForceWithoutSlipOrWithoutLoad) {
   EXPECT_EQ(std::abs(unloaded[1]), 0.0);
   const Vec<2> both = haff_werner_force<2>(kGamma, kMu, Vec<2>{}, 0.0);
   EXPECT_FALSE(std::isnan(both[0]) || std::isnan(both[1]));
+  const Vec<2> undamped = haff_werner_force<2>(0.0, kMu, Vec<2>{0.3, -0.4}, 1.0);  // gamma_t = 0: no force
+  EXPECT_EQ(std::abs(undamped[0]), 0.0);
+  EXPECT_EQ(std::abs(undamped[1]), 0.0);
 }
 
 }  // namespace

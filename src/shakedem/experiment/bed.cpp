@@ -7,7 +7,6 @@
 #include <fstream>
 #include <memory>
 #include <numbers>
-#include <numbers>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -62,7 +61,9 @@ void validate(const BedSpec& b) {
   if (b.compaction_periods < 0)
     parameter_fail("bed.compaction_periods", b.compaction_periods, "", "must be an integer >= 0 (0: no compaction)");
   if (b.compaction_periods > 0) {
-    require_positive("bed.compaction_gamma", b.compaction_gamma, "");
+    if (!(b.compaction_gamma > 1.0))
+      parameter_fail("bed.compaction_gamma", b.compaction_gamma, "",
+                     "must be > 1 (at Gamma <= 1 the floor never lifts the bed: no compaction)");
     require_positive("bed.compaction_amplitude_m", b.compaction_amplitude_m, "m");
   }
 }
@@ -258,6 +259,29 @@ double translational_kinetic_energy(const Simulation<D>& sim) {
   return e;
 }
 
+// f_c = sqrt(Gamma_c g / A_c) / (2 pi) [Hz]: the compaction's frequency.
+double compaction_frequency_hz(const BedSpec& b, double g) {
+  return std::sqrt(b.compaction_gamma * g / b.compaction_amplitude_m) / (2.0 * std::numbers::pi);
+}
+
+// The compaction must be resolved by the time step and end in reasonable time
+// (checked before anything is settled).
+void check_compaction(const BedModel& m) {
+  const BedSpec& b = m.bed;
+  if (b.compaction_periods <= 0) return;
+  const double f = compaction_frequency_hz(b, m.sim.gravity_m_s2);
+  const double period_s = 1.0 / f;
+  if (!(period_s >= 50.0 * m.sim.dt_s))
+    parameter_fail("bed.compaction_amplitude_m", b.compaction_amplitude_m, "m",
+                   fmt::format("gives a compaction period of {:.3g} s at Gamma = {:g}, below 50 time steps of {:g} s: "
+                               "raise the amplitude (--compaction-amplitude) or lower --compaction-gamma",
+                               period_s, b.compaction_gamma, m.sim.dt_s));
+  if (!(b.compaction_periods * period_s <= b.settle_max_time_s))
+    parameter_fail("bed.compaction_periods", b.compaction_periods, "",
+                   fmt::format("take {:.3g} s at {:.3g} Hz, beyond settle_max_time_s = {:g} s (--settle-max-time)",
+                               b.compaction_periods * period_s, f, b.settle_max_time_s));
+}
+
 // Runs `sim` until the translational kinetic energy per grain is below
 // `threshold` [J] (checked every b.settle_check_s) and t >= min_time_s [s]
 // of this simulation's time; false if b.settle_max_time_s passes first.
@@ -286,7 +310,7 @@ template <int D>
   for (std::size_t i = 0; i < sim.size(); ++i)
     if (const double v = norm(sim.state().velocity(i)); v > vmax) vmax = v, fastest = i;
   throw SimulationError(fmt::format(
-      "bed: not settled {} after settle_max_time_s = {:g} s (--settle-max-time): kinetic energy per grain {:.3g} J = "
+      "bed: not settled ({}) within settle_max_time_s = {:g} s (--settle-max-time, per phase): kinetic energy per grain {:.3g} J = "
       "{:.3g} m g R, threshold {:g} m g R (--settle-energy); fastest grain {} at height {:.4g} m, {:.3g} m/s "
       "(slow impacts are nearly elastic with Hertz-Brilliantov, and rolling spheres lose little energy)",
       phase, b.settle_max_time_s, ke, ke / (threshold / b.settle_energy_fraction), b.settle_energy_fraction, fastest,
@@ -317,7 +341,7 @@ SettledBed settle_in(const BedModel& m, SettledBed fill) {
   add_grains<D>(sim, fill);
   sim.initialize();
   double ke = INFINITY;
-  if (!run_until_at_rest(sim, b, threshold, t_fall, ke)) not_settled(sim, b, threshold, ke, "after the fill");
+  if (!run_until_at_rest(sim, b, threshold, t_fall, ke)) not_settled(sim, b, threshold, ke, "the poured fill");
   double settle_time = sim.time();
   Simulation<D>* at_rest = &sim;
   // 2. Compaction: the floor wiggles, s = A_c (1 - cos w_c t) (from rest to
@@ -328,7 +352,7 @@ SettledBed settle_in(const BedModel& m, SettledBed fill) {
     DriveSpec ds;
     ds.kind = "wiggle";
     ds.amplitude_m = b.compaction_amplitude_m;
-    ds.frequency_hz = std::sqrt(b.compaction_gamma * g / b.compaction_amplitude_m) / (2.0 * std::numbers::pi);
+    ds.frequency_hz = compaction_frequency_hz(b, g);
     shaken.emplace(so, std::vector<Material>{b.material});
     add_box<D>(*shaken, b.width_m, Drive(ds));
     copy_grains(sim, *shaken);
@@ -357,6 +381,7 @@ SettledBed settle_in(const BedModel& m, SettledBed fill) {
 
 SettledBed settle_bed(const BedModel& m) {
   validate(m.bed);
+  check_compaction(m);
   const std::string key = bed_cache_key(m);
   const std::filesystem::path path = bed_cache_path(m);
   SettledBed s;

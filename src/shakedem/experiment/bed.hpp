@@ -26,7 +26,7 @@ namespace shakedem {
 
 // Bump when the fill, the settling or the cache layout changes: old cache
 // files then no longer match and are settled anew.
-inline constexpr int kBedCacheFormat = 3;
+inline constexpr int kBedCacheFormat = 4;
 
 struct BedSpec {
   int dimension = 2;               // 2: discs in the x-y plane (y up); 3: spheres (z up)
@@ -52,7 +52,7 @@ struct BedSpec {
   // s = A_c (1 - cos w_c t) for this many periods at Gamma_c = A_c w_c^2 / g,
   // then stays still until the grains are at rest again (same criterion).
   int compaction_periods = 20;
-  double compaction_gamma = 2.0;          // Gamma_c [-]
+  double compaction_gamma = 2.0;          // Gamma_c [-], > 1
   double compaction_amplitude_m = 1e-3;   // A_c [m]
 };
 
