@@ -238,27 +238,20 @@ TEST(BedCache, KeyChangesWithWhatDeterminesTheBed) {
   const shakedem::BedModel m = shakedem::default_bed_model();
   const std::string k = shakedem::bed_cache_key(m);
   EXPECT_EQ(k, shakedem::bed_cache_key(m));
-  shakedem::BedModel o = m;
-  o.bed.seed = 2;
-  EXPECT_NE(shakedem::bed_cache_key(o), k);
-  o = m;
-  o.sim.dt_s = 1e-6;
-  EXPECT_NE(shakedem::bed_cache_key(o), k);
-  o = m;
-  o.sim.contact.friction = 0.3;
-  EXPECT_NE(shakedem::bed_cache_key(o), k);
-  o = m;
-  o.bed.compaction_periods = 10;
-  EXPECT_NE(shakedem::bed_cache_key(o), k);
-  o = m;
-  o.bed.compaction_gamma = 1.5;
-  EXPECT_NE(shakedem::bed_cache_key(o), k);
-  o = m;
-  o.bed.compaction_amplitude_m = 2e-3;
-  EXPECT_NE(shakedem::bed_cache_key(o), k);
-  o = m;
-  o.sim.threads = 2;  // results do not depend on it
-  EXPECT_EQ(shakedem::bed_cache_key(o), k);
+  // The key of the default model with one change made by `edit`.
+  auto key_with = [&](auto edit) {
+    shakedem::BedModel o = m;
+    edit(o);
+    return shakedem::bed_cache_key(o);
+  };
+  EXPECT_NE(key_with([](shakedem::BedModel& o) { o.bed.seed = 2; }), k);
+  EXPECT_NE(key_with([](shakedem::BedModel& o) { o.sim.dt_s = 1e-6; }), k);
+  EXPECT_NE(key_with([](shakedem::BedModel& o) { o.sim.contact.friction = 0.3; }), k);
+  EXPECT_NE(key_with([](shakedem::BedModel& o) { o.bed.compaction_periods = 10; }), k);
+  EXPECT_NE(key_with([](shakedem::BedModel& o) { o.bed.compaction_gamma = 1.5; }), k);
+  EXPECT_NE(key_with([](shakedem::BedModel& o) { o.bed.compaction_amplitude_m = 2e-3; }), k);
+  // Results do not depend on the thread count.
+  EXPECT_EQ(key_with([](shakedem::BedModel& o) { o.sim.threads = 2; }), k);
 }
 
 }  // namespace

@@ -7,7 +7,6 @@
 #include <fstream>
 #include <memory>
 #include <numbers>
-#include <optional>
 #include <random>
 #include <sstream>
 
@@ -317,12 +316,18 @@ template <int D>
       sim.state().position(fastest)[D - 1], vmax));
 }
 
-// The grains of `from` (positions, velocities, angular velocities) into `to`.
+// A new simulation of the box with floor drive `floor`, continuing from the
+// grains of `from` (positions, velocities, angular velocities), initialized.
 template <int D>
-void copy_grains(const Simulation<D>& from, Simulation<D>& to) {
+std::unique_ptr<Simulation<D>> continue_in(const Simulation<D>& from, const BedModel& m, const SimulationOptions& so,
+                                           const Drive& floor) {
+  auto to = std::make_unique<Simulation<D>>(so, std::vector<Material>{m.bed.material});
+  add_box<D>(*to, m.bed.width_m, floor);
   const State<D>& s = from.state();
   for (std::size_t i = 0; i < from.size(); ++i)
-    to.add_particle(s.position(i), s.radius[i], 0, s.velocity(i), s.angular_velocity(i), InertiaShape::sphere);
+    to->add_particle(s.position(i), s.radius[i], 0, s.velocity(i), s.angular_velocity(i), InertiaShape::sphere);
+  to->initialize();
+  return to;
 }
 
 template <int D>
@@ -336,44 +341,36 @@ SettledBed settle_in(const BedModel& m, SettledBed fill) {
   for (std::size_t i = 0; i < fill.size(); ++i) top = std::max(top, fill.z(i) + fill.radius[i]);
   const double t_fall = std::sqrt(2.0 * top / g);
   // 1. The fill falls and comes to rest.
-  Simulation<D> sim(so, {b.material});
-  add_box<D>(sim, b.width_m, Drive{});
-  add_grains<D>(sim, fill);
-  sim.initialize();
+  auto sim = std::make_unique<Simulation<D>>(so, std::vector<Material>{b.material});
+  add_box<D>(*sim, b.width_m, Drive{});
+  add_grains<D>(*sim, fill);
+  sim->initialize();
   double ke = INFINITY;
-  if (!run_until_at_rest(sim, b, threshold, t_fall, ke)) not_settled(sim, b, threshold, ke, "the poured fill");
-  double settle_time = sim.time();
-  Simulation<D>* at_rest = &sim;
+  if (!run_until_at_rest(*sim, b, threshold, t_fall, ke)) not_settled(*sim, b, threshold, ke, "the poured fill");
+  double settle_time = sim->time();
   // 2. Compaction: the floor wiggles, s = A_c (1 - cos w_c t) (from rest to
   // rest in each period), for compaction_periods at Gamma_c = A_c w_c^2 / g,
   // then a fixed floor again until the grains are at rest.
-  std::optional<Simulation<D>> shaken, calm;
   if (b.compaction_periods > 0) {
     DriveSpec ds;
     ds.kind = "wiggle";
     ds.amplitude_m = b.compaction_amplitude_m;
     ds.frequency_hz = compaction_frequency_hz(b, g);
-    shaken.emplace(so, std::vector<Material>{b.material});
-    add_box<D>(*shaken, b.width_m, Drive(ds));
-    copy_grains(sim, *shaken);
-    shaken->initialize();
-    shaken->run(shaken->steps_for(b.compaction_periods / ds.frequency_hz));
-    calm.emplace(so, std::vector<Material>{b.material});
-    add_box<D>(*calm, b.width_m, Drive{});
-    copy_grains(*shaken, *calm);
-    calm->initialize();
-    if (!run_until_at_rest(*calm, b, threshold, 0.0, ke)) not_settled(*calm, b, threshold, ke, "after the compaction");
-    settle_time += shaken->time() + calm->time();
-    at_rest = &*calm;
+    sim = continue_in(*sim, m, so, Drive(ds));
+    sim->run(sim->steps_for(b.compaction_periods / ds.frequency_hz));
+    settle_time += sim->time();
+    sim = continue_in(*sim, m, so, Drive{});
+    if (!run_until_at_rest(*sim, b, threshold, 0.0, ke)) not_settled(*sim, b, threshold, ke, "after the compaction");
+    settle_time += sim->time();
   }
   SettledBed out;
   out.dimension = D;
-  out.pos = at_rest->state().pos;
-  out.radius = at_rest->state().radius;
+  out.pos = sim->state().pos;
+  out.radius = sim->state().radius;
   out.settle_time_s = settle_time;
   out.kinetic_energy_per_grain_j = ke;
-  for (std::size_t i = 0; i < at_rest->size(); ++i)
-    out.max_speed_m_s = std::max(out.max_speed_m_s, norm(at_rest->state().velocity(i)));
+  for (std::size_t i = 0; i < sim->size(); ++i)
+    out.max_speed_m_s = std::max(out.max_speed_m_s, norm(sim->state().velocity(i)));
   return out;
 }
 
