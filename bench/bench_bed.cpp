@@ -47,6 +47,7 @@
 
 #include "shakedem/core/simulation.hpp"
 #include "shakedem/geometry/drive.hpp"
+#include "shakedem/geometry/spatial_order.hpp"
 #include "shakedem/geometry/wall.hpp"
 
 namespace {
@@ -319,7 +320,16 @@ int main(int argc, char** argv) try {
 
   const long rss0 = rss_bytes();
   Simulation<D> sim(opt, {steel});
-  for (const Grain& g : bed.grains) sim.add_particle(g.pos, a.radius, 0, g.vel, g.omega, InertiaShape::sphere);
+  // Numbered in spatial order (geometry/spatial_order.hpp), as the bed
+  // scenario numbers its grains (LAMMPS sorts its atoms spatially too, by
+  // default every 1000 steps); the files' ids and lattice order are not used.
+  std::vector<double> pos0(3 * bed.grains.size());
+  for (std::size_t i = 0; i < bed.grains.size(); ++i)
+    for (int d = 0; d < 3; ++d) pos0[static_cast<std::size_t>(d) * bed.grains.size() + i] = bed.grains[i].pos[d];
+  for (const std::size_t i : spatial_order(3, pos0, 2.0 * a.radius)) {
+    const Grain& g = bed.grains[i];
+    sim.add_particle(g.pos, a.radius, 0, g.vel, g.omega, InertiaShape::sphere);
+  }
   DriveSpec ds;
   ds.kind = a.drive;
   ds.amplitude_m = a.amplitude;
@@ -355,7 +365,7 @@ int main(int argc, char** argv) try {
   std::printf(
       "{\"grains\":%zu,\"threads\":%d,\"steps\":%ld,\"settle_steps\":%ld,\"dt_s\":%g,\"ns_per_particle_step\":%.2f,"
       "\"cpu_ns_per_particle_step\":%.2f,"
-      "\"contacts\":%zu,\"contacts_per_particle\":%.3f,\"bytes_per_particle\":%.0f,\"pair_search\":\"%s\","
+      "\"contacts\":%zu,\"contacts_per_particle\":%.3f,\"boundary_pairs\":%zu,\"bytes_per_particle\":%.0f,\"pair_search\":\"%s\","
       "\"integrator\":\"%s\",\"box_side_m\":%.6g,\"packing_fraction\":%.4f,\"z_min_m\":%.6g,\"z_max_m\":%.6g,"
       "\"outside_box\":%zu,\"max_overlap_fraction\":%.3g,\"dt_over_contact_time\":%.3g,\"dt_over_damping_time\":%.3g,"
       "\"init_s\":%.3f,\"settle_s\":%.3f,\"timed_s\":%.3f,"
@@ -365,7 +375,7 @@ int main(int argc, char** argv) try {
       sim.size(), a.threads, a.steps, a.settle_steps, a.dt,
       a.steps > 0 ? timed_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0,
       a.steps > 0 ? cpu_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0, sim.contact_count(),
-      static_cast<double>(sim.contact_count()) / n, static_cast<double>(rss1 - rss0) / n, search.c_str(),
+      static_cast<double>(sim.contact_count()) / n, sim.boundary_pairs(), static_cast<double>(rss1 - rss0) / n, search.c_str(),
       a.integrator.c_str(), bed.side_m, packing_fraction(sim, bed.side_m, a.radius), zmin, zmax, outside,
       sim.max_overlap_fraction_seen(), rep.dt_over_contact_time, rep.dt_over_damping_time, init_s, settle_s,
       timed_s, a.radius, steel.density_kg_m3, steel.young_pa, steel.poisson, opt.contact.dissipation_s,

@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 
+#include "shakedem/geometry/spatial_order.hpp"
 #include "shakedem/io/atomic_file.hpp"
 
 namespace shakedem {
@@ -19,6 +20,23 @@ namespace {
 // Uniform in [0, 1) from the top 53 bits: the same on every standard library
 // (std::uniform_real_distribution is not specified bit for bit).
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1p-53; }
+
+// The bed's grains are numbered in spatial order (geometry/spatial_order.hpp,
+// cells of one largest diameter): the threads' blocks are then slabs of the
+// bed, and neighbours are near each other in memory. Applied to the fill,
+// at every hand-over between settling phases and to the settled bed.
+std::vector<std::size_t> bed_order(int dim, const std::vector<double>& pos, const BedSpec& b) {
+  return spatial_order(dim, pos, 2.0 * b.radius_max_m);
+}
+
+// a[d * n + order[k]] -> a[d * n + k] for every component d.
+std::vector<double> permuted(const std::vector<double>& a, const std::vector<std::size_t>& order) {
+  const std::size_t n = order.size();
+  std::vector<double> out(a.size());
+  for (std::size_t base = 0; base < a.size(); base += n)
+    for (std::size_t k = 0; k < n; ++k) out[base + k] = a[base + order[k]];
+  return out;
+}
 
 double grain_mass(double r, double density) { return 4.0 / 3.0 * std::numbers::pi * r * r * r * density; }
 
@@ -127,6 +145,9 @@ SettledBed random_fill(const BedSpec& b) {
       throw ParameterError(fmt::format("bed.fill_fraction = {:g}: grain {} found no free place in {} tries",
                                        b.fill_fraction, i, max_tries));
   }
+  const std::vector<std::size_t> order = bed_order(dim, s.pos, b);
+  s.pos = permuted(s.pos, order);
+  s.radius = permuted(s.radius, order);
   return s;
 }
 
@@ -324,7 +345,7 @@ std::unique_ptr<Simulation<D>> continue_in(const Simulation<D>& from, const BedM
   auto to = std::make_unique<Simulation<D>>(so, std::vector<Material>{m.bed.material});
   add_box<D>(*to, m.bed.width_m, floor);
   const State<D>& s = from.state();
-  for (std::size_t i = 0; i < from.size(); ++i)
+  for (const std::size_t i : bed_order(D, s.pos, m.bed))
     to->add_particle(s.position(i), s.radius[i], 0, s.velocity(i), s.angular_velocity(i), InertiaShape::sphere);
   to->initialize();
   return to;
@@ -365,8 +386,9 @@ SettledBed settle_in(const BedModel& m, SettledBed fill) {
   }
   SettledBed out;
   out.dimension = D;
-  out.pos = sim->state().pos;
-  out.radius = sim->state().radius;
+  const std::vector<std::size_t> order = bed_order(D, sim->state().pos, b);
+  out.pos = permuted(sim->state().pos, order);
+  out.radius = permuted(sim->state().radius, order);
   out.settle_time_s = settle_time;
   out.kinetic_energy_per_grain_j = ke;
   for (std::size_t i = 0; i < sim->size(); ++i)

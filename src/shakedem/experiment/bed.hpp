@@ -25,8 +25,9 @@
 namespace shakedem {
 
 // Bump when the fill, the settling or the cache layout changes: old cache
-// files then no longer match and are settled anew.
-inline constexpr int kBedCacheFormat = 4;
+// files then no longer match and are settled anew. (5: grains numbered in
+// spatial order.)
+inline constexpr int kBedCacheFormat = 5;
 
 struct BedSpec {
   int dimension = 2;               // 2: discs in the x-y plane (y up); 3: spheres (z up)
@@ -95,7 +96,9 @@ std::filesystem::path bed_cache_path(const BedModel& m);
 SettledBed settle_bed(const BedModel& m);
 
 // Random, non-overlapping initial placement (zero velocity): the same numbers
-// on every platform (own mapping of the mt19937_64 bits to [0, 1)).
+// on every platform (own mapping of the mt19937_64 bits to [0, 1)). The
+// grains are then numbered in spatial order (geometry/spatial_order.hpp), as
+// is the settled bed.
 SettledBed random_fill(const BedSpec& b);
 
 // --- properties of a settled bed ----------------------------------------------
