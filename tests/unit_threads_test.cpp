@@ -147,6 +147,35 @@ TEST(Threads, EmptyBlocksGiveTheSerialBits) {
   EXPECT_EQ(mismatches(serial, threaded), 0);
 }
 
+// The rebuild test of a threaded run (each thread notes the displacement of
+// the positions it wrote, Simulation::positions_written): two grains 4 skins
+// apart close in on each other, so they meet only if the pair list is rebuilt
+// on the way; they must bounce as in the serial run, with the same bits, for
+// both integrators. (In the hot box above no grain moves far enough for a
+// missed rebuild to show.)
+TEST(Threads, GrainsFarApartMeetAfterARebuild) {
+  for (const std::string integrator : {"gear5", "velocity_verlet"}) {
+    const auto run_pair = [&](int threads) {
+      shakedem::SimulationOptions opt = box_options(threads);
+      opt.integrator = integrator;
+      opt.gravity_m_s2 = 0.0;
+      opt.parallel_min_grains = 1;
+      Simulation<3> sim(opt);
+      const double gap = 4.0 * opt.skin_fraction * kRadius;
+      sim.add_particle(V3{{0.0, 0.0, 0.0}}, kRadius, 0, V3{{1.0, 0.0, 0.0}});
+      sim.add_particle(V3{{2.0 * kRadius + gap, 0.0, 0.0}}, kRadius, 0, V3{{-1.0, 0.0, 0.0}});
+      sim.initialize();
+      EXPECT_EQ(sim.runs_parallel(), threads > 1);
+      sim.run(sim.steps_for(gap / 1.0));  // past the contact (gap / 2 at 1 m/s each, then the bounce)
+      return sim.state().vel;
+    };
+    const std::vector<double> serial = run_pair(1), threaded = run_pair(2);
+    EXPECT_LT(serial[0], 0.0) << integrator << ": the first grain bounced back";
+    EXPECT_GT(serial[1], 0.0) << integrator;
+    EXPECT_EQ(mismatches(serial, threaded), 0) << integrator;
+  }
+}
+
 // Cundall-Strack adds the tangential displacements, carried over at the rebuilds.
 TEST(SlowThreads, OneAndTwoThreadsGiveTheSameBits) {
   for (const auto& [integrator, tangential] : {std::pair<std::string, std::string>{"gear5", "haff_werner"},

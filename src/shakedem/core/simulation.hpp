@@ -251,6 +251,17 @@ class Simulation {
   std::pair<std::size_t, std::size_t> thread_block(int t) const {
     return {part_[static_cast<std::size_t>(t)], part_[static_cast<std::size_t>(t) + 1]};
   }
+  // The integrators' hooks (integrate/integrator_threads.hpp): grains [a, e)
+  // of block t now hold the positions of the next force evaluation. In a
+  // parallel run their largest displacement since the last build is noted by
+  // the thread that wrote them, while the lines are in its cache, so that
+  // needs_rebuild does not open a parallel region to read them all again.
+  // (The same max as needs_rebuild's own: the same rebuilds, the same bits.)
+  void positions_written(std::size_t t, std::size_t a, std::size_t e) {
+    if (parallel_) moved2_[t] = max_displacement2(a, e);
+  }
+  void positions_complete() { moved_known_ = parallel_; }
+
   // Pairs between two blocks of a parallel run (computed into slots), at the last rebuild.
   std::size_t boundary_pairs() const { return bnd_.size(); }
   // Threads resolved from SimulationOptions::threads (0 -> the core count).
@@ -461,6 +472,7 @@ class Simulation {
       bnd_hit_.reserve(n);
       incoming_.reserve(n);
       part_.assign(static_cast<std::size_t>(threads_) + 1, 0);
+      moved2_.assign(static_cast<std::size_t>(threads_), 0.0);
       row_cost_.assign(n + 1, 0.0);
       part_bnd_.assign(static_cast<std::size_t>(threads_) + 1, 0);
       incoming_begin_.assign(static_cast<std::size_t>(threads_) + 1, 0);
@@ -554,12 +566,16 @@ class Simulation {
   // Rebuild when any grain, or any wall, moved more than skin/2 since the last
   // build: two grains (or a grain and a wall) then cannot have closed a gap
   // of skin unseen.
-  bool needs_rebuild() const {
+  bool needs_rebuild() {
     for (std::size_t w = 0; w < walls_.size(); ++w)
       if (std::abs(wall_kin_[w].position_m - wall_level_at_build_[w]) > 0.5 * skin_) return true;
     const double limit2 = 0.25 * skin_ * skin_;
     double worst = 0.0;  // the largest squared displacement: max is exact in any order
-    if (parallel_) {
+    if (moved_known_) {
+      // Noted by the integrator's threads as they wrote these positions.
+      moved_known_ = false;
+      worst = *std::max_element(moved2_.begin(), moved2_.end());
+    } else if (parallel_) {
       // Each thread reads its own block, whose lines it wrote in the
       // predictor: one core reading all of them would pull them across.
       const int nt = threads_;
@@ -1210,6 +1226,8 @@ class Simulation {
   std::vector<std::size_t> wall_part_;       // [w * (threads + 1) + t]: wall w's candidates of block t start here
   int threads_ = 1;
   bool parallel_ = false;
+  std::vector<double> moved2_;  // threads: each block's largest squared displacement (positions_written)
+  bool moved_known_ = false;    // moved2_ holds the positions the next force evaluation sees
   double max_radius_ = 0, skin_ = 0;
 
   bool initialized_ = false;

@@ -86,11 +86,13 @@ class Gear5 {
     if (predicted_) {
       swap_in(s, rot);
     } else {
-      for_each_block(sim, nt, s.n, [&](std::size_t a, std::size_t e) {
+      for_each_block(sim, nt, s.n, [&](std::size_t t, std::size_t a, std::size_t e) {
         for (std::size_t base = t0; base < t1; base += s.n) predict_range(tr_, s.pos, s.vel, base + a, base + e, dt);
+        positions_written(sim, t, a, e);
         for (std::size_t base = 0; base < r1; base += s.n)
           predict_range(rot_, s.angle, s.angvel, base + a, base + e, dt);
       });
+      positions_complete(sim);
     }
     sim.compute_forces(sim.time() + dt);
     // One pass: this step's corrector, written to the spare arrays, and the
@@ -99,12 +101,15 @@ class Gear5 {
     // corrected state between steps. The same operations as a corrector pass
     // followed by a predictor pass, so the same bits, with one pass over the
     // state instead of two.
-    for_each_block(sim, nt, s.n, [&](std::size_t a, std::size_t e) {
+    // (The next prediction of the positions is in s.pos until the swap.)
+    for_each_block(sim, nt, s.n, [&](std::size_t t, std::size_t a, std::size_t e) {
       for (std::size_t base = t0; base < t1; base += s.n)
         correct_predict_range(tr_, s.pos, s.vel, s.force, s.inv_mass, base, a, e, dt, h2);
+      positions_written(sim, t, a, e);
       for (std::size_t base = 0; base < r1; base += s.n)
         correct_predict_range(rot_, s.angle, s.angvel, s.torque, s.inv_inertia, base, a, e, dt, h2);
     });
+    positions_complete(sim);
     swap_in(s, rot);
     predicted_ = true;
     sim.advance_time();

@@ -25,21 +25,36 @@ std::pair<std::size_t, std::size_t> integrator_block(const Sim& sim, int t, std:
   else return {t == 0 ? 0 : n, n};
 }
 
-// body(a, e) for the grains [a, e) of every thread's block: serially on all
-// n grains when nt = 1 (no parallel region), else one region of nt threads,
-// each taking its own block (integrator_block). Element-wise updates give the
-// same bits for any split.
+// body(t, a, e) for the grains [a, e) of every thread's block t: serially on
+// all n grains (t = 0) when nt = 1 (no parallel region), else one region of nt
+// threads, each taking its own block (integrator_block). Element-wise updates
+// give the same bits for any split.
 template <class Sim, class Body>
 void for_each_block(const Sim& sim, int nt, std::size_t n, Body&& body) {
   if (nt > 1) {
 #pragma omp parallel num_threads(nt)
     for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
       const auto [a, e] = integrator_block(sim, t, n);
-      body(a, e);
+      body(static_cast<std::size_t>(t), a, e);
     }
   } else {
-    body(std::size_t{0}, n);
+    body(std::size_t{0}, std::size_t{0}, n);
   }
+}
+
+// Called by an integrator once it has written the positions the next force
+// evaluation will see: for the grains [a, e) of block t, inside the block's
+// loop (positions_written; the lines are still in the core's cache), then
+// once for all after the loop (positions_complete). Simulation uses them to
+// check whether the pair list needs a rebuild without reading every position
+// again; a simulation type that does not say gets nothing.
+template <class Sim>
+void positions_written(Sim& sim, std::size_t t, std::size_t a, std::size_t e) {
+  if constexpr (requires { sim.positions_written(t, a, e); }) sim.positions_written(t, a, e);
+}
+template <class Sim>
+void positions_complete(Sim& sim) {
+  if constexpr (requires { sim.positions_complete(); }) sim.positions_complete();
 }
 
 }  // namespace shakedem

@@ -32,12 +32,14 @@ class VelocityVerlet {
     // Element-wise: the same bits for any split. With threads, each thread
     // updates the grains of its block of the contact loop (see Gear5::step).
     const int nt = integrator_threads(sim);
-    for_each_block(sim, nt, s.n, [&](std::size_t a, std::size_t e) {
+    for_each_block(sim, nt, s.n, [&](std::size_t t, std::size_t a, std::size_t e) {
       drift(s.pos, s.vel, s.force, s.inv_mass, s.n, c0, a, e, dt, old_tr_);
+      positions_written(sim, t, a, e);
       if (rot) drift(s.angle, s.angvel, s.torque, s.inv_inertia, s.n, 0, a, e, dt, old_rot_);
     });
+    positions_complete(sim);
     sim.compute_forces(sim.time() + dt);
-    for_each_block(sim, nt, s.n, [&](std::size_t a, std::size_t e) {
+    for_each_block(sim, nt, s.n, [&](std::size_t, std::size_t a, std::size_t e) {
       kick(s.vel, s.force, s.inv_mass, s.n, c0, a, e, dt, old_tr_);
       if (rot) kick(s.angvel, s.torque, s.inv_inertia, s.n, 0, a, e, dt, old_rot_);
     });
