@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -174,6 +175,59 @@ TEST(Threads, GrainsFarApartMeetAfterARebuild) {
     EXPECT_GT(serial[1], 0.0) << integrator;
     EXPECT_EQ(mismatches(serial, threaded), 0) << integrator;
   }
+}
+
+// Steps that no observer sees (Simulation::run without one, run_every between
+// its calls) let Gear-5 skip the corrected copies and keep its prediction in
+// the State (Gear5::step, observed = false). The observed states must be the
+// bits of a run observed after every step: at the end of run(n), and at every
+// call of run_every, in a pile that collides, on 1 and 2 threads.
+TEST(Run, UnobservedStepsGiveTheSameBits) {
+  for (const std::string integrator : {"gear5", "velocity_verlet"})
+    for (const int threads : {1, 2}) {
+      const auto make = [&] {
+        shakedem::SimulationOptions opt = box_options(threads);
+        opt.integrator = integrator;
+        opt.parallel_min_grains = 1;
+        auto sim = std::make_unique<Simulation<3>>(opt);
+        sim->add_wall(shakedem::horizontal_plate<3>("floor", 0.0));
+        for (int k = 0; k < 12; ++k) {
+          const double a = 2.0 * kRadius * (1.0 - 1e-4);
+          const V3 x{{(k % 3) * a + 1e-4 * k, (k / 3 % 2) * a, (0.5 + k / 6) * a}};
+          sim->add_particle(x, kRadius, 0, V3{{0.1 * (k % 2), -0.05 * (k % 3), 0.0}}, V3{{0.0, 3.0 * k, 0.0}});
+        }
+        sim->initialize();
+        return sim;
+      };
+      const auto state = [](const Simulation<3>& s) {
+        std::vector<double> v = s.state().pos;
+        v.insert(v.end(), s.state().vel.begin(), s.state().vel.end());
+        v.insert(v.end(), s.state().angvel.begin(), s.state().angvel.end());
+        return v;
+      };
+      const std::int64_t steps = 300, every = 7;
+      auto watched = make();
+      std::vector<std::vector<double>> every_step;
+      watched->run(steps, [&](const Simulation<3>& s) {
+        every_step.push_back(state(s));
+        return true;
+      });
+      auto blind = make();
+      blind->run(steps - 10);
+      blind->run(10);  // a second run continues from the in-place prediction
+      EXPECT_EQ(mismatches(state(*blind), every_step.back()), 0) << integrator << ", " << threads << " threads";
+      auto sampled = make();
+      std::vector<std::int64_t> seen;
+      sampled->run_every(steps, every, [&](const Simulation<3>& s) {
+        seen.push_back(s.step_count());
+        EXPECT_EQ(mismatches(state(s), every_step[static_cast<std::size_t>(s.step_count() - 1)]), 0)
+            << integrator << ", " << threads << " threads, step " << s.step_count();
+        return true;
+      });
+      ASSERT_EQ(seen.size(), static_cast<std::size_t>(steps / every + 1));  // 42 multiples of 7, and step 300
+      EXPECT_EQ(seen.front(), every);
+      EXPECT_EQ(seen.back(), steps);
+    }
 }
 
 // Cundall-Strack adds the tangential displacements, carried over at the rebuilds.

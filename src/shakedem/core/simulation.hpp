@@ -215,8 +215,38 @@ class Simulation {
         },
         integrator_);
   }
+  // Without an observer: only the last step's state is looked at, so the
+  // integrator may skip what only an observer needs (Gear5::step, observed).
+  // The same bits as observing every step.
   std::int64_t run(std::int64_t steps) {
-    return run(steps, [](const Simulation&) { return true; });
+    require_initialized();
+    std::visit(
+        [&](auto& integ) {
+          for (std::int64_t k = 0; k < steps; ++k) integ.step(*this, k + 1 == steps);
+        },
+        integrator_);
+    return std::max<std::int64_t>(steps, 0);
+  }
+  // after_step(*this) only after the steps that end at a multiple of `every`
+  // (step_count() % every == 0) and after the last one; stops early when it
+  // returns false. Returns the number of steps taken. For observers that
+  // sample every so many steps: the steps between are not observed (above).
+  template <class AfterStep>
+  std::int64_t run_every(std::int64_t steps, std::int64_t every, AfterStep&& after_step) {
+    require_initialized();
+    if (every < 1) throw std::invalid_argument("Simulation::run_every: every must be >= 1");
+    return std::visit(
+        [&](auto& integ) {
+          std::int64_t k = 0;
+          while (k < steps) {
+            const bool observed = k + 1 == steps || (step_ + 1) % every == 0;
+            integ.step(*this, observed);
+            ++k;
+            if (observed && !after_step(static_cast<const Simulation&>(*this))) break;
+          }
+          return k;
+        },
+        integrator_);
   }
 
   // Steps that cover `duration_s`: ceil(duration / dt), ignoring the rounding

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <memory>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <sstream>
 
@@ -313,8 +314,8 @@ bool run_until_at_rest(Simulation<D>& sim, const BedSpec& b, double threshold, d
   const std::int64_t max_steps = sim.steps_for(b.settle_max_time_s);
   ke = INFINITY;
   bool settled = false;
-  sim.run(max_steps, [&](const Simulation<D>& s) {
-    if (s.step_count() % every != 0) return true;
+  sim.run_every(max_steps, every, [&](const Simulation<D>& s) {
+    if (s.step_count() % every != 0) return true;  // the last step
     ke = translational_kinetic_energy(s) / n;
     settled = s.time() >= min_time_s && ke < threshold;
     return !settled;
@@ -596,7 +597,9 @@ BedRunResult run_bed_in(const BedModel& m, const SettledBed& settled, const Driv
   start_period(0);
   if (frame_stride > 0 && opt.frame_sink) opt.frame_sink(capture_frame(sim));
   const std::int64_t steps = sim.steps_for(duration_s);
-  sim.run(steps, [&](const Simulation<D>& s) {
+  // Observed only at the steps that sample or write a frame (run_every).
+  const std::int64_t every = frame_stride > 0 && opt.frame_sink ? std::gcd(stride, frame_stride) : stride;
+  sim.run_every(steps, every, [&](const Simulation<D>& s) {
     const std::int64_t k = s.step_count();
     if (frame_stride > 0 && opt.frame_sink && k % frame_stride == 0) opt.frame_sink(capture_frame(s));
     if (k % stride == 0) {

@@ -22,11 +22,16 @@ __attribute__((target_clones("avx2", "default"))) void gear5_predict(double* __r
 
 // Corrector: Delta = (dt^2/2) a - r2_predicted; r_k += c_k Delta; then the
 // predictor of the next step on the corrected values (in registers), the same
-// expressions as gear5_predict, so the same bits as two passes.
-__attribute__((target_clones("avx2", "default"))) void gear5_correct_predict(
-    double* __restrict x, double* __restrict v, double* __restrict xc, double* __restrict vc, double* __restrict r2,
-    double* __restrict r3, double* __restrict r4, const double* __restrict f, const double* __restrict inv_m,
-    std::size_t n, const double* c, double dt, double h2) {
+// expressions as gear5_predict, so the same bits as two passes. kKeep: the
+// corrected x, v are written to xc, vc; otherwise they stay in registers.
+namespace {
+template <bool kKeep>
+[[gnu::always_inline]] inline void correct_predict_pass(double* __restrict x, double* __restrict v,
+                                                        double* __restrict xc, double* __restrict vc,
+                                                        double* __restrict r2, double* __restrict r3,
+                                                        double* __restrict r4, const double* __restrict f,
+                                                        const double* __restrict inv_m, std::size_t n, const double* c,
+                                                        double dt, double h2) {
   const double c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3], c4 = c[4];
   const double inv_dt = 1.0 / dt;
   for (std::size_t i = 0; i < n; ++i) {
@@ -34,8 +39,10 @@ __attribute__((target_clones("avx2", "default"))) void gear5_correct_predict(
     const double x1 = x[i] + c0 * delta;
     const double v1 = v[i] + c1 * delta * inv_dt;
     const double q2 = r2[i] + c2 * delta, q3 = r3[i] + c3 * delta, q4 = r4[i] + c4 * delta;
-    xc[i] = x1;
-    vc[i] = v1;
+    if constexpr (kKeep) {
+      xc[i] = x1;
+      vc[i] = v1;
+    }
     r4[i] = q4;
     const double r1 = v1 * dt;
     x[i] = x1 + (r1 + q2 + q3 + q4);
@@ -43,6 +50,24 @@ __attribute__((target_clones("avx2", "default"))) void gear5_correct_predict(
     r2[i] = q2 + 3.0 * q3 + 6.0 * q4;
     r3[i] = q3 + 4.0 * q4;
   }
+}
+}  // namespace
+
+// Corrected values to xc, vc; the next prediction over x, v, r2, r3; r4 corrected in place.
+__attribute__((target_clones("avx2", "default"))) void gear5_correct_predict(
+    double* __restrict x, double* __restrict v, double* __restrict xc, double* __restrict vc, double* __restrict r2,
+    double* __restrict r3, double* __restrict r4, const double* __restrict f, const double* __restrict inv_m,
+    std::size_t n, const double* c, double dt, double h2) {
+  correct_predict_pass<true>(x, v, xc, vc, r2, r3, r4, f, inv_m, n, c, dt, h2);
+}
+
+// The same pass when no one looks at the corrected state (Gear5::step,
+// observed = false): only the next prediction is written, in place.
+__attribute__((target_clones("avx2", "default"))) void gear5_correct_predict_in_place(
+    double* __restrict x, double* __restrict v, double* __restrict r2, double* __restrict r3, double* __restrict r4,
+    const double* __restrict f, const double* __restrict inv_m, std::size_t n, const double* c, double dt,
+    double h2) {
+  correct_predict_pass<false>(x, v, nullptr, nullptr, r2, r3, r4, f, inv_m, n, c, dt, h2);
 }
 
 }  // namespace shakedem

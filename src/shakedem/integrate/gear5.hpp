@@ -13,8 +13,12 @@
 // positions and velocities; r2..r4 are kept here. The correction of one step
 // and the prediction of the next are one pass (the prediction goes to spare
 // arrays that are swapped in at the next step), so between steps the State
-// holds the corrected values. Only the integrators write the State: a change
-// made to it between two steps would be lost (the next prediction is made).
+// holds the corrected values. A step that no one observes (step(sim, false):
+// Simulation::run without an observer, except its last step, and the steps
+// between two calls of run_every's observer) writes only the next prediction,
+// in place, and leaves the State holding it: 2 of the 14 streams per value
+// fewer, the same bits. Only the integrators write the State: a change made to
+// it between two steps would be lost (the next prediction is made).
 #pragma once
 
 #include <algorithm>
@@ -36,6 +40,9 @@ void gear5_predict(double* x, double* v, double* r2, double* r3, const double* r
 // r2, r3); r4 corrected in place.
 void gear5_correct_predict(double* x, double* v, double* xc, double* vc, double* r2, double* r3, double* r4,
                            const double* f, const double* inv_m, std::size_t n, const double* c, double dt, double h2);
+// The same without the corrected copies: x, v hold the next prediction after it.
+void gear5_correct_predict_in_place(double* x, double* v, double* r2, double* r3, double* r4, const double* f,
+                                    const double* inv_m, std::size_t n, const double* c, double dt, double h2);
 
 inline constexpr double kGearC0VelocityDependent = 19.0 / 90.0;
 inline constexpr double kGearC0Textbook = 19.0 / 120.0;
@@ -62,10 +69,13 @@ class Gear5 {
     rot_.x = s.angle;
     rot_.v = s.angvel;
     predicted_ = false;
+    in_place_ = false;
   }
 
+  // observed: whether the corrected state is looked at after this step
+  // (false: the State is left holding the next step's prediction).
   template <class Sim>
-  void step(Sim& sim) {
+  void step(Sim& sim, bool observed = true) {
     auto& s = sim.state();
     const double dt = sim.dt();
     const double h2 = 0.5 * dt * dt;
@@ -84,7 +94,7 @@ class Gear5 {
     // The prediction for this step: made at the end of the last one (the
     // fused pass below), or, at the first step, now.
     if (predicted_) {
-      swap_in(s, rot);
+      if (!in_place_) swap_in(s, rot);
     } else {
       for_each_block(sim, nt, s.n, [&](std::size_t t, std::size_t a, std::size_t e) {
         for (std::size_t base = t0; base < t1; base += s.n) predict_range(tr_, s.pos, s.vel, base + a, base + e, dt);
@@ -102,15 +112,17 @@ class Gear5 {
     // followed by a predictor pass, so the same bits, with one pass over the
     // state instead of two.
     // (The next prediction of the positions is in s.pos until the swap.)
+    // Unobserved: the same pass without the corrected copies, no swap.
     for_each_block(sim, nt, s.n, [&](std::size_t t, std::size_t a, std::size_t e) {
       for (std::size_t base = t0; base < t1; base += s.n)
-        correct_predict_range(tr_, s.pos, s.vel, s.force, s.inv_mass, base, a, e, dt, h2);
+        correct_predict_range(tr_, s.pos, s.vel, s.force, s.inv_mass, base, a, e, dt, h2, observed);
       positions_written(sim, t, a, e);
       for (std::size_t base = 0; base < r1; base += s.n)
-        correct_predict_range(rot_, s.angle, s.angvel, s.torque, s.inv_inertia, base, a, e, dt, h2);
+        correct_predict_range(rot_, s.angle, s.angvel, s.torque, s.inv_inertia, base, a, e, dt, h2, observed);
     });
     positions_complete(sim);
-    swap_in(s, rot);
+    if (observed) swap_in(s, rot);
+    in_place_ = !observed;
     predicted_ = true;
     sim.advance_time();
   }
@@ -149,19 +161,25 @@ class Gear5 {
     gear5_predict(x.data() + k0, v.data() + k0, b.r2.data() + k0, b.r3.data() + k0, b.r4.data() + k0, k1 - k0, dt);
   }
   // Grains a .. e of the component starting at value `base`: corrected into
-  // b.x, b.v (r4 in place), next prediction into x, v, r2, r3.
+  // b.x, b.v if `keep` (r4 in place), next prediction into x, v, r2, r3.
   void correct_predict_range(Block& b, std::vector<double>& x, std::vector<double>& v, const std::vector<double>& f,
                              const std::vector<double>& inv_m, std::size_t base, std::size_t a, std::size_t e,
-                             double dt, double h2) const {
+                             double dt, double h2, bool keep) const {
     if (e <= a) return;
     const std::size_t o = base + a;
-    gear5_correct_predict(x.data() + o, v.data() + o, b.x.data() + o, b.v.data() + o, b.r2.data() + o,
-                          b.r3.data() + o, b.r4.data() + o, f.data() + o, inv_m.data() + a, e - a, c_.data(), dt, h2);
+    if (keep)
+      gear5_correct_predict(x.data() + o, v.data() + o, b.x.data() + o, b.v.data() + o, b.r2.data() + o,
+                            b.r3.data() + o, b.r4.data() + o, f.data() + o, inv_m.data() + a, e - a, c_.data(), dt,
+                            h2);
+    else
+      gear5_correct_predict_in_place(x.data() + o, v.data() + o, b.r2.data() + o, b.r3.data() + o, b.r4.data() + o,
+                                     f.data() + o, inv_m.data() + a, e - a, c_.data(), dt, h2);
   }
 
   std::array<double, 5> c_;
   Block tr_, rot_;
-  bool predicted_ = false;  // the State's positions and velocities hold this step's prediction
+  bool predicted_ = false;  // this step's prediction is made (in the spare arrays, or in the State if in_place_)
+  bool in_place_ = false;   // the last step was unobserved: the State holds the prediction, the spares are stale
 };
 
 }  // namespace shakedem

@@ -23,8 +23,9 @@ class VelocityVerlet {
     old_rot_.assign(sim.state().angvel.size(), 0.0);
   }
 
+  // observed: ignored (the State holds the step's result either way).
   template <class Sim>
-  void step(Sim& sim) {
+  void step(Sim& sim, bool /*observed*/ = true) {
     auto& s = sim.state();
     const double dt = sim.dt();
     const std::size_t c0 = sim.first_moving_component();  // see Gear5::step
