@@ -63,7 +63,6 @@ class TinySim {
     s_.pos = {x0, 0.0};
     s_.vel = {v0, 0.0};
     s_.force = {0.0, 0.0};
-    s_.angle = {0.0};
     s_.angvel = {0.0};
     s_.torque = {0.0};
     s_.radius = {1.0};

@@ -449,7 +449,6 @@ class Simulation {
     s_.pos.assign(D * n, 0.0);
     s_.vel.assign(D * n, 0.0);
     s_.force.assign(D * n, 0.0);
-    s_.angle.assign(kR * n, 0.0);
     s_.angvel.assign(kR * n, 0.0);
     s_.torque.assign(kR * n, 0.0);
     s_.radius.resize(n);

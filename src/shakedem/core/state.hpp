@@ -1,7 +1,8 @@
 // The particles' state, structure of arrays, SI units, double precision.
 //
 // Vector quantities are stored component-major: pos[d * n + i] is component d
-// of grain i. Rotational quantities have kRot<D> components (1 in 2D).
+// of grain i. Rotational quantities have kRot<D> components (1 in 2D). No
+// orientation is kept: no force depends on it (round grains).
 // Resting overlaps are ~1e-7 m at heights ~0.5 m, which is why everything is
 // double: 1e-7 / 0.5 leaves 9 significant digits in the overlap.
 #pragma once
@@ -18,7 +19,7 @@ struct State {
   static constexpr int kR = kRot<D>;
   std::size_t n = 0;
   std::vector<double> pos, vel, force;         // D * n  [m], [m/s], [N]
-  std::vector<double> angle, angvel, torque;   // kR * n [rad], [rad/s], [N m]
+  std::vector<double> angvel, torque;          // kR * n [rad/s], [N m]
   std::vector<double> radius, mass, inertia;   // n      [m], [kg], [kg m^2]
   std::vector<double> inv_mass, inv_inertia;   // n      [1/kg], [1/(kg m^2)]
   std::vector<int> material;                   // n      index into the material table
@@ -27,7 +28,6 @@ struct State {
   Vec<D> velocity(std::size_t i) const { return gather<D>(vel, i); }
   Vec<D> force_on(std::size_t i) const { return gather<D>(force, i); }
   Vec<kR> angular_velocity(std::size_t i) const { return gather<kR>(angvel, i); }
-  Vec<kR> rotation(std::size_t i) const { return gather<kR>(angle, i); }
 
   template <int M>
   Vec<M> gather(const std::vector<double>& a, std::size_t i) const {

@@ -2,7 +2,9 @@
 // Computer Simulation of Liquids, 1987, sec. 3.2; the paper's eqs. (21)-(24)).
 //
 // Scaled derivatives r_k = (dt^k / k!) d^k x / dt^k, k = 0..4, for positions
-// and, with the same scheme, rotation angles. One step:
+// and, with the same scheme, rotations (r1..r4 only: the rotation angle enters
+// no force and no update of w and its derivatives, so it is not integrated).
+// One step:
 //   predict  r_k <- sum_{l >= k} binom(l, k) r_l               (Taylor, eq. 21)
 //   evaluate forces and torques at the predicted state and time t + dt
 //   Delta = (dt^2 / 2) a(predicted) - r2_predicted              (eq. 22)
@@ -31,18 +33,17 @@
 namespace shakedem {
 
 // The loops of a step over m contiguous values, compiled out of line in
-// gear5.cpp (restrict pointers: the arrays never alias, and the loops vectorize).
-// The predictor alone runs at the first step only; afterwards every step ends
-// with the fused corrector + next predictor.
+// gear5.cpp (the arrays never alias, and the loops vectorize). x = nullptr:
+// no position (the rotation, r1..r4 only). The predictor alone runs at the
+// first step only; afterwards every step ends with the fused corrector + next
+// predictor.
 void gear5_predict(double* x, double* v, double* r2, double* r3, const double* r4, std::size_t m, double dt);
 // Both in one pass: the corrector of one step (x, v in: the prediction;
 // corrected values out to xc, vc) and the predictor of the next (out to x, v,
-// r2, r3); r4 corrected in place.
+// r2, r3); r4 corrected in place. xc = vc = nullptr: the corrected values are
+// not written (an unobserved step), x, v hold the next prediction after it.
 void gear5_correct_predict(double* x, double* v, double* xc, double* vc, double* r2, double* r3, double* r4,
                            const double* f, const double* inv_m, std::size_t n, const double* c, double dt, double h2);
-// The same without the corrected copies: x, v hold the next prediction after it.
-void gear5_correct_predict_in_place(double* x, double* v, double* r2, double* r3, double* r4, const double* f,
-                                    const double* inv_m, std::size_t n, const double* c, double dt, double h2);
 
 inline constexpr double kGearC0VelocityDependent = 19.0 / 90.0;
 inline constexpr double kGearC0Textbook = 19.0 / 120.0;
@@ -66,7 +67,6 @@ class Gear5 {
     // (axial mode) hold the same values in both.
     tr_.x = s.pos;
     tr_.v = s.vel;
-    rot_.x = s.angle;
     rot_.v = s.angvel;
     predicted_ = false;
     in_place_ = false;
@@ -86,7 +86,7 @@ class Gear5 {
     // Threads for large systems only (integrator_threads); every
     // value is updated on its own, so the bits do not depend on the count.
     const int nt = integrator_threads(sim);
-    const std::size_t r1 = rot ? s.angle.size() : 0;
+    const std::size_t r1 = rot ? s.angvel.size() : 0;
     // Serial: the plain kernels, no parallel region (small systems pay nothing).
     // Threads: every thread updates the grains of its block of the contact
     // loop (Simulation::thread_block), all components, so each core keeps
@@ -97,10 +97,10 @@ class Gear5 {
       if (!in_place_) swap_in(s, rot);
     } else {
       for_each_block(sim, nt, s.n, [&](std::size_t t, std::size_t a, std::size_t e) {
-        for (std::size_t base = t0; base < t1; base += s.n) predict_range(tr_, s.pos, s.vel, base + a, base + e, dt);
+        for (std::size_t base = t0; base < t1; base += s.n)
+          predict_range(tr_, s.pos.data(), s.vel, base + a, base + e, dt);
         positions_written(sim, t, a, e);
-        for (std::size_t base = 0; base < r1; base += s.n)
-          predict_range(rot_, s.angle, s.angvel, base + a, base + e, dt);
+        for (std::size_t base = 0; base < r1; base += s.n) predict_range(rot_, nullptr, s.angvel, base + a, base + e, dt);
       });
       positions_complete(sim);
     }
@@ -115,10 +115,10 @@ class Gear5 {
     // Unobserved: the same pass without the corrected copies, no swap.
     for_each_block(sim, nt, s.n, [&](std::size_t t, std::size_t a, std::size_t e) {
       for (std::size_t base = t0; base < t1; base += s.n)
-        correct_predict_range(tr_, s.pos, s.vel, s.force, s.inv_mass, base, a, e, dt, h2, observed);
+        correct_predict_range(tr_, s.pos.data(), s.vel, s.force, s.inv_mass, base, a, e, dt, h2, observed);
       positions_written(sim, t, a, e);
       for (std::size_t base = 0; base < r1; base += s.n)
-        correct_predict_range(rot_, s.angle, s.angvel, s.torque, s.inv_inertia, base, a, e, dt, h2, observed);
+        correct_predict_range(rot_, nullptr, s.angvel, s.torque, s.inv_inertia, base, a, e, dt, h2, observed);
     });
     positions_complete(sim);
     if (observed) swap_in(s, rot);
@@ -129,21 +129,19 @@ class Gear5 {
 
  private:
   // r2..r4 (between steps: r2 and r3 of the next prediction, r4 corrected),
-  // and the spare positions and velocities (between steps: the next prediction).
+  // and the spare positions and velocities (between steps: the next
+  // prediction; the rotation's block has no x).
   struct Block {
     std::vector<double> r2, r3, r4, x, v;
   };
 
-  // Exchanges the State's positions and velocities (and rotations when they
-  // move) with the spare ones, without copying.
+  // Exchanges the State's positions and velocities (and angular velocities
+  // when they move) with the spare ones, without copying.
   template <class State>
   void swap_in(State& s, bool rot) {
     s.pos.swap(tr_.x);
     s.vel.swap(tr_.v);
-    if (rot) {
-      s.angle.swap(rot_.x);
-      s.angvel.swap(rot_.v);
-    }
+    if (rot) s.angvel.swap(rot_.v);
   }
 
   static void init_block(Block& b, const std::vector<double>& f, const std::vector<double>& inv_m, std::size_t n,
@@ -154,26 +152,23 @@ class Gear5 {
     for (std::size_t k = 0; k < f.size(); ++k) b.r2[k] = h2 * f[k] * inv_m[k % n];
   }
 
-  // Values k0 .. k1 of one block (any split gives the same bits).
-  static void predict_range(Block& b, std::vector<double>& x, std::vector<double>& v, std::size_t k0, std::size_t k1,
-                            double dt) {
+  // Values k0 .. k1 of one block (any split gives the same bits); x the
+  // positions' array, or nullptr for the rotation.
+  static void predict_range(Block& b, double* x, std::vector<double>& v, std::size_t k0, std::size_t k1, double dt) {
     if (k1 <= k0) return;
-    gear5_predict(x.data() + k0, v.data() + k0, b.r2.data() + k0, b.r3.data() + k0, b.r4.data() + k0, k1 - k0, dt);
+    gear5_predict(x ? x + k0 : nullptr, v.data() + k0, b.r2.data() + k0, b.r3.data() + k0, b.r4.data() + k0, k1 - k0,
+                  dt);
   }
   // Grains a .. e of the component starting at value `base`: corrected into
   // b.x, b.v if `keep` (r4 in place), next prediction into x, v, r2, r3.
-  void correct_predict_range(Block& b, std::vector<double>& x, std::vector<double>& v, const std::vector<double>& f,
+  void correct_predict_range(Block& b, double* x, std::vector<double>& v, const std::vector<double>& f,
                              const std::vector<double>& inv_m, std::size_t base, std::size_t a, std::size_t e,
                              double dt, double h2, bool keep) const {
     if (e <= a) return;
     const std::size_t o = base + a;
-    if (keep)
-      gear5_correct_predict(x.data() + o, v.data() + o, b.x.data() + o, b.v.data() + o, b.r2.data() + o,
-                            b.r3.data() + o, b.r4.data() + o, f.data() + o, inv_m.data() + a, e - a, c_.data(), dt,
-                            h2);
-    else
-      gear5_correct_predict_in_place(x.data() + o, v.data() + o, b.r2.data() + o, b.r3.data() + o, b.r4.data() + o,
-                                     f.data() + o, inv_m.data() + a, e - a, c_.data(), dt, h2);
+    gear5_correct_predict(x ? x + o : nullptr, v.data() + o, keep && x ? b.x.data() + o : nullptr,
+                          keep ? b.v.data() + o : nullptr, b.r2.data() + o, b.r3.data() + o, b.r4.data() + o,
+                          f.data() + o, inv_m.data() + a, e - a, c_.data(), dt, h2);
   }
 
   std::array<double, 5> c_;

@@ -4,7 +4,7 @@
 //   a(t + dt)   from forces at x(t + dt), with the velocity estimate
 //               v(t + dt/2) + a(t) dt/2 for the velocity-dependent parts
 //   v(t + dt)   = v(t + dt/2) + a(t + dt) dt/2
-// Rotation angles alike with torque / inertia.
+// Angular velocities alike with torque / inertia (no angle is integrated).
 #pragma once
 
 #include <vector>
@@ -34,9 +34,9 @@ class VelocityVerlet {
     // updates the grains of its block of the contact loop (see Gear5::step).
     const int nt = integrator_threads(sim);
     for_each_block(sim, nt, s.n, [&](std::size_t t, std::size_t a, std::size_t e) {
-      drift(s.pos, s.vel, s.force, s.inv_mass, s.n, c0, a, e, dt, old_tr_);
+      drift(&s.pos, s.vel, s.force, s.inv_mass, s.n, c0, a, e, dt, old_tr_);
       positions_written(sim, t, a, e);
-      if (rot) drift(s.angle, s.angvel, s.torque, s.inv_inertia, s.n, 0, a, e, dt, old_rot_);
+      if (rot) drift(nullptr, s.angvel, s.torque, s.inv_inertia, s.n, 0, a, e, dt, old_rot_);
     });
     positions_complete(sim);
     sim.compute_forces(sim.time() + dt);
@@ -50,16 +50,17 @@ class VelocityVerlet {
  private:
   // Half kick, drift, and the full-step velocity estimate seen by the forces
   // (grains a .. e of every component from c0 on).
-  static void drift(std::vector<double>& x, std::vector<double>& v, const std::vector<double>& f,
+  // x = nullptr: no position (the rotation: the two half kicks only).
+  static void drift(std::vector<double>* x, std::vector<double>& v, const std::vector<double>& f,
                     const std::vector<double>& inv_m, std::size_t n, std::size_t c0, std::size_t a, std::size_t e,
                     double dt, std::vector<double>& old) {
-    for (std::size_t c = c0; c * n < x.size(); ++c)
+    for (std::size_t c = c0; c * n < v.size(); ++c)
       for (std::size_t i = a; i < e; ++i) {
         const std::size_t k = c * n + i;
         const double acc = f[k] * inv_m[i];
         old[k] = acc;
         v[k] += 0.5 * dt * acc;
-        x[k] += v[k] * dt;
+        if (x) (*x)[k] += v[k] * dt;
         v[k] += 0.5 * dt * acc;
       }
   }
