@@ -309,16 +309,38 @@ class Simulation {
   // Forces and torques at the current (predicted) state and time t, gravity
   // included. Resolves the law variants once, then runs the monomorphic loop.
   void compute_forces(double t) {
+    compute_forces(t, [](std::size_t, std::size_t, std::size_t) {});
+  }
+  // The same, then after_block(b, a, e) for every block b of grains [a, e)
+  // once their forces and torques are final: for an integrator's update of
+  // those grains. In a parallel run it is called inside the force loop's
+  // region by the thread that summed the block, without a barrier: a block's
+  // forces need only its own grains and the boundary slots, all computed
+  // before, so another thread may already move its own grains. Otherwise
+  // once, after the sanity check, with (0, 0, n). (In a parallel run the
+  // sanity check comes after the update, and still stops the run at this step.)
+  template <class AfterBlock>
+  void compute_forces(double t, AfterBlock&& after_block) {
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_kin_[w] = walls_[w].drive.at(t);
     if (chain_) {
       std::visit([this](const auto& nl) { chain_contact_loop(nl); }, normal_);
       check_sanity(t);
+      after_block(std::size_t{0}, std::size_t{0}, s_.n);
       return;
     }
     if (needs_rebuild()) rebuild_pairs();
-    if (axial_) std::visit([this](const auto& nl) { axial_contact_loop(nl); }, normal_);
-    else std::visit([this](const auto& nl, const auto& tl) { contact_loop(nl, tl); }, normal_, tangential_);
-    check_sanity(t, !axial_ && parallel_);
+    if (axial_) {
+      std::visit([this](const auto& nl) { axial_contact_loop(nl); }, normal_);
+    } else if (parallel_) {
+      std::visit([&](const auto& nl, const auto& tl) { threaded_contact_loop(nl, tl, after_block); }, normal_,
+                 tangential_);
+      check_sanity(t, true);
+      return;
+    } else {
+      std::visit([this](const auto& nl, const auto& tl) { contact_loop(nl, tl); }, normal_, tangential_);
+    }
+    check_sanity(t);
+    after_block(std::size_t{0}, std::size_t{0}, s_.n);
   }
 
   // --- observation ---------------------------------------------------------
@@ -942,7 +964,6 @@ class Simulation {
 
   template <class NL, class TL>
   void contact_loop(const NL& nl, const TL& tl) {
-    if (parallel_) return threaded_contact_loop(nl, tl);
     std::size_t contacts = 0;
     double max_rel = 0.0;
     block_forces(nl, tl, kSerial, 0, s_.n, 0, contacts, max_rel);
@@ -1045,13 +1066,14 @@ class Simulation {
   //    j (in list order: they come from earlier blocks, before all of the
   //    block's own pairs), then its rows as in the serial loop (taking the
   //    slots of its boundary pairs as i), then its grains' wall contacts in
-  //    wall order.
+  //    wall order, then after_block (the integrator's update of the block:
+  //    no other block reads its grains after step 1).
   // Every grain's force is thus the serial loop's sum in the serial loop's
   // order: the same bits for any thread count (tests/unit_threads_test.cpp).
   // The contact count and the largest overlap are reduced by + on integers
-  // and max, both exact. One barrier a step.
-  template <class NL, class TL>
-  void threaded_contact_loop(const NL& nl, const TL& tl) {
+  // and max, both exact. One barrier a step inside the region.
+  template <class NL, class TL, class AfterBlock>
+  void threaded_contact_loop(const NL& nl, const TL& tl, AfterBlock& after_block) {
     const std::size_t nb = bnd_.size(), nw = walls_.size();
     const int nt = threads_;
     std::size_t contacts = 0;
@@ -1082,6 +1104,7 @@ class Simulation {
           block_walls(nl, tl, w, wp[t], wp[t + 1], contacts, max_rel);
         }
         finite += finite_sum(0, a, e);
+        after_block(static_cast<std::size_t>(t), a, e);
       }
     }
     contacts_ = contacts;

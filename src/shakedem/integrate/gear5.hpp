@@ -104,7 +104,6 @@ class Gear5 {
       });
       positions_complete(sim);
     }
-    sim.compute_forces(sim.time() + dt);
     // One pass: this step's corrector, written to the spare arrays, and the
     // next step's predictor from the corrected values (still in registers),
     // written over the State's; then the two swap, so that observers see the
@@ -113,13 +112,22 @@ class Gear5 {
     // state instead of two.
     // (The next prediction of the positions is in s.pos until the swap.)
     // Unobserved: the same pass without the corrected copies, no swap.
-    for_each_block(sim, nt, s.n, [&](std::size_t t, std::size_t a, std::size_t e) {
+    const auto update = [&](std::size_t t, std::size_t a, std::size_t e) {
       for (std::size_t base = t0; base < t1; base += s.n)
         correct_predict_range(tr_, s.pos.data(), s.vel, s.force, s.inv_mass, base, a, e, dt, h2, observed);
       positions_written(sim, t, a, e);
       for (std::size_t base = 0; base < r1; base += s.n)
         correct_predict_range(rot_, nullptr, s.angvel, s.torque, s.inv_inertia, base, a, e, dt, h2, observed);
-    });
+    };
+    // Each block as soon as its forces are final, by the thread that summed
+    // them, inside the force loop's region (Simulation::compute_forces with a
+    // callback); a simulation type without it: the forces, then the pass.
+    if constexpr (requires { sim.compute_forces(0.0, update); }) {
+      sim.compute_forces(sim.time() + dt, update);
+    } else {
+      sim.compute_forces(sim.time() + dt);
+      for_each_block(sim, nt, s.n, update);
+    }
     positions_complete(sim);
     if (observed) swap_in(s, rot);
     in_place_ = !observed;

@@ -39,11 +39,17 @@ class VelocityVerlet {
       if (rot) drift(nullptr, s.angvel, s.torque, s.inv_inertia, s.n, 0, a, e, dt, old_rot_);
     });
     positions_complete(sim);
-    sim.compute_forces(sim.time() + dt);
-    for_each_block(sim, nt, s.n, [&](std::size_t, std::size_t a, std::size_t e) {
+    const auto kick_block = [&](std::size_t, std::size_t a, std::size_t e) {
       kick(s.vel, s.force, s.inv_mass, s.n, c0, a, e, dt, old_tr_);
       if (rot) kick(s.angvel, s.torque, s.inv_inertia, s.n, 0, a, e, dt, old_rot_);
-    });
+    };
+    // Each block as soon as its forces are final (see Gear5::step).
+    if constexpr (requires { sim.compute_forces(0.0, kick_block); }) {
+      sim.compute_forces(sim.time() + dt, kick_block);
+    } else {
+      sim.compute_forces(sim.time() + dt);
+      for_each_block(sim, nt, s.n, kick_block);
+    }
     sim.advance_time();
   }
 
