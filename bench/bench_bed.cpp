@@ -136,6 +136,7 @@ Args parse(int argc, char** argv) {
 struct Grain {
   V pos, vel;
   Vec<3> omega;
+  long id = 0;  // the LAMMPS atom id (the lattice: k + 1)
 };
 
 struct Bed {
@@ -162,6 +163,7 @@ Bed lattice(const Args& a) {
     g.pos[1] = (static_cast<double>(iy) + 0.5) * h;
     g.pos[2] = (static_cast<double>(layer) + 0.5) * h;
     for (int d = 0; d < 3; ++d) g.pos[d] += off(rng);
+    g.id = k + 1;
     b.grains.push_back(g);
   }
   return b;
@@ -205,7 +207,10 @@ Bed read_lammps(const Args& a) {
     }
   }
   Bed b;
-  for (auto& [id, g] : by_id) b.grains.push_back(g);
+  for (auto& [id, g] : by_id) {
+    g.id = id;
+    b.grains.push_back(g);
+  }
   if (b.grains.empty()) usage_fail("--read-lammps-data " + a.read_data + ": no atoms");
   b.nx = side_count(static_cast<long>(b.grains.size()));
   b.side_m = b.nx * 2.2 * a.radius;  // the walls of the bed the file was made from
@@ -215,7 +220,9 @@ Bed read_lammps(const Args& a) {
   return b;
 }
 
-void write_lammps(const std::string& file, const Bed& b, const Simulation<D>* sim, const Args& a, double density) {
+// With sim: its grains (sim grain k is bed grain order[k]), under their ids.
+void write_lammps(const std::string& file, const Bed& b, const Simulation<D>* sim, const Args& a, double density,
+                  const std::vector<std::size_t>& order = {}) {
   std::ofstream out(file);
   if (!out) usage_fail("cannot write " + file);
   out.precision(17);
@@ -231,13 +238,13 @@ void write_lammps(const std::string& file, const Bed& b, const Simulation<D>* si
       << -1e-3 - 2 * a.amplitude << " " << ztop + 10 * a.radius << " zlo zhi\n\nAtoms # sphere\n\n";
   for (std::size_t i = 0; i < n; ++i) {
     const V x = sim ? sim->state().position(i) : b.grains[i].pos;
-    out << i + 1 << " 1 " << 2 * a.radius << " " << density << " " << x[0] << " " << x[1] << " " << x[2] << "\n";
+    out << (sim ? b.grains[order[i]].id : b.grains[i].id) << " 1 " << 2 * a.radius << " " << density << " " << x[0] << " " << x[1] << " " << x[2] << "\n";
   }
   out << "\nVelocities\n\n";
   for (std::size_t i = 0; i < n; ++i) {
     const V v = sim ? sim->state().velocity(i) : b.grains[i].vel;
     const Vec<3> w = sim ? sim->state().angular_velocity(i) : b.grains[i].omega;
-    out << i + 1 << " " << v[0] << " " << v[1] << " " << v[2] << " " << w[0] << " " << w[1] << " " << w[2] << "\n";
+    out << (sim ? b.grains[order[i]].id : b.grains[i].id) << " " << v[0] << " " << v[1] << " " << v[2] << " " << w[0] << " " << w[1] << " " << w[2] << "\n";
   }
 }
 
@@ -322,11 +329,13 @@ int main(int argc, char** argv) try {
   Simulation<D> sim(opt, {steel});
   // Numbered in spatial order (geometry/spatial_order.hpp), as the bed
   // scenario numbers its grains (LAMMPS sorts its atoms spatially too, by
-  // default every 1000 steps); the files' ids and lattice order are not used.
+  // default every 1000 steps), not in the files' id order; the final data
+  // file gives every grain its id again.
   std::vector<double> pos0(3 * bed.grains.size());
   for (std::size_t i = 0; i < bed.grains.size(); ++i)
     for (int d = 0; d < 3; ++d) pos0[static_cast<std::size_t>(d) * bed.grains.size() + i] = bed.grains[i].pos[d];
-  for (const std::size_t i : spatial_order(3, pos0, 2.0 * a.radius)) {
+  const std::vector<std::size_t> order = spatial_order(3, pos0, 2.0 * a.radius);
+  for (const std::size_t i : order) {
     const Grain& g = bed.grains[i];
     sim.add_particle(g.pos, a.radius, 0, g.vel, g.omega, InertiaShape::sphere);
   }
@@ -352,7 +361,7 @@ int main(int argc, char** argv) try {
   const double timed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu_s = process_cpu_s() - cpu0;
   const long rss1 = rss_bytes();
-  if (!a.write_final.empty()) write_lammps(a.write_final, bed, &sim, a, steel.density_kg_m3);
+  if (!a.write_final.empty()) write_lammps(a.write_final, bed, &sim, a, steel.density_kg_m3, order);
 
   const double n = static_cast<double>(sim.size());
   double zmax = -INFINITY, zmin = INFINITY;

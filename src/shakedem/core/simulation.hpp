@@ -317,15 +317,18 @@ class Simulation {
   // region by the thread that summed the block, without a barrier: a block's
   // forces need only its own grains and the boundary slots, all computed
   // before, so another thread may already move its own grains. Otherwise
-  // once, after the sanity check, with (0, 0, n). (In a parallel run the
-  // sanity check comes after the update, and still stops the run at this step.)
+  // after the sanity check, block by block as an integrator's own loop
+  // (for_each_block: threaded over the blocks in a parallel axial or chain
+  // run, else once with (0, 0, n)). (In a parallel run of the general loop
+  // the sanity check comes after the update, and still stops the run at this
+  // step.)
   template <class AfterBlock>
   void compute_forces(double t, AfterBlock&& after_block) {
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_kin_[w] = walls_[w].drive.at(t);
     if (chain_) {
       std::visit([this](const auto& nl) { chain_contact_loop(nl); }, normal_);
       check_sanity(t);
-      after_block(std::size_t{0}, std::size_t{0}, s_.n);
+      for_each_block(*this, parallel_threads(), s_.n, after_block);
       return;
     }
     if (needs_rebuild()) rebuild_pairs();
@@ -340,7 +343,7 @@ class Simulation {
       std::visit([this](const auto& nl, const auto& tl) { contact_loop(nl, tl); }, normal_, tangential_);
     }
     check_sanity(t);
-    after_block(std::size_t{0}, std::size_t{0}, s_.n);
+    for_each_block(*this, parallel_threads(), s_.n, after_block);
   }
 
   // --- observation ---------------------------------------------------------

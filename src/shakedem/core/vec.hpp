@@ -1,8 +1,7 @@
 // Small fixed-size vectors for D = 2 (discs in a plane) and D = 3 (spheres).
 //
 // The dimension is a template parameter everywhere in the engine, so 3D is an
-// instantiation, not a rewrite. Angular quantities (angle, angular velocity,
-// torque) have kRot<D> components: 1 in 2D (about the axis normal to the
+// instantiation, not a rewrite. Angular quantities (angular velocity, torque) have kRot<D> components: 1 in 2D (about the axis normal to the
 // plane), 3 in 3D. The two cross products below are the only places where the
 // dimension changes the algebra.
 #pragma once
