@@ -11,7 +11,9 @@
 #include <cstdint>
 #include <memory>
 #include <numbers>
+#include <limits>
 #include <stdexcept>
+#include <utility>
 #include <string>
 #include <variant>
 #include <vector>
@@ -202,35 +204,19 @@ class Simulation {
   // early when it returns false. Returns the number of steps taken.
   template <class AfterStep>
   std::int64_t run(std::int64_t steps, AfterStep&& after_step) {
-    require_initialized();
-    return std::visit(
-        [&](auto& integ) {
-          std::int64_t k = 0;
-          while (k < steps) {
-            integ.step(*this);
-            ++k;
-            if (!after_step(static_cast<const Simulation&>(*this))) break;
-          }
-          return k;
-        },
-        integrator_);
+    return run_every(steps, 1, std::forward<AfterStep>(after_step));
   }
   // Without an observer: only the last step's state is looked at, so the
   // integrator may skip what only an observer needs (Gear5::step, observed).
   // The same bits as observing every step.
   std::int64_t run(std::int64_t steps) {
-    require_initialized();
-    std::visit(
-        [&](auto& integ) {
-          for (std::int64_t k = 0; k < steps; ++k) integ.step(*this, k + 1 == steps);
-        },
-        integrator_);
-    return std::max<std::int64_t>(steps, 0);
+    return run_every(steps, std::numeric_limits<std::int64_t>::max(), [](const Simulation&) { return true; });
   }
   // after_step(*this) only after the steps that end at a multiple of `every`
   // (step_count() % every == 0) and after the last one; stops early when it
   // returns false. Returns the number of steps taken. For observers that
-  // sample every so many steps: the steps between are not observed (above).
+  // sample every so many steps: the steps between are not observed, so the
+  // integrator may skip what only an observer needs (Gear5::step, observed).
   template <class AfterStep>
   std::int64_t run_every(std::int64_t steps, std::int64_t every, AfterStep&& after_step) {
     require_initialized();

@@ -39,6 +39,13 @@ std::vector<double> permuted(const std::vector<double>& a, const std::vector<std
   return out;
 }
 
+// The grains of `s` (positions and radii) renumbered in bed_order.
+void order_spatially(SettledBed& s, const BedSpec& b) {
+  const std::vector<std::size_t> order = bed_order(s.dimension, s.pos, b);
+  s.pos = permuted(s.pos, order);
+  s.radius = permuted(s.radius, order);
+}
+
 double grain_mass(double r, double density) { return 4.0 / 3.0 * std::numbers::pi * r * r * r * density; }
 
 // Solid measure of a grain: area pi R^2 in 2D, volume (4/3) pi R^3 in 3D.
@@ -146,9 +153,7 @@ SettledBed random_fill(const BedSpec& b) {
       throw ParameterError(fmt::format("bed.fill_fraction = {:g}: grain {} found no free place in {} tries",
                                        b.fill_fraction, i, max_tries));
   }
-  const std::vector<std::size_t> order = bed_order(dim, s.pos, b);
-  s.pos = permuted(s.pos, order);
-  s.radius = permuted(s.radius, order);
+  order_spatially(s, b);
   return s;
 }
 
@@ -387,9 +392,9 @@ SettledBed settle_in(const BedModel& m, SettledBed fill) {
   }
   SettledBed out;
   out.dimension = D;
-  const std::vector<std::size_t> order = bed_order(D, sim->state().pos, b);
-  out.pos = permuted(sim->state().pos, order);
-  out.radius = permuted(sim->state().radius, order);
+  out.pos = sim->state().pos;
+  out.radius = sim->state().radius;
+  order_spatially(out, b);
   out.settle_time_s = settle_time;
   out.kinetic_energy_per_grain_j = ke;
   for (std::size_t i = 0; i < sim->size(); ++i)

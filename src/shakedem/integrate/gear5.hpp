@@ -120,14 +120,8 @@ class Gear5 {
         correct_predict_range(rot_, nullptr, s.angvel, s.torque, s.inv_inertia, base, a, e, dt, h2, observed);
     };
     // Each block as soon as its forces are final, by the thread that summed
-    // them, inside the force loop's region (Simulation::compute_forces with a
-    // callback); a simulation type without it: the forces, then the pass.
-    if constexpr (requires { sim.compute_forces(0.0, update); }) {
-      sim.compute_forces(sim.time() + dt, update);
-    } else {
-      sim.compute_forces(sim.time() + dt);
-      for_each_block(sim, nt, s.n, update);
-    }
+    // them (forces_then_each_block).
+    forces_then_each_block(sim, sim.time() + dt, nt, s.n, update);
     positions_complete(sim);
     if (observed) swap_in(s, rot);
     in_place_ = !observed;

@@ -42,6 +42,21 @@ void for_each_block(const Sim& sim, int nt, std::size_t n, Body&& body) {
   }
 }
 
+// The forces at time t, then body(t, a, e) on every block as for_each_block:
+// through Simulation::compute_forces(t, body), which runs each block's body
+// as soon as that block's forces are final (inside the force loop's region in
+// a parallel run), or, for a simulation type without it, the forces and then
+// for_each_block.
+template <class Sim, class Body>
+void forces_then_each_block(Sim& sim, double t, int nt, std::size_t n, Body&& body) {
+  if constexpr (requires { sim.compute_forces(t, body); }) {
+    sim.compute_forces(t, body);
+  } else {
+    sim.compute_forces(t);
+    for_each_block(sim, nt, n, body);
+  }
+}
+
 // Called by an integrator once it has written the positions the next force
 // evaluation will see: for the grains [a, e) of block t, inside the block's
 // loop (positions_written; the lines are still in the core's cache), then

@@ -34,9 +34,9 @@ class VelocityVerlet {
     // updates the grains of its block of the contact loop (see Gear5::step).
     const int nt = integrator_threads(sim);
     for_each_block(sim, nt, s.n, [&](std::size_t t, std::size_t a, std::size_t e) {
-      drift(&s.pos, s.vel, s.force, s.inv_mass, s.n, c0, a, e, dt, old_tr_);
+      drift<true>(s.pos, s.vel, s.force, s.inv_mass, s.n, c0, a, e, dt, old_tr_);
       positions_written(sim, t, a, e);
-      if (rot) drift(nullptr, s.angvel, s.torque, s.inv_inertia, s.n, 0, a, e, dt, old_rot_);
+      if (rot) drift<false>(s.angvel, s.angvel, s.torque, s.inv_inertia, s.n, 0, a, e, dt, old_rot_);
     });
     positions_complete(sim);
     const auto kick_block = [&](std::size_t, std::size_t a, std::size_t e) {
@@ -44,20 +44,16 @@ class VelocityVerlet {
       if (rot) kick(s.angvel, s.torque, s.inv_inertia, s.n, 0, a, e, dt, old_rot_);
     };
     // Each block as soon as its forces are final (see Gear5::step).
-    if constexpr (requires { sim.compute_forces(0.0, kick_block); }) {
-      sim.compute_forces(sim.time() + dt, kick_block);
-    } else {
-      sim.compute_forces(sim.time() + dt);
-      for_each_block(sim, nt, s.n, kick_block);
-    }
+    forces_then_each_block(sim, sim.time() + dt, nt, s.n, kick_block);
     sim.advance_time();
   }
 
  private:
   // Half kick, drift, and the full-step velocity estimate seen by the forces
   // (grains a .. e of every component from c0 on).
-  // x = nullptr: no position (the rotation: the two half kicks only).
-  static void drift(std::vector<double>* x, std::vector<double>& v, const std::vector<double>& f,
+  // kPos = false: no position, x unused (the rotation: the two half kicks only).
+  template <bool kPos>
+  static void drift(std::vector<double>& x, std::vector<double>& v, const std::vector<double>& f,
                     const std::vector<double>& inv_m, std::size_t n, std::size_t c0, std::size_t a, std::size_t e,
                     double dt, std::vector<double>& old) {
     for (std::size_t c = c0; c * n < v.size(); ++c)
@@ -66,7 +62,7 @@ class VelocityVerlet {
         const double acc = f[k] * inv_m[i];
         old[k] = acc;
         v[k] += 0.5 * dt * acc;
-        if (x) (*x)[k] += v[k] * dt;
+        if constexpr (kPos) x[k] += v[k] * dt;
         v[k] += 0.5 * dt * acc;
       }
   }
