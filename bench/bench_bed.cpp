@@ -59,6 +59,8 @@ using V = Vec<D>;
 // Features of other branches, detected so that this file compiles before and after they land.
 template <class O>
 concept HasThreads = requires(O o) { o.threads = 2; };
+template <class S>
+concept HasRebuildCount = requires(const S& s) { s.rebuild_count(); };
 template <class O>
 concept HasPairSearchOption = requires(O o) { o.pair_search = std::string("cell_list"); };
 
@@ -355,6 +357,11 @@ int main(int argc, char** argv) try {
   const auto t_settle = std::chrono::steady_clock::now();
   sim.run(a.settle_steps);
   const double settle_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_settle).count();
+  const auto rebuilds = [&sim]() -> long {
+    if constexpr (HasRebuildCount<Simulation<D>>) return static_cast<long>(sim.rebuild_count());
+    else return -1;
+  };
+  const long rebuilds0 = rebuilds();
   const double cpu0 = process_cpu_s();
   const auto t0 = std::chrono::steady_clock::now();
   sim.run(a.steps);
@@ -374,7 +381,7 @@ int main(int argc, char** argv) try {
   std::printf(
       "{\"grains\":%zu,\"threads\":%d,\"steps\":%ld,\"settle_steps\":%ld,\"dt_s\":%g,\"ns_per_particle_step\":%.2f,"
       "\"cpu_ns_per_particle_step\":%.2f,"
-      "\"contacts\":%zu,\"contacts_per_particle\":%.3f,\"boundary_pairs\":%zu,\"bytes_per_particle\":%.0f,\"pair_search\":\"%s\","
+      "\"contacts\":%zu,\"contacts_per_particle\":%.3f,\"boundary_pairs\":%zu,\"rebuilds_timed\":%ld,\"bytes_per_particle\":%.0f,\"pair_search\":\"%s\","
       "\"integrator\":\"%s\",\"box_side_m\":%.6g,\"packing_fraction\":%.4f,\"z_min_m\":%.6g,\"z_max_m\":%.6g,"
       "\"outside_box\":%zu,\"max_overlap_fraction\":%.3g,\"dt_over_contact_time\":%.3g,\"dt_over_damping_time\":%.3g,"
       "\"init_s\":%.3f,\"settle_s\":%.3f,\"timed_s\":%.3f,"
@@ -384,7 +391,7 @@ int main(int argc, char** argv) try {
       sim.size(), a.threads, a.steps, a.settle_steps, a.dt,
       a.steps > 0 ? timed_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0,
       a.steps > 0 ? cpu_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0, sim.contact_count(),
-      static_cast<double>(sim.contact_count()) / n, sim.boundary_pairs(), static_cast<double>(rss1 - rss0) / n, search.c_str(),
+      static_cast<double>(sim.contact_count()) / n, sim.boundary_pairs(), rebuilds() - rebuilds0, static_cast<double>(rss1 - rss0) / n, search.c_str(),
       a.integrator.c_str(), bed.side_m, packing_fraction(sim, bed.side_m, a.radius), zmin, zmax, outside,
       sim.max_overlap_fraction_seen(), rep.dt_over_contact_time, rep.dt_over_damping_time, init_s, settle_s,
       timed_s, a.radius, steel.density_kg_m3, steel.young_pa, steel.poisson, opt.contact.dissipation_s,

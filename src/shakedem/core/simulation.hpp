@@ -278,6 +278,8 @@ class Simulation {
   }
   void positions_complete() { moved_known_ = parallel_; }
 
+  // Builds of the pair list so far (initialize() makes the first).
+  std::int64_t rebuild_count() const { return rebuilds_; }
   // Pairs between two blocks of a parallel run (computed into slots), at the last rebuild.
   std::size_t boundary_pairs() const { return bnd_.size(); }
   // Threads resolved from SimulationOptions::threads (0 -> the core count).
@@ -498,6 +500,7 @@ class Simulation {
     coef_mask_ = uniform_pairs_ ? 0 : ~std::size_t{0};
     pair_coef_.reserve(uniform_pairs_ ? 1 : 4 * n);
     pair_inv_rmin_.reserve(4 * n);
+    touching_.reserve(4 * n);
     pair_row_.assign(n + 1, 0);
     if (history_) {
       for (auto* v : {&pair_hist_, &old_pair_hist_}) v->reserve(4 * n);
@@ -662,10 +665,13 @@ class Simulation {
       old_wall_hist_.swap(wall_hist_);
       old_wall_cand_begin_ = wall_cand_begin_;  // same size: copies without allocating
     }
+    ++rebuilds_;
     pairs_.clear();
     search_->build(s_.pos.data(), s_.radius.data(), s_.n, skin_, pairs_);
     // The pair coefficients (a sqrt and two divisions each) once per build, not per step.
     // Identical grains: one entry, the same function of the same inputs (so the same bits).
+    if (pairs_.size() >= kSlotFlag) throw std::length_error("rebuild_pairs: 2^31 listed pairs or more");
+    touching_.resize(pairs_.size());
     pair_coef_.resize(uniform_pairs_ ? 1 : pairs_.size());
     if (uniform_pairs_) pair_coef_[0] = pair_coefficients(0, 0);
     pair_inv_rmin_.resize(axial_ ? pairs_.size() : 0);  // the axial loop's; the others use inv_radius_
@@ -878,14 +884,26 @@ class Simulation {
   template <class NL, class TL>
   [[gnu::always_inline]] bool pair_contact(std::size_t k, std::size_t i, std::size_t j, const NL& nl, const TL& tl,
                                            V& fi, A& ti, A& tj, double& rel) {
-    const V xi_pos = s_.position(i), xj_pos = s_.position(j);
-    const V d = xj_pos - xi_pos;
-    const double dist2 = dot(d, d);
-    const double reach = s_.radius[i] + s_.radius[j];
-    if (dist2 >= reach * reach) {
+    if (!pair_touching(i, j)) {
       if constexpr (TL::kHistory) pair_hist_[k] = V{};
       return false;
     }
+    pair_force(k, i, j, nl, tl, fi, ti, tj, rel);
+    return true;
+  }
+  // Whether grains i and j overlap: |x_j - x_i| < R_i + R_j.
+  [[gnu::always_inline]] bool pair_touching(std::size_t i, std::size_t j) const {
+    const V d = s_.position(j) - s_.position(i);
+    const double reach = s_.radius[i] + s_.radius[j];
+    return dot(d, d) < reach * reach;
+  }
+  // pair_contact's force of a pair known to overlap (pair_touching).
+  template <class NL, class TL>
+  [[gnu::always_inline]] void pair_force(std::size_t k, std::size_t i, std::size_t j, const NL& nl, const TL& tl,
+                                         V& fi, A& ti, A& tj, double& rel) {
+    const V d = s_.position(j) - s_.position(i);
+    const double dist2 = dot(d, d);
+    const double reach = s_.radius[i] + s_.radius[j];
     const double dist = std::sqrt(dist2);
     const double xi = reach - dist;  // overlap [m]
     const double inv_dist = dist * (1.0 / dist2);  // 1/|d|: the division runs beside the root
@@ -916,7 +934,6 @@ class Simulation {
     ti = nxf * ri;
     tj = nxf * rj;
     rel = xi * std::max(inv_radius_[i], inv_radius_[j]);  // = xi / min(R_i, R_j), bit for bit
-    return true;
   }
 
   // Grain i against wall w: false without overlap, else the force and torque
@@ -963,15 +980,26 @@ class Simulation {
   }
 
   // The grain-grain forces of the block of grains [a, e): gravity, then the
-  // pairs in list order, row by row. Grain i's own terms are summed in
-  // registers, starting from what it had received (every pair (h, i) has
-  // h < i and comes first), its partner's added in memory: the same
-  // additions in the same order as one scatter per pair, so the same bits.
+  // pairs in list order, in two passes.
+  // 1. Which listed pairs overlap, in list order, into touching_ (the
+  //    block's pairs' own range of it): every index is written and the count
+  //    advances only over those that touch, so there is no branch on the
+  //    outcome. (As a branch in the force loop, the test made the cost per
+  //    grain grow with N: 55 ns per particle-step on the 5184 bench bed, 82 on
+  //    the 20 000 one; the predictor can apparently learn the sequence of
+  //    outcomes, which repeats from step to step, only on a small bed.
+  //    docs/model.md, Threads.)
+  // 2. The force of each touching pair, added to i and (negated) to j in
+  //    memory, in list order: grain i's terms come after everything it
+  //    received from pairs (h, i), h < i, the same additions in the same
+  //    order as the serial loop.
   // A pair whose j lies beyond the block (threaded loop only) was computed
-  // into boundary slot `cursor` (the next one, in list order): i takes its
-  // share from there, j's block added j's before. `block` is the block's
-  // index t in part_ (kSerial for the serial loop: no boundary pairs).
+  // into boundary slot `cursor` (the next one, in list order): it enters pass
+  // 2 as that slot (flagged, if it touched), from which i takes its share;
+  // j's block added j's before. `block` is the block's index t in part_
+  // (kSerial for the serial loop: no boundary pairs).
   static constexpr std::size_t kSerial = static_cast<std::size_t>(-1);
+  static constexpr std::uint32_t kSlotFlag = std::uint32_t{1} << 31;  // touching_: a boundary slot
   template <class NL, class TL>
   [[gnu::always_inline]] void block_forces(const NL& nl, const TL& tl, std::size_t block, std::size_t a, std::size_t e,
                                            std::size_t cursor, std::size_t& contacts, double& max_rel) {
@@ -981,34 +1009,43 @@ class Simulation {
     for (int d = 0; d < kR; ++d)
       for (std::size_t i = a; i < e; ++i) s_.torque[d * n + i] = 0.0;
     if (block != kSerial) add_incoming(block);
-    for (std::size_t i = a; i < e; ++i) {
-      const std::size_t k0 = pair_row_[i], k1 = pair_row_[i + 1];
-      if (k0 == k1) continue;
-      V facc = s_.force_on(i);
-      A tacc = s_.template gather<kR>(s_.torque, i);
-      for (std::size_t k = k0; k < k1; ++k) {
-        const std::size_t j = pairs_[k].j;
-        if (j >= e) {  // a boundary pair: computed into its slot
-          const std::size_t b = cursor++;
-          if (!bnd_hit_[b]) continue;
-          const double* o = bnd_out_.data() + b * kPairSlot;
-          for (int d = 0; d < D; ++d) facc[d] += o[d];
-          for (int d = 0; d < kR; ++d) tacc[d] += o[D + d];
-          continue;
-        }
-        V fi;
-        A ti, tj;
-        double rel;
-        if (!pair_contact(k, i, j, nl, tl, fi, ti, tj, rel)) continue;
-        facc += fi;
-        add_force(j, -fi);
-        tacc += ti;
-        add_torque(j, tj);
-        ++contacts;
-        max_rel = std::max(max_rel, rel);
+    const std::size_t k0 = pair_row_[a], k1 = pair_row_[e];
+    std::uint32_t* const hit = touching_.data() + k0;
+    std::size_t m = 0;
+    for (std::size_t k = k0; k < k1; ++k) {
+      const std::size_t i = pairs_[k].i, j = pairs_[k].j;
+      if (j >= e) {  // a boundary pair: computed into its slot (rare; the same pairs at every step)
+        const std::size_t b = cursor++;
+        hit[m] = static_cast<std::uint32_t>(b) | kSlotFlag;
+        m += bnd_hit_[b];
+        continue;
       }
-      s_.template scatter<D>(s_.force, i, facc);
-      s_.template scatter<kR>(s_.torque, i, tacc);
+      const bool touch = pair_touching(i, j);
+      if constexpr (TL::kHistory)
+        if (!touch) pair_hist_[k] = V{};
+      hit[m] = static_cast<std::uint32_t>(k);
+      m += touch;
+    }
+    for (std::size_t c = 0; c < m; ++c) {
+      const std::uint32_t u = hit[c];
+      if (u & kSlotFlag) {
+        const std::size_t b = u & ~kSlotFlag, i = pairs_[bnd_[b]].i;
+        const double* o = bnd_out_.data() + b * kPairSlot;
+        for (int d = 0; d < D; ++d) s_.force[d * n + i] += o[d];
+        for (int d = 0; d < kR; ++d) s_.torque[d * n + i] += o[D + d];
+        continue;
+      }
+      const std::size_t i = pairs_[u].i, j = pairs_[u].j;
+      V fi;
+      A ti, tj;
+      double rel;
+      pair_force(u, i, j, nl, tl, fi, ti, tj, rel);
+      add_force(i, fi);
+      add_force(j, -fi);
+      add_torque(i, ti);
+      add_torque(j, tj);
+      ++contacts;
+      max_rel = std::max(max_rel, rel);
     }
   }
 
@@ -1253,8 +1290,10 @@ class Simulation {
   std::vector<std::uint32_t> old_wall_cand_;
   std::vector<std::size_t> old_wall_cand_begin_;
   std::vector<std::size_t> pair_row_;  // n + 1: grain i's pairs are pair_row_[i] .. pair_row_[i + 1]
+  std::vector<std::uint32_t> touching_;  // parallel to pairs_: block_forces' touching pairs, per block
   // The threaded loop (threaded_contact_loop), rebuilt with the list.
   static constexpr std::size_t kPairSlot = D + 2 * kR;  // force on i, torque on i, torque on j
+  std::int64_t rebuilds_ = 0;
   std::vector<std::size_t> part_;            // threads + 1: the blocks of grains
   std::vector<double> row_cost_;             // n + 1: prefix sum of the estimated work per grain (build_parts)
   std::vector<std::uint32_t> bnd_;           // the boundary pairs (list indices, ascending)
