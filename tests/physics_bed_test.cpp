@@ -41,6 +41,7 @@
 #include <gtest/gtest.h>
 
 #include "shakedem/experiment/bed.hpp"
+#include "shakedem/experiment/rigid_bed.hpp"
 
 namespace {
 
@@ -257,8 +258,9 @@ TEST(Bed, OneAndTwoThreadsGiveTheSameObservables) {
 // follows the floor as one body: it leaves the floor when the floor's downward
 // acceleration reaches g, Gamma = 1. Above: a completely inelastic rigid bed is
 // airborne 5 % of a period (the criterion) at Gamma* = 1.0031 and 20 % at
-// 1.05 (docs/model.md section 16.5), so a bed still at rest at 1.05 is not
-// moving with the floor. Below: at the top of the cycle the top layer is
+// 1.0508 (experiment/rigid_bed.hpp, tested in unit_rigid_bed_test.cpp;
+// docs/model.md section 16.5), so a bed still at rest there is not moving
+// with the floor. Below: at the top of the cycle the top layer is
 // nearly weightless (effective gravity g (1 - Gamma)) while the driven bed
 // jiggles (granular temperature ~2e-8 m^2/s^2 near the onset), so the layer
 // may separate somewhat before Gamma = 1; this side has no sharp bound and the
@@ -280,7 +282,7 @@ void expect_onset_of_a_rigid_bed(const BedModel& m, const SettledBed& s, const c
   EXPECT_FALSE(std::isnan(r.bracket_low_hz)) << r.note;
   EXPECT_LE(r.critical_frequency_hz - r.bracket_low_hz, opt.tolerance_hz + 1e-12);
   EXPECT_GE(r.gamma, 0.95) << what;
-  EXPECT_LE(r.gamma, 1.05) << what;
+  EXPECT_LE(r.gamma, shakedem::rigid_bed_gamma_for_flight_fraction(0.20)) << what;
 }
 
 TEST(SlowBed, OnsetOfSurfaceFluidizationOfTheDefaultBed) {
