@@ -230,6 +230,36 @@ TEST(Run, UnobservedStepsGiveTheSameBits) {
     }
 }
 
+// The blocks cut again during a run (the measured load balance, every step
+// here, and cuts forced far from the balanced one: 80/20, 30/70, and three
+// threads at 10/10/80) give the serial loop's bits.
+TEST(Threads, BlocksCutAgainDuringARunGiveTheSerialBits) {
+  const Snapshot ref = run_box(1, 300);
+  for (const std::vector<double>& late : {std::vector<double>{0.3, 0.7}, std::vector<double>{0.1, 0.1, 0.8}}) {
+    const int threads = static_cast<int>(late.size());
+    shakedem::SimulationOptions opt = box_options(threads);
+    opt.rebalance_every = 1;
+    Simulation<3> sim(opt);
+    fill_box(sim);
+    sim.initialize();
+    ASSERT_TRUE(sim.runs_parallel());
+    sim.run(100);
+    const auto before = sim.thread_block(0);
+    sim.set_block_shares(threads == 2 ? std::vector<double>{0.8, 0.2} : std::vector<double>{1.0, 1.0, 1.0});
+    sim.run(100);
+    sim.set_block_shares(late);
+    const auto forced = sim.thread_block(0);
+    EXPECT_NE(forced.second, before.second) << "the cut must move";
+    sim.run(100);
+    EXPECT_EQ(mismatches(ref.pos, sim.state().pos), 0) << threads << " threads";
+    EXPECT_EQ(mismatches(ref.vel, sim.state().vel), 0) << threads << " threads";
+    EXPECT_EQ(mismatches(ref.angvel, sim.state().angvel), 0) << threads << " threads";
+  }
+  shakedem::SimulationOptions bad = box_options(2);
+  bad.rebalance_every = -1;
+  EXPECT_THROW(Simulation<3>{bad}, shakedem::ParameterError);
+}
+
 // Cundall-Strack adds the tangential displacements, carried over at the rebuilds.
 TEST(SlowThreads, OneAndTwoThreadsGiveTheSameBits) {
   for (const auto& [integrator, tangential] : {std::pair<std::string, std::string>{"gear5", "haff_werner"},

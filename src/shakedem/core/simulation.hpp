@@ -80,6 +80,13 @@ struct SimulationOptions {
   // Same bits as the serial loop for any thread count: the choice is about
   // speed only (small systems do not pay for a parallel region).
   std::size_t parallel_min_grains = 1000;
+  // Every this many steps of a parallel run, the blocks are cut again so that
+  // each thread's share of the estimated work follows its measured speed (its
+  // block time over the last steps): on a machine whose cores run at
+  // different speeds (a shared host), the faster core takes more grains
+  // instead of waiting for the slower one. 0: shares fixed at 1 / threads.
+  // Speed only: the bits do not depend on where the blocks are cut.
+  int rebalance_every = 50;
   // Verlet-list builder: auto (all_pairs below kPairSearchCrossover grains,
   // cell_list from it on), all_pairs, cell_list. Same pairs, same order, same
   // results; only the cost of a rebuild differs.
@@ -119,6 +126,8 @@ class Simulation {
     require_positive("skin_fraction", opt_.skin_fraction, "");
     if (opt_.threads < 0)
       parameter_fail("threads", opt_.threads, "", "must be an integer >= 0 (0: all cores, 1: serial, n: n threads)");
+    if (opt_.rebalance_every < 0)
+      parameter_fail("rebalance_every", opt_.rebalance_every, "steps", "must be an integer >= 0 (0: never)");
     threads_ = opt_.threads == 0 ? std::max(1, omp_get_num_procs()) : opt_.threads;
     if (materials_.empty()) throw ParameterError("materials: at least one material is needed");
     for (std::size_t m = 0; m < materials_.size(); ++m) materials_[m].validate("materials." + materials_[m].name);
@@ -280,6 +289,21 @@ class Simulation {
 
   // Builds of the pair list so far (initialize() makes the first).
   std::int64_t rebuild_count() const { return rebuilds_; }
+  // Cuts the blocks of a parallel run again so that block t gets shares[t] /
+  // sum(shares) of the estimated work (rebalance does this from measured
+  // speeds; a test may force any cut). One positive share per thread.
+  void set_block_shares(const std::vector<double>& shares) {
+    if (!parallel_) return;
+    if (shares.size() != static_cast<std::size_t>(threads_))
+      throw std::invalid_argument("set_block_shares: one share per thread");
+    double sum = 0.0;
+    for (const double x : shares) {
+      if (!(x > 0.0) || !std::isfinite(x)) throw std::invalid_argument("set_block_shares: shares must be > 0");
+      sum += x;
+    }
+    for (std::size_t t = 0; t < shares.size(); ++t) share_[t] = shares[t] / sum;
+    build_parts();
+  }
   // Pairs between two blocks of a parallel run (computed into slots), at the last rebuild.
   std::size_t boundary_pairs() const { return bnd_.size(); }
   // Threads resolved from SimulationOptions::threads (0 -> the core count).
@@ -326,6 +350,7 @@ class Simulation {
       std::visit([&](const auto& nl, const auto& tl) { threaded_contact_loop(nl, tl, after_block); }, normal_,
                  tangential_);
       check_sanity(t, true);
+      if (opt_.rebalance_every > 0 && ++steps_since_balance_ >= opt_.rebalance_every) rebalance();
       return;
     } else {
       std::visit([this](const auto& nl, const auto& tl) { contact_loop(nl, tl); }, normal_, tangential_);
@@ -516,6 +541,9 @@ class Simulation {
       incoming_.reserve(n);
       part_.assign(static_cast<std::size_t>(threads_) + 1, 0);
       moved2_.assign(static_cast<std::size_t>(threads_), 0.0);
+      share_.assign(static_cast<std::size_t>(threads_), 1.0 / threads_);
+      speed_.assign(static_cast<std::size_t>(threads_), 0.0);
+      block_time_s_.assign(static_cast<std::size_t>(threads_) * kLineDoubles, 0.0);
       row_cost_.assign(n + 1, 0.0);
       part_bnd_.assign(static_cast<std::size_t>(threads_) + 1, 0);
       incoming_begin_.assign(static_cast<std::size_t>(threads_) + 1, 0);
@@ -1123,6 +1151,7 @@ class Simulation {
       }
       // (the barrier of the omp for: every slot is written)
       for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
+        const double t0 = omp_get_wtime();
         const std::size_t a = part_[t], e = part_[t + 1];
         block_forces(nl, tl, static_cast<std::size_t>(t), a, e, part_bnd_[t], contacts, max_rel);
         for (std::size_t w = 0; w < nw; ++w) {
@@ -1131,11 +1160,46 @@ class Simulation {
         }
         finite += finite_sum(0, a, e);
         after_block(static_cast<std::size_t>(t), a, e);
+        block_time_s_[static_cast<std::size_t>(t) * kLineDoubles] += omp_get_wtime() - t0;
       }
     }
     contacts_ = contacts;
     max_rel_overlap_ = max_rel;
     threaded_finite_check_ = finite;
+  }
+
+  // The blocks cut again by measured speed (SimulationOptions::rebalance_every):
+  // block t did share_[t] of the estimated work in block_time_s_[t] seconds,
+  // so its thread's speed is share / time; the new shares are the speeds
+  // normalized, half-way from the old ones (timings are noisy), each at least
+  // 1 / (4 threads). The blocks are cut again only when a share moved by more
+  // than 1 % of the work. Only the speed depends on it: every grain's force
+  // is the serial sum whatever the cut.
+  void rebalance() {
+    steps_since_balance_ = 0;
+    const std::size_t nt = static_cast<std::size_t>(threads_);
+    double total = 0.0;
+    bool timed = true;
+    for (std::size_t t = 0; t < nt; ++t) {
+      const double time = block_time_s_[t * kLineDoubles];
+      timed = timed && time > 0.0;
+      speed_[t] = time > 0.0 ? share_[t] / time : 0.0;
+      total += speed_[t];
+    }
+    for (std::size_t t = 0; t < nt; ++t) block_time_s_[t * kLineDoubles] = 0.0;
+    if (!timed || !(total > 0.0)) return;
+    const double floor_share = 0.25 / static_cast<double>(nt);
+    double sum = 0.0, moved = 0.0;
+    for (std::size_t t = 0; t < nt; ++t) {
+      speed_[t] = std::max(floor_share, 0.5 * (share_[t] + speed_[t] / total));
+      sum += speed_[t];
+    }
+    for (std::size_t t = 0; t < nt; ++t) {
+      speed_[t] /= sum;
+      moved = std::max(moved, std::abs(speed_[t] - share_[t]));
+    }
+    if (moved <= 0.01) return;
+    set_block_shares(speed_);
   }
 
   // Sum of the forces and positions of grains [a, e), components d0 .. D-1:
@@ -1182,8 +1246,10 @@ class Simulation {
       row_cost_[g + 1] = row_cost_[g] + c;
     }
     part_[0] = 0;
+    double cut = 0.0;  // the shares of the blocks before block t
     for (std::size_t t = 1; t < nt; ++t) {
-      const double target = row_cost_[n] * static_cast<double>(t) / static_cast<double>(nt);
+      cut += share_[t - 1];
+      const double target = row_cost_[n] * cut;
       part_[t] = static_cast<std::size_t>(std::lower_bound(row_cost_.begin(), row_cost_.end(), target) -
                                           row_cost_.begin());
       part_[t] = std::max(part_[t - 1], std::min(part_[t], n));
@@ -1307,6 +1373,12 @@ class Simulation {
   int threads_ = 1;
   bool parallel_ = false;
   std::vector<double> moved2_;  // threads: each block's largest squared displacement (positions_written)
+  // Measured load balance (rebalance): block t's share of the estimated work,
+  // its block time since the last rebalance [s] (one cache line apart, as
+  // each thread adds its own every step), and scratch.
+  static constexpr std::size_t kLineDoubles = 64 / sizeof(double);
+  std::vector<double> share_, speed_, block_time_s_;
+  int steps_since_balance_ = 0;
   bool moved_known_ = false;    // moved2_ holds the positions the next force evaluation sees
   double max_radius_ = 0, skin_ = 0;
 
