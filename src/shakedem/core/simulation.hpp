@@ -283,7 +283,7 @@ class Simulation {
   // needs_rebuild does not open a parallel region to read them all again.
   // (The same max as needs_rebuild's own: the same rebuilds, the same bits.)
   void positions_written(std::size_t t, std::size_t a, std::size_t e) {
-    if (parallel_) moved2_[t] = max_displacement2(a, e);
+    if (parallel_) moved2_[t * kLineDoubles] = max_displacement2(a, e);
   }
   void positions_complete() { moved_known_ = parallel_; }
 
@@ -540,7 +540,7 @@ class Simulation {
       bnd_hit_.reserve(n);
       incoming_.reserve(n);
       part_.assign(static_cast<std::size_t>(threads_) + 1, 0);
-      moved2_.assign(static_cast<std::size_t>(threads_), 0.0);
+      moved2_.assign(static_cast<std::size_t>(threads_) * kLineDoubles, 0.0);
       share_.assign(static_cast<std::size_t>(threads_), 1.0 / threads_);
       speed_.assign(static_cast<std::size_t>(threads_), 0.0);
       block_time_s_.assign(static_cast<std::size_t>(threads_) * kLineDoubles, 0.0);
@@ -645,7 +645,7 @@ class Simulation {
     if (moved_known_) {
       // Noted by the integrator's threads as they wrote these positions.
       moved_known_ = false;
-      worst = *std::max_element(moved2_.begin(), moved2_.end());
+      for (std::size_t t = 0; t < moved2_.size(); t += kLineDoubles) worst = std::max(worst, moved2_[t]);
     } else if (parallel_) {
       // Each thread reads its own block, whose lines it wrote in the
       // predictor: one core reading all of them would pull them across.
@@ -1357,9 +1357,9 @@ class Simulation {
   std::vector<std::size_t> old_wall_cand_begin_;
   std::vector<std::size_t> pair_row_;  // n + 1: grain i's pairs are pair_row_[i] .. pair_row_[i + 1]
   std::vector<std::uint32_t> touching_;  // parallel to pairs_: block_forces' touching pairs, per block
+  std::int64_t rebuilds_ = 0;            // builds of the pair list (rebuild_count)
   // The threaded loop (threaded_contact_loop), rebuilt with the list.
   static constexpr std::size_t kPairSlot = D + 2 * kR;  // force on i, torque on i, torque on j
-  std::int64_t rebuilds_ = 0;
   std::vector<std::size_t> part_;            // threads + 1: the blocks of grains
   std::vector<double> row_cost_;             // n + 1: prefix sum of the estimated work per grain (build_parts)
   std::vector<std::uint32_t> bnd_;           // the boundary pairs (list indices, ascending)
@@ -1372,11 +1372,12 @@ class Simulation {
   std::vector<std::size_t> wall_part_;       // [w * (threads + 1) + t]: wall w's candidates of block t start here
   int threads_ = 1;
   bool parallel_ = false;
-  std::vector<double> moved2_;  // threads: each block's largest squared displacement (positions_written)
-  // Measured load balance (rebalance): block t's share of the estimated work,
-  // its block time since the last rebalance [s] (one cache line apart, as
-  // each thread adds its own every step), and scratch.
+  // Values each thread writes every step sit one cache line apart: element
+  // t * kLineDoubles is block t's.
   static constexpr std::size_t kLineDoubles = 64 / sizeof(double);
+  std::vector<double> moved2_;  // each block's largest squared displacement (positions_written)
+  // Measured load balance (rebalance): block t's share of the estimated work,
+  // its block time since the last rebalance [s], and scratch.
   std::vector<double> share_, speed_, block_time_s_;
   int steps_since_balance_ = 0;
   bool moved_known_ = false;    // moved2_ holds the positions the next force evaluation sees

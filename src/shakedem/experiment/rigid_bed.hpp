@@ -17,9 +17,9 @@
 // body lands at u = 3, so the fraction tends to (2 / pi) sqrt(2 (1 - 1/Gamma))
 // (rigid_bed_flight_fraction_near_one).
 //
-// Domain: Gamma <= 3 (a flight shorter than one period: the body lands
-// before the floor reaches the next take-off phase; the inelastic bouncing
-// ball lands later than that only from Gamma ~ 3.7 on). Gamma <= 1: 0.
+// Domain: Gamma <= 3, where the flight is shorter than one period (95 % of
+// one at Gamma = 3; the same gap function gives a flight of exactly one
+// period at Gamma = 3.297). Gamma <= 1: 0.
 #pragma once
 
 #include <cmath>
