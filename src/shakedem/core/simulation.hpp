@@ -663,24 +663,27 @@ class Simulation {
     const std::size_t n = s_.n;
     const double* __restrict p = s_.pos.data();
     const double* __restrict p0 = pos_at_build_.data();
-    double worst = 0.0;  // no early exit: the loop vectorizes
-    if (axial_) {
-      const std::size_t k0 = (D - 1) * n;
-      for (std::size_t i = a; i < e; ++i) {
-        const double dx = p[k0 + i] - p0[k0 + i];
-        worst = std::max(worst, dx * dx);
+    // No early exit, and eight running maxima: one is a chain of dependent
+    // max operations (the loop ran at their latency, ~2 % of a serial step on
+    // the 5184 bench bed). max is exact in any order, NaN-blind in each lane
+    // alike: the same result as one running max.
+    double worst[kLanes] = {};
+    const std::size_t d0 = axial_ ? D - 1 : 0;
+    std::size_t i = a;
+    const auto disp2 = [&](std::size_t g) {
+      double d2 = 0.0;
+      for (std::size_t d = d0; d < static_cast<std::size_t>(D); ++d) {
+        const double dx = p[d * n + g] - p0[d * n + g];
+        d2 += dx * dx;
       }
-    } else {
-      for (std::size_t i = a; i < e; ++i) {
-        double d2 = 0.0;
-        for (int d = 0; d < D; ++d) {
-          const double dx = p[d * n + i] - p0[d * n + i];
-          d2 += dx * dx;
-        }
-        worst = std::max(worst, d2);
-      }
-    }
-    return worst;
+      return d2;
+    };
+    for (; i + kLanes <= e; i += kLanes)
+      for (std::size_t l = 0; l < kLanes; ++l) worst[l] = std::max(worst[l], disp2(i + l));
+    for (; i < e; ++i) worst[0] = std::max(worst[0], disp2(i));
+    double w = 0.0;
+    for (const double v : worst) w = std::max(w, v);
+    return w;
   }
 
   void rebuild_pairs() {
@@ -1208,13 +1211,23 @@ class Simulation {
     const std::size_t n = s_.n;
     const double* __restrict f = s_.force.data();
     const double* __restrict x = s_.pos.data();
-    double sum = 0.0;
+    // Eight partial sums: a single one is a chain of dependent additions
+    // (the loop ran at the adder's latency: ~1.3 % of a serial step on the
+    // 5184 bench bed). Only whether the sum is finite matters.
+    double acc[kLanes] = {};
     for (std::size_t d = d0; d < static_cast<std::size_t>(D); ++d) {
-#pragma omp simd reduction(+ : sum)
-      for (std::size_t i = a; i < e; ++i) sum += f[d * n + i] + x[d * n + i];
+      const double* __restrict fd = f + d * n;
+      const double* __restrict xd = x + d * n;
+      std::size_t i = a;
+      for (; i + kLanes <= e; i += kLanes)
+        for (std::size_t l = 0; l < kLanes; ++l) acc[l] += fd[i + l] + xd[i + l];
+      for (; i < e; ++i) acc[0] += fd[i] + xd[i];
     }
+    double sum = 0.0;
+    for (const double v : acc) sum += v;
     return sum;
   }
+  static constexpr std::size_t kLanes = 8;  // independent accumulators of the reductions over grains
 
   bool pair_touches(std::size_t k) const {
     const std::size_t i = pairs_[k].i, j = pairs_[k].j;
