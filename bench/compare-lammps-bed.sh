@@ -29,6 +29,10 @@
 #      Printed: medians, LAMMPS / shakedem at N = 5184 (1 thread), shakedem's 1 -> 2 thread speed-up,
 #      shakedem's per-step time ratio 20000 / 10000, bytes per particle (LAMMPS: its "Per MPI rank
 #      memory allocation" max / N; shakedem: RSS growth / N), load average before each run.
+#   5. Then TRIPLES (default 6) back-to-back triples at THREAD_N: LAMMPS, shakedem 1 thread, shakedem
+#      2 threads, the order reversed every other triple; each triple gives its own LAMMPS / shakedem
+#      and 1 -> 2 thread ratios (printed: median, quartiles, how many meet the goal), which the host's
+#      drift between runs a minute apart does not enter.
 #
 # Parameter mapping (bench_bed -> LAMMPS 29Sep2021 as packaged by Debian bookworm; see bench/RESULTS.md
 # for the derivation on the column and bench/RESULTS-bed.md for this bed):
@@ -75,6 +79,7 @@ INTEGRATOR=${INTEGRATOR:-gear5}
 LMP_ONLY=${LMP_ONLY:-0}
 CACHE=${CACHE:-$ROOT/build/bed-cache}
 KEEP=${KEEP:-0}
+TRIPLES=${TRIPLES:-6}              # after the repetitions: this many back-to-back triples at THREAD_N (below)
 NPROC=$(nproc --all 2>/dev/null || getconf _NPROCESSORS_ONLN)
 # One-thread runs of BOTH engines on the same CPU (taskset), by default the last one: on a shared
 # host the vCPUs can differ by 20 % in speed at the same moment (a busy neighbour on one of them),
@@ -299,6 +304,33 @@ for rep in $(seq 1 "$REPS"); do
   done
 done
 
+# ---------------------------------------------------------------- 6b. back-to-back triples at THREAD_N
+# The medians above compare runs up to a minute apart, and the host's speed drifts on that scale
+# (either engine's run can be slowed by 30 %). Here LAMMPS 1 thread, shakedem 1 thread and shakedem
+# 2 threads run back to back, TRIPLES times, the order reversed every other triple (ABC CBA ...), and
+# each triple gives its own two ratios; printed: their median, quartiles and how many meet the goal.
+run_sd() {  # run_sd T -> ns_per_particle_step of shakedem at THREAD_N
+  local run=() J; [ "$1" = 1 ] && run=(pin)
+  J=$("${run[@]}" "$BENCH_BED" --read-lammps-data "${SETTLED[$THREAD_N]}" --threads "$1" --settle-steps "$SETTLE" \
+        --steps "$(steps_of "$THREAD_N")" --dt "$DT" --integrator "$INTEGRATOR" 2>&1) || die "bench_bed failed: $(head -1 <<<"$J")"
+  jget ns_per_particle_step "$J"
+}
+TRIPLE_ONE="" TRIPLE_TWO=""
+if [ "$LMP_ONLY" != 1 ] && [ "$TRIPLES" -gt 0 ] && [[ " $LMP_SIZES " == *" $THREAD_N "* ]]; then
+  for tr in $(seq 1 "$TRIPLES"); do
+    l0=$(load)
+    if [ $((tr % 2)) = 1 ]; then
+      read -r L _ < <(lmp_timed "$THREAD_N" "t$tr"); S1=$(run_sd 1); S2=$(run_sd 2)
+    else
+      S2=$(run_sd 2); S1=$(run_sd 1); read -r L _ < <(lmp_timed "$THREAD_N" "t$tr")
+    fi
+    r1=$(calc "printf \"%.3f\", $L / $S1"); r2=$(calc "printf \"%.3f\", $S1 / $S2")
+    TRIPLE_ONE+="$r1 "; TRIPLE_TWO+="$r2 "
+    printf 'triple %d  N = %d: LAMMPS %s, shakedem T=1 %s, T=2 %s ns/particle-step: LAMMPS / shakedem %s, 1 -> 2 threads %s (load %s)\n' \
+      "$tr" "$THREAD_N" "$L" "$S1" "$S2" "$r1" "$r2" "$l0"
+  done
+fi
+
 # ---------------------------------------------------------------- 7. summary
 median() { [ "$*" = n/a ] || [ -z "$*" ] && { echo n/a; return; }; printf '%s\n' $* | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 ratio() { if [ "$1" = n/a ] || [ "$2" = n/a ]; then echo n/a; else calc "printf \"%.2f\", $1 / $2"; fi; }
@@ -322,4 +354,9 @@ fi
 if [[ " $LMP_SIZES " == *" 10000 "* && " $LMP_SIZES " == *" 20000 "* ]]; then
   a=$(median ${RES[lmp,10000]:-}); b=$(median ${RES[lmp,20000]:-})
   echo "LAMMPS per-step time 20000 / 10000 = $(calc "printf \"%.2f\", $b * 20000 / ($a * 10000)")"
+fi
+quartiles() { printf '%s\n' $* | sort -g | awk '{ v[NR] = $1 } END { q1 = v[int((NR + 3) / 4)]; q3 = v[NR + 1 - int((NR + 3) / 4)]; printf "%.3f (quartiles %.3f / %.3f)", (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2, q1, q3 }'; }
+meets() { printf '%s\n' $2 | awk -v g="$1" '$1 >= g { k++ } END { printf "%d of %d", k, NR }'; }
+if [ -n "$TRIPLE_ONE" ]; then
+  echo "back-to-back triples at N = $THREAD_N: LAMMPS / shakedem (1 thread) $(quartiles $TRIPLE_ONE), >= 2 in $(meets 2 "$TRIPLE_ONE"); 1 -> 2 threads $(quartiles $TRIPLE_TWO), >= 1.7 in $(meets 1.7 "$TRIPLE_TWO")"
 fi
