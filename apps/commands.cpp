@@ -252,7 +252,7 @@ void BedOptions::validate(const ScenarioOptions& so, const CLI::Option* column_o
         {so.o_protocol, "the bed is always ramped up, then observed"},
         {so.o_chirp, "the bed is not chirped"},
         {so.o_ramp, "the bed's envelope is --ramp-periods"},
-        {column_only, "the bed writes bed.csv and, with --vtk, ParaView frames"}};
+        {column_only, "the bed writes bed.csv, its figure bed_periods.png and, with --vtk, ParaView frames"}};
     for (const auto& [o, hint] : column_options)
       if (o && o->count() > 0)
         throw ParameterError(fmt::format("{}: only with --scenario column ({})", o->get_name(), hint));
@@ -700,6 +700,16 @@ int Commands::run_bed_series(const Scenario& s) {
   if (r.interrupted) {
     fmt::print(stderr, "shakedem: interrupted; the periods up to then are kept\n");
     return 130;
+  }
+  if (!run_no_figures_ && !r.periods.empty()) {
+    try {
+      for (const Figure& f : draw_bed_figures(dir, m.bed.grains, s.amplitude_m, run_frequency_hz_,
+                                              s.amplitude_m * w * w / m.sim.gravity_m_s2))
+        fmt::print("figure {}.png, {}.svg: {}\n", (dir / f.name).string(), (dir / f.name).string(), f.title);
+    } catch (const ToolError& e) {
+      throw ToolError(fmt::format("{}\nbed.csv in {} is saved; draw it with gnuplot -c plots/bed.gp there",
+                                  e.what(), dir.string()));
+    }
   }
   return 0;
 }

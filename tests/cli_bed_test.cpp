@@ -1,13 +1,15 @@
 // `shakedem run --scenario bed` and `onset --scenario bed` as a user runs them:
 // bad bed input exits 2 naming the option; a run writes bed.csv (header with
 // units, one row per period) and a ParaView series, settles once and loads the
-// settled bed from the cache the second time.
+// settled bed from the cache the second time; it draws bed_periods.{png,svg}
+// (not with --no-figures; a missing gnuplot exits 4 and keeps bed.csv).
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "cli_test_support.hpp"
+#include "figure_test_support.hpp"
 
 namespace {
 
@@ -105,11 +107,43 @@ TEST(CliBed, RunWritesPeriodsAndReusesTheSettledBed) {
   EXPECT_EQ(lines, 1 + 4) << csv;  // header + 4 periods of 50 ms
   EXPECT_TRUE(std::filesystem::exists(d / "out" / "bed.pvd"));
   EXPECT_FALSE(std::filesystem::exists(d / "out" / "bed.csv.tmp"));
+  // The figure of the periods, whole (no temporary left), and its script beside it.
+  const auto png = figure_test::png_info(d / "out" / "bed_periods.png");
+  EXPECT_TRUE(png.valid);
+  EXPECT_GE(png.width, 600u);
+  EXPECT_GE(png.height, 600u);
+  EXPECT_GT(std::filesystem::file_size(d / "out" / "bed_periods.png"), 10000u);  // not a blank canvas
+  EXPECT_EQ(figure_test::xml_problem(figure_test::slurp(d / "out" / "bed_periods.svg")), "");
+  EXPECT_FALSE(std::filesystem::exists(d / "out" / "bed_periods.png.tmp"));
+  EXPECT_TRUE(std::filesystem::exists(d / "out" / "plots" / "bed.gp"));
+  EXPECT_NE(first.out.find("bed_periods.png"), std::string::npos) << first.out;
 
   const cli_test::Result second = run(args, d.path());
   ASSERT_EQ(second.code, 0) << second.err;
   EXPECT_NE(second.err.find("loaded"), std::string::npos) << second.err;
   EXPECT_EQ(cli_test::read_file(d / "out" / "bed.csv"), csv) << "same input, same numbers";
+}
+
+TEST(CliBed, FiguresAreOptionalAndAMissingGnuplotKeepsTheTable) {
+  ScratchDir d;
+  std::vector<std::string> args = {"run", "--frequency", "20", "--duration", "0.1", "--out", (d / "out").string()};
+  for (const std::string& a : small_bed(d)) args.push_back(a);
+  std::vector<std::string> no_figures = args;
+  no_figures.push_back("--no-figures");
+  const cli_test::Result quiet = run(no_figures, d.path());
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_TRUE(std::filesystem::exists(d / "out" / "bed.csv"));
+  EXPECT_FALSE(std::filesystem::exists(d / "out" / "bed_periods.png"));
+
+  ::setenv("SHAKEDEM_GNUPLOT", "/nonexistent/gnuplot", 1);
+  const cli_test::Result r = run(args, d.path());
+  ::unsetenv("SHAKEDEM_GNUPLOT");
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("gnuplot (/nonexistent/gnuplot) not found"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bed.csv in"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(d / "out" / "bed.csv"));
+  EXPECT_FALSE(std::filesystem::exists(d / "out" / "bed_periods.png"));
+  EXPECT_FALSE(std::filesystem::exists(d / "out" / "bed_periods.png.tmp"));
 }
 
 }  // namespace

@@ -103,4 +103,11 @@ std::vector<Figure> draw_run_figures(const std::filesystem::path& dir, const Run
   return figures;
 }
 
+std::vector<Figure> draw_bed_figures(const std::filesystem::path& dir, int grains, double amplitude_m,
+                                     double frequency_hz, double gamma) {
+  draw(dir, "bed.gp", {std::to_string(grains), arg(amplitude_m), arg(frequency_hz), arg(gamma)}, {"bed_periods"});
+  return {{"bed_periods",
+           "The bed per drive period: expansion, the top layer's airborne fraction, granular temperature, contacts"}};
+}
+
 }  // namespace shakedem

@@ -6,6 +6,7 @@
 //   onset.gp      onset.csv [+ experiment.csv] -> onset_acceleration, onset_gamma
 //   run.gp        series.csv                   -> run_heights
 //   snapshots.gp  frames.csv                   -> snapshots
+//   bed.gp        bed.csv                      -> bed_periods
 #pragma once
 
 #include <filesystem>
@@ -33,5 +34,11 @@ std::vector<Figure> draw_onset_figures(const std::filesystem::path& dir, const s
 // The run's heights and gap vs time (series.csv) and, if DIR/frames.csv
 // exists, the snapshots of the column.
 std::vector<Figure> draw_run_figures(const std::filesystem::path& dir, const RunSummary& run, const Scenario& sc);
+
+// A driven bed's observables per period (DIR/bed.csv, at least one row):
+// expansion, the top layer's airborne fraction with the envelope, granular
+// temperature, contacts per grain. The other arguments only label it.
+std::vector<Figure> draw_bed_figures(const std::filesystem::path& dir, int grains, double amplitude_m,
+                                     double frequency_hz, double gamma);
 
 }  // namespace shakedem

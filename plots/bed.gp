@@ -1,0 +1,80 @@
+# shakedem: one driven bed, period by period, from bed.csv (`shakedem run --scenario bed`).
+#
+# Run in the run's folder (shakedem copies this script to DIR/plots/):
+#   gnuplot -c plots/bed.gp 100 0.001 20 1.61
+# ARG1  number of grains N (the contact count per grain is contacts_mean / N)
+# ARG2  amplitude A [m], ARG3 frequency f [Hz], ARG4 Gamma = A w^2 / g: for the title only
+# Writes bed_periods.{png,svg}: four panels against time (each point one drive
+# period, at its middle): the bed's expansion (centre-of-mass height above the
+# settled bed), the fraction of the period in which the top layer is airborne
+# (surface fluidization) with the drive's envelope at each period's end, the granular temperature,
+# and the contacts per grain.
+
+N = (ARGC >= 1 && ARG1 ne "") ? int(ARG1 + 0) : 1
+TITLE = (ARGC >= 4) ? sprintf("bed of N = %d grains, A = %g mm, f = %g Hz (Γ = %.3g)", \
+                              N, (ARG2 + 0.0) * 1e3, ARG3 + 0.0, ARG4 + 0.0) : ""
+suffix = exists("tmp_suffix") ? tmp_suffix : ""
+
+set encoding utf8
+set datafile separator comma
+set datafile columnheaders
+
+mid(a, b) = 0.5 * (a + b)
+
+set grid lt 1 lw 0.5 lc rgb "#d4d4d4"
+set border lw 1.2
+set key inside left top box opaque samplen 3
+set lmargin 14
+set rmargin 4
+
+do for [fmt in "png svg"] {
+  if (fmt eq "png") {
+    if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) {
+      set terminal pngcairo size 1100,1100 enhanced font "Sans,12" linewidth 1.5
+    } else {
+      set terminal png size 1100,1100 enhanced font "Sans,12"
+    }
+  } else {
+    set terminal svg size 1100,1100 enhanced font "Sans,12" linewidth 1.5 background "white"
+  }
+  set output "bed_periods." . fmt . suffix
+  set multiplot layout 4,1 title TITLE
+
+  unset xlabel
+  set format x ""
+  set title "expansion: centre-of-mass height above the settled bed"
+  set ylabel "z_{cm} - z_{cm,settled} [mm]"
+  plot 'bed.csv' using (mid(column("t_start_s"), column("t_end_s"))):(column("expansion_m") * 1e3) \
+         with linespoints pt 7 ps 0.6 lc rgb "#1f5fa8" lw 1.5 title "expansion", \
+       0 with lines lc rgb "black" lw 1 notitle
+
+  set key inside right bottom box opaque samplen 3
+  set title "surface fluidization: the top layer airborne"
+  set ylabel "fraction of the period [-]"
+  set yrange [-0.02:1.02]
+  plot 'bed.csv' using (mid(column("t_start_s"), column("t_end_s"))):"airborne_fraction" \
+         with linespoints pt 7 ps 0.6 lc rgb "#c8322b" lw 1.5 title "airborne fraction", \
+       '' using "t_end_s":"envelope" \
+         with lines dt 2 lc rgb "#777777" lw 1.5 title "drive envelope at the period's end (0 to 1)"
+  set autoscale y
+
+  set key inside left top box opaque samplen 3
+  set title "granular temperature (mean over the period)"
+  set ylabel "T_g [m^2/s^2]"
+  set format y "%.2g"
+  plot 'bed.csv' using (mid(column("t_start_s"), column("t_end_s"))):"granular_temperature_m2_s2" \
+         with linespoints pt 7 ps 0.6 lc rgb "#2e8b57" lw 1.5 title "granular temperature"
+  set format y "% g"
+
+  set key inside right top box opaque samplen 3
+  set title "contacts (grain-grain and grain-wall) per grain"
+  set ylabel "contacts / N [-]"
+  set xlabel "time t [s] (one point per drive period, at its middle)"
+  set format x "% g"
+  plot 'bed.csv' using (mid(column("t_start_s"), column("t_end_s"))):(column("contacts_mean") / N) \
+         with linespoints pt 7 ps 0.6 lc rgb "#7b3294" lw 1.5 title "contacts per grain"
+
+  unset multiplot
+  set output
+  set key inside left top box opaque samplen 3
+}
