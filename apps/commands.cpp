@@ -241,6 +241,9 @@ void BedOptions::add_to(CLI::App& cmd, bool with_search) {
                                 "(default 0.05)");
     o_observe = cmd.add_option("--observe-periods", observe_periods,
                                "bed: full-amplitude periods observed after the envelope (default 5)");
+    o_out = cmd.add_option("--out", out_dir,
+                           "bed: also write DIR/bed_onset.csv (the runs), DIR/rigid_bed.csv and the figure "
+                           "DIR/bed_onset.png");
   }
 }
 
@@ -260,7 +263,7 @@ void BedOptions::validate(const ScenarioOptions& so, const CLI::Option* column_o
   }
   for (const CLI::Option* o : {o_dimension, o_grains, o_radius, o_radius_max, o_width, o_seed, o_threads, o_scan,
                                o_airborne, o_ramp_periods, o_observe, o_settle_energy, o_settle_max,
-                               o_compaction_periods, o_compaction_gamma, o_compaction_amplitude})
+                               o_compaction_periods, o_compaction_gamma, o_compaction_amplitude, o_out})
     if (o && o->count() > 0)
       throw ParameterError(fmt::format("{}: only with --scenario bed", o->get_name()));
 }
@@ -601,14 +604,49 @@ SettledBed settled_bed_logged(const BedModel& m) {
 
 }  // namespace
 
+namespace {
+// onset --scenario bed --out DIR: the runs, the rigid body's curve over their
+// Gamma and the figure; a missing gnuplot keeps the tables (exit 4).
+void write_bed_onset_folder(const std::filesystem::path& dir, const BedModel& m, const BedOnsetResult& r,
+                            const BedOnsetOptions& o) {
+  const double g = m.sim.gravity_m_s2;
+  write_file_atomically(dir / "bed_onset.csv", bed_onset_csv(r, g));
+  double lo = 3.0, hi = 0.0;
+  for (const BedOnsetRun& run : r.runs) {
+    const double w = 2.0 * std::numbers::pi * run.frequency_hz;
+    const double gamma = std::clamp(r.amplitude_m * w * w / g, 0.0, 3.0);
+    lo = std::min(lo, gamma), hi = std::max(hi, gamma);
+  }
+  if (r.runs.empty()) return;
+  if (hi - lo < 1e-3) lo = std::max(0.0, lo - 0.05), hi = std::min(3.0, hi + 0.05);
+  write_file_atomically(dir / "rigid_bed.csv", rigid_bed_csv(lo, hi, 400));
+  fmt::print(stderr, "wrote {} and {}\n", (dir / "bed_onset.csv").string(), (dir / "rigid_bed.csv").string());
+  const double w_low = 2.0 * std::numbers::pi * r.bracket_low_hz;
+  try {
+    for (const Figure& f : draw_bed_onset_figures(dir, m.bed.grains, m.bed.dimension, r.amplitude_m,
+                                                  o.airborne_threshold, r.found ? r.gamma : kNaN,
+                                                  r.found ? r.amplitude_m * w_low * w_low / g : kNaN))
+      fmt::print(stderr, "figure {}.png, {}.svg: {}\n", (dir / f.name).string(), (dir / f.name).string(), f.title);
+  } catch (const ToolError& e) {
+    throw ToolError(fmt::format("{}\nbed_onset.csv and rigid_bed.csv in {} are saved; draw them with gnuplot -c "
+                                "plots/bed_onset.gp there",
+                                e.what(), dir.string()));
+  }
+}
+}  // namespace
+
 int Commands::onset_bed(const Scenario& s) {
   const BedModel m = onset_bed_.model(s, onset_sc_);
   BedOnsetOptions o = onset_bed_.onset(onset_sc_);
   o.cancel = &interrupted_;
+  const bool out = onset_bed_.o_out && onset_bed_.o_out->count() > 0;
+  const std::filesystem::path dir(onset_bed_.out_dir);
+  if (out) make_output_dir(dir, "--out");  // before the search: a bad folder fails at once
   const SettledBed b = settled_bed_logged(m);
   const auto t0 = std::chrono::steady_clock::now();
   const BedOnsetResult r = find_bed_onset(m, b, s.amplitude_m, o);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (out) write_bed_onset_folder(dir, m, r, o);
   if (onset_json_) {
     std::vector<std::string> runs;
     for (const BedOnsetRun& run : r.runs) {

@@ -56,6 +56,8 @@ struct BedOptions {
   double settle_energy = 0, settle_max_time_s = 0;
   int compaction_periods = 0;
   double compaction_gamma = 0, compaction_amplitude_m = 0;
+  std::string out_dir;  // onset: the tables and figure of the search (--out)
+  CLI::Option* o_out = nullptr;
   CLI::Option *o_dimension = nullptr, *o_grains = nullptr, *o_radius = nullptr, *o_radius_max = nullptr,
               *o_width = nullptr, *o_seed = nullptr, *o_threads = nullptr, *o_scan = nullptr, *o_airborne = nullptr,
               *o_ramp_periods = nullptr, *o_observe = nullptr, *o_settle_energy = nullptr,

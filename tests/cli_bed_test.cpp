@@ -3,6 +3,8 @@
 // units, one row per period) and a ParaView series, settles once and loads the
 // settled bed from the cache the second time; it draws bed_periods.{png,svg}
 // (not with --no-figures; a missing gnuplot exits 4 and keeps bed.csv).
+// `onset --scenario bed --out DIR` writes its runs, the rigid body's curve and
+// bed_onset.{png,svg}; --out is refused for the column's onset.
 #include <string>
 #include <vector>
 
@@ -144,6 +146,56 @@ TEST(CliBed, FiguresAreOptionalAndAMissingGnuplotKeepsTheTable) {
   EXPECT_TRUE(std::filesystem::exists(d / "out" / "bed.csv"));
   EXPECT_FALSE(std::filesystem::exists(d / "out" / "bed_periods.png"));
   EXPECT_FALSE(std::filesystem::exists(d / "out" / "bed_periods.png.tmp"));
+}
+
+TEST(CliBed, OnsetOutWritesTheRunsTheRigidCurveAndTheFigure) {
+  ScratchDir d;
+  std::vector<std::string> args = {"onset", "--json", "--out", (d / "out").string(), "--fmin", "14", "--fmax", "18",
+                                   "--tolerance", "0.5"};
+  for (const std::string& a : small_bed(d)) args.push_back(a);
+  const cli_test::Result r = run(args, d.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.find('{'), 0u) << "stdout stays one JSON object: " << r.out;
+  const auto rows = cli_test::lines_of(cli_test::read_file(d / "out" / "bed_onset.csv"));
+  ASSERT_GE(rows.size(), 3u);
+  EXPECT_EQ(rows[0], "frequency_hz,gamma,fluidized,max_airborne_fraction,max_expansion_m,"
+                     "max_granular_temperature_m2_s2,steps");
+  double last_f = 0.0;
+  int fluidized = 0;
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    const double f = std::stod(rows[k]);
+    EXPECT_GT(f, last_f) << "ascending frequency: " << rows[k];
+    last_f = f;
+    fluidized += rows[k].find(",1,") != std::string::npos;
+  }
+  EXPECT_GE(fluidized, 1);
+  // The rigid body: no flight up to Gamma = 1, some above (experiment/rigid_bed.hpp).
+  const auto rigid = cli_test::lines_of(cli_test::read_file(d / "out" / "rigid_bed.csv"));
+  ASSERT_EQ(rigid.size(), 1u + 400u);
+  EXPECT_EQ(rigid[0], "gamma,flight_fraction");
+  int above = 0;
+  for (std::size_t k = 1; k < rigid.size(); ++k) {
+    const double gamma = std::stod(rigid[k]);
+    const double frac = std::stod(rigid[k].substr(rigid[k].find(',') + 1));
+    if (gamma <= 1.0) {
+      EXPECT_EQ(frac, 0.0) << rigid[k];
+    } else if (gamma > 1.001) {
+      EXPECT_GT(frac, 0.0) << rigid[k];
+      ++above;
+    }
+  }
+  EXPECT_GT(above, 0) << "the runs reach past Gamma = 1";
+  const auto png = figure_test::png_info(d / "out" / "bed_onset.png");
+  EXPECT_TRUE(png.valid);
+  EXPECT_GE(png.width, 600u);
+  EXPECT_GT(std::filesystem::file_size(d / "out" / "bed_onset.png"), 10000u);
+  EXPECT_EQ(figure_test::xml_problem(figure_test::slurp(d / "out" / "bed_onset.svg")), "");
+  EXPECT_TRUE(std::filesystem::exists(d / "out" / "plots" / "bed_onset.gp"));
+
+  const cli_test::Result column = run({"onset", "--out", (d / "col").string()}, d.path());
+  EXPECT_EQ(column.code, 2) << column.err;
+  EXPECT_NE(column.err.find("--out: only with --scenario bed"), std::string::npos) << column.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "col"));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 
+#include "shakedem/experiment/rigid_bed.hpp"
 #include "shakedem/geometry/spatial_order.hpp"
 #include "shakedem/io/atomic_file.hpp"
 
@@ -762,6 +763,33 @@ BedOnsetResult find_bed_onset(const BedModel& m, const SettledBed& settled, doub
   const double w = 2.0 * std::numbers::pi * res.critical_frequency_hz;
   res.gamma = amplitude_m * w * w / m.sim.gravity_m_s2;
   return res;
+}
+
+std::string bed_onset_csv(const BedOnsetResult& r, double g_m_s2) {
+  std::vector<BedOnsetRun> runs = r.runs;
+  std::stable_sort(runs.begin(), runs.end(),
+                   [](const BedOnsetRun& a, const BedOnsetRun& b) { return a.frequency_hz < b.frequency_hz; });
+  std::string out = std::string(kBedOnsetCsvHeader) + "\n";
+  for (const BedOnsetRun& run : runs) {
+    const double w = 2.0 * std::numbers::pi * run.frequency_hz;
+    out += fmt::format("{:.9g},{:.9g},{},{:.6g},{:.6g},{:.6g},{}\n", run.frequency_hz, r.amplitude_m * w * w / g_m_s2,
+                       run.fluidized ? 1 : 0, run.max_airborne_fraction, run.max_expansion_m,
+                       run.max_temperature_m2_s2, run.steps);
+  }
+  return out;
+}
+
+std::string rigid_bed_csv(double gamma_lo, double gamma_hi, int points) {
+  if (!(gamma_lo >= 0.0 && gamma_hi <= 3.0 && gamma_lo < gamma_hi && points >= 2))
+    throw std::invalid_argument(fmt::format("rigid_bed_csv: Gamma {:g} to {:g} in {} points (allowed: 0 <= lo < hi <= 3, "
+                                            ">= 2 points)",
+                                            gamma_lo, gamma_hi, points));
+  std::string out = "gamma,flight_fraction\n";
+  for (int k = 0; k < points; ++k) {
+    const double gamma = k + 1 == points ? gamma_hi : gamma_lo + (gamma_hi - gamma_lo) * k / (points - 1);
+    out += fmt::format("{:.9g},{:.9g}\n", gamma, rigid_bed_flight_fraction(gamma));
+  }
+  return out;
 }
 
 }  // namespace shakedem

@@ -224,4 +224,14 @@ BedOnsetRun observe_bed(const BedModel& m, const SettledBed& settled, double amp
 BedOnsetResult find_bed_onset(const BedModel& m, const SettledBed& settled, double amplitude_m,
                               const BedOnsetOptions& opt);
 
+// `onset --scenario bed --out DIR`: DIR/bed_onset.csv, one row per search run
+// in ascending frequency, Gamma = A w^2 / g with g [m/s^2] (header with units).
+inline constexpr const char* kBedOnsetCsvHeader =
+    "frequency_hz,gamma,fluidized,max_airborne_fraction,max_expansion_m,max_granular_temperature_m2_s2,steps";
+std::string bed_onset_csv(const BedOnsetResult& r, double g_m_s2);
+// DIR/rigid_bed.csv: the airborne fraction of a completely inelastic rigid
+// body on the same drive (experiment/rigid_bed.hpp) at `points` >= 2 values of
+// Gamma from gamma_lo to gamma_hi, both within [0, 3]: "gamma,flight_fraction".
+std::string rigid_bed_csv(double gamma_lo, double gamma_hi, int points);
+
 }  // namespace shakedem

@@ -110,4 +110,14 @@ std::vector<Figure> draw_bed_figures(const std::filesystem::path& dir, int grain
            "The bed per drive period: expansion, the top layer's airborne fraction, granular temperature, contacts"}};
 }
 
+std::vector<Figure> draw_bed_onset_figures(const std::filesystem::path& dir, int grains, int dimension,
+                                           double amplitude_m, double threshold, double gamma_c, double gamma_low) {
+  draw(dir, "bed_onset.gp",
+       {std::to_string(grains), std::to_string(dimension), arg(amplitude_m), arg(threshold), arg(gamma_c),
+        arg(gamma_low)},
+       {"bed_onset"});
+  return {{"bed_onset",
+           "Surface fluidization: the top layer's largest airborne fraction vs Γ, against a rigid inelastic body"}};
+}
+
 }  // namespace shakedem

@@ -7,6 +7,7 @@
 //   run.gp        series.csv                   -> run_heights
 //   snapshots.gp  frames.csv                   -> snapshots
 //   bed.gp        bed.csv                      -> bed_periods
+//   bed_onset.gp  bed_onset.csv + rigid_bed.csv -> bed_onset
 #pragma once
 
 #include <filesystem>
@@ -40,5 +41,12 @@ std::vector<Figure> draw_run_figures(const std::filesystem::path& dir, const Run
 // temperature, contacts per grain. The other arguments only label it.
 std::vector<Figure> draw_bed_figures(const std::filesystem::path& dir, int grains, double amplitude_m,
                                      double frequency_hz, double gamma);
+
+// A bed's onset search (DIR/bed_onset.csv, DIR/rigid_bed.csv): each run's
+// largest airborne fraction of the top layer against Gamma, the threshold,
+// the completely inelastic rigid body's fraction, and the onset Gamma_c with
+// the highest Gamma seen at rest below it (NaN: none).
+std::vector<Figure> draw_bed_onset_figures(const std::filesystem::path& dir, int grains, int dimension,
+                                           double amplitude_m, double threshold, double gamma_c, double gamma_low);
 
 }  // namespace shakedem
