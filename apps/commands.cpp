@@ -646,7 +646,6 @@ int Commands::onset_bed(const Scenario& s) {
   const auto t0 = std::chrono::steady_clock::now();
   const BedOnsetResult r = find_bed_onset(m, b, s.amplitude_m, o);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (out) write_bed_onset_folder(dir, m, r, o);
   if (onset_json_) {
     std::vector<std::string> runs;
     for (const BedOnsetRun& run : r.runs) {
@@ -673,6 +672,7 @@ int Commands::onset_bed(const Scenario& s) {
         .str("note", r.note)
         .raw("runs", json::array(runs));
     fmt::print("{}\n", j.str());
+    if (out) write_bed_onset_folder(dir, m, r, o);  // after the answer: a missing gnuplot cannot hide it
     return 0;
   }
   fmt::print("bed of N = {} grains ({}D), A = {:g} m, range {:g}-{:g} Hz: surface-fluidization onset\n", m.bed.grains,
@@ -694,6 +694,7 @@ int Commands::onset_bed(const Scenario& s) {
   }
   if (!r.note.empty()) fmt::print("  note: {}\n", r.note);
   fmt::print("  {} runs, {} steps, {:.2f} s\n", r.runs.size(), r.steps, wall);
+  if (out) write_bed_onset_folder(dir, m, r, o);
   return 0;
 }
 

@@ -198,4 +198,22 @@ TEST(CliBed, OnsetOutWritesTheRunsTheRigidCurveAndTheFigure) {
   EXPECT_FALSE(std::filesystem::exists(d / "col"));
 }
 
+// A missing gnuplot: the answer is printed and the tables are kept (exit 4).
+TEST(CliBed, OnsetOutWithoutGnuplotPrintsTheAnswerAndKeepsTheTables) {
+  ScratchDir d;
+  std::vector<std::string> args = {"onset", "--out", (d / "out").string(), "--fmin", "14", "--fmax", "18",
+                                   "--tolerance", "2"};
+  for (const std::string& a : small_bed(d)) args.push_back(a);
+  ::setenv("SHAKEDEM_GNUPLOT", "/nonexistent/gnuplot", 1);
+  const cli_test::Result r = run(args, d.path());
+  ::unsetenv("SHAKEDEM_GNUPLOT");
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.out.find("onset frequency"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("bed_onset.csv and rigid_bed.csv in"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(d / "out" / "bed_onset.csv"));
+  EXPECT_TRUE(std::filesystem::exists(d / "out" / "rigid_bed.csv"));
+  EXPECT_FALSE(std::filesystem::exists(d / "out" / "bed_onset.png"));
+  EXPECT_FALSE(std::filesystem::exists(d / "out" / "bed_onset.png.tmp"));
+}
+
 }  // namespace
