@@ -22,6 +22,14 @@ std::vector<std::string> small_bed(const ScratchDir& d) {
   return {"--scenario", "bed", "--grains", "30", "--width", "0.05", "--cache-dir", (d / "cache").string()};
 }
 
+// The program run with SHAKEDEM_GNUPLOT naming no program.
+cli_test::Result run_without_gnuplot(const std::vector<std::string>& args, const ScratchDir& d) {
+  ::setenv("SHAKEDEM_GNUPLOT", "/nonexistent/gnuplot", 1);
+  cli_test::Result r = run(args, d.path());
+  ::unsetenv("SHAKEDEM_GNUPLOT");
+  return r;
+}
+
 void expect_exit2_naming(std::vector<std::string> args, const std::string& key) {
   ScratchDir d;
   const std::vector<std::string> base = {"run", "--scenario", "bed", "--frequency", "20", "--duration", "0.1",
@@ -137,9 +145,7 @@ TEST(CliBed, FiguresAreOptionalAndAMissingGnuplotKeepsTheTable) {
   EXPECT_TRUE(std::filesystem::exists(d / "out" / "bed.csv"));
   EXPECT_FALSE(std::filesystem::exists(d / "out" / "bed_periods.png"));
 
-  ::setenv("SHAKEDEM_GNUPLOT", "/nonexistent/gnuplot", 1);
-  const cli_test::Result r = run(args, d.path());
-  ::unsetenv("SHAKEDEM_GNUPLOT");
+  const cli_test::Result r = run_without_gnuplot(args, d);
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_NE(r.err.find("gnuplot (/nonexistent/gnuplot) not found"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("bed.csv in"), std::string::npos) << r.err;
@@ -204,9 +210,7 @@ TEST(CliBed, OnsetOutWithoutGnuplotPrintsTheAnswerAndKeepsTheTables) {
   std::vector<std::string> args = {"onset", "--out", (d / "out").string(), "--fmin", "14", "--fmax", "18",
                                    "--tolerance", "2"};
   for (const std::string& a : small_bed(d)) args.push_back(a);
-  ::setenv("SHAKEDEM_GNUPLOT", "/nonexistent/gnuplot", 1);
-  const cli_test::Result r = run(args, d.path());
-  ::unsetenv("SHAKEDEM_GNUPLOT");
+  const cli_test::Result r = run_without_gnuplot(args, d);
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_NE(r.out.find("onset frequency"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("bed_onset.csv and rigid_bed.csv in"), std::string::npos) << r.err;
