@@ -15,6 +15,7 @@
 #include "shakedem/experiment/time_series.hpp"
 #include "shakedem/io/atomic_file.hpp"
 #include "shakedem/io/frames_csv.hpp"
+#include "shakedem/geometry/drive.hpp"
 #include "shakedem/io/gnuplot.hpp"
 #include "shakedem/io/json.hpp"
 #include "shakedem/io/run_summary.hpp"
@@ -91,8 +92,7 @@ ColumnRun run_column(const Scenario& s, double frequency_hz, const std::filesyst
   r.duration_s = s.onset.duration_s;
   r.dt_s = s.model.sim.dt_s;
   r.gravity_m_s2 = s.model.sim.gravity_m_s2;
-  const double w = 2.0 * std::numbers::pi * frequency_hz;
-  r.gamma = s.amplitude_m * w * w / s.model.sim.gravity_m_s2;
+  r.gamma = drive_gamma(s.amplitude_m, frequency_hz, s.model.sim.gravity_m_s2);
   r.rows = out.series.rows;
   r.steps = out.series.steps;
   r.interrupted = out.series.interrupted;
@@ -602,36 +602,41 @@ SettledBed settled_bed_logged(const BedModel& m) {
   return b;
 }
 
-}  // namespace
+// The figures `draw()` returns, each printed to `out`; a missing or failing
+// gnuplot (exit 4) says that `tables` (one file, or several) in DIR are kept
+// and which script of DIR/plots/ draws them.
+template <class Draw>
+void draw_bed_figures_or_explain(const std::filesystem::path& dir, std::FILE* out, const std::string& tables,
+                                 bool several, const std::string& script, Draw&& draw) {
+  try {
+    for (const Figure& f : draw())
+      fmt::print(out, "figure {}.png, {}.svg: {}\n", (dir / f.name).string(), (dir / f.name).string(), f.title);
+  } catch (const ToolError& e) {
+    throw ToolError(fmt::format("{}\n{} in {} {} saved; draw {} with gnuplot -c plots/{} there", e.what(), tables,
+                                dir.string(), several ? "are" : "is", several ? "them" : "it", script));
+  }
+}
 
-namespace {
 // onset --scenario bed --out DIR: the runs, the rigid body's curve over their
 // Gamma and the figure; a missing gnuplot keeps the tables (exit 4).
 void write_bed_onset_folder(const std::filesystem::path& dir, const BedModel& m, const BedOnsetResult& r,
                             const BedOnsetOptions& o) {
   const double g = m.sim.gravity_m_s2;
   write_file_atomically(dir / "bed_onset.csv", bed_onset_csv(r, g));
+  if (r.runs.empty()) return;
   double lo = 3.0, hi = 0.0;
   for (const BedOnsetRun& run : r.runs) {
-    const double w = 2.0 * std::numbers::pi * run.frequency_hz;
-    const double gamma = std::clamp(r.amplitude_m * w * w / g, 0.0, 3.0);
+    const double gamma = std::clamp(drive_gamma(r.amplitude_m, run.frequency_hz, g), 0.0, 3.0);
     lo = std::min(lo, gamma), hi = std::max(hi, gamma);
   }
-  if (r.runs.empty()) return;
   if (hi - lo < 1e-3) lo = std::max(0.0, lo - 0.05), hi = std::min(3.0, hi + 0.05);
   write_file_atomically(dir / "rigid_bed.csv", rigid_bed_csv(lo, hi, 400));
   fmt::print(stderr, "wrote {} and {}\n", (dir / "bed_onset.csv").string(), (dir / "rigid_bed.csv").string());
-  const double w_low = 2.0 * std::numbers::pi * r.bracket_low_hz;
-  try {
-    for (const Figure& f : draw_bed_onset_figures(dir, m.bed.grains, m.bed.dimension, r.amplitude_m,
-                                                  o.airborne_threshold, r.found ? r.gamma : kNaN,
-                                                  r.found ? r.amplitude_m * w_low * w_low / g : kNaN))
-      fmt::print(stderr, "figure {}.png, {}.svg: {}\n", (dir / f.name).string(), (dir / f.name).string(), f.title);
-  } catch (const ToolError& e) {
-    throw ToolError(fmt::format("{}\nbed_onset.csv and rigid_bed.csv in {} are saved; draw them with gnuplot -c "
-                                "plots/bed_onset.gp there",
-                                e.what(), dir.string()));
-  }
+  draw_bed_figures_or_explain(dir, stderr, "bed_onset.csv and rigid_bed.csv", true, "bed_onset.gp", [&] {
+    return draw_bed_onset_figures(dir, m.bed.grains, m.bed.dimension, r.amplitude_m, o.airborne_threshold,
+                                  r.found ? r.gamma : kNaN,
+                                  r.found ? drive_gamma(r.amplitude_m, r.bracket_low_hz, g) : kNaN);
+  });
 }
 }  // namespace
 
@@ -680,7 +685,7 @@ int Commands::onset_bed(const Scenario& s) {
   for (const BedOnsetRun& run : r.runs)
     fmt::print("  f = {:8.4f} Hz  Gamma = {:.4f}  {}  airborne fraction max {:.3f}, expansion max {:.3g} m, T max "
                "{:.3g} m^2/s^2\n",
-               run.frequency_hz, s.amplitude_m * std::pow(2.0 * std::numbers::pi * run.frequency_hz, 2) / m.sim.gravity_m_s2,
+               run.frequency_hz, drive_gamma(s.amplitude_m, run.frequency_hz, m.sim.gravity_m_s2),
                run.fluidized ? "fluidized" : "at rest   ", run.max_airborne_fraction, run.max_expansion_m,
                run.max_temperature_m2_s2);
   if (r.found) {
@@ -729,10 +734,10 @@ int Commands::run_bed_series(const Scenario& s) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (vtk) vtk->finish();
   print_startup(r.report, m.sim.dt_s);
-  const double w = 2.0 * std::numbers::pi * run_frequency_hz_;
+  const double gamma = drive_gamma(s.amplitude_m, run_frequency_hz_, m.sim.gravity_m_s2);
   fmt::print("bed driven at f = {:g} Hz, A = {:g} m (Gamma = {:.4f}, envelope {:g} periods), {:g} s: {} periods to "
              "{} ({} steps, {:.2f} s)\n",
-             run_frequency_hz_, s.amplitude_m, s.amplitude_m * w * w / m.sim.gravity_m_s2, o.ramp_periods,
+             run_frequency_hz_, s.amplitude_m, gamma, o.ramp_periods,
              s.onset.duration_s, r.periods.size(), (dir / "bed.csv").string(), r.steps, wall);
   fmt::print("top layer: {} grains; settled z_cm = {:.6g} m\n", r.top_layer_grains, r.settled_com_height_m);
   if (vtk) fmt::print("{} ParaView frames to {}\n", vtk->frames(), vtk->pvd_path().string());
@@ -740,16 +745,10 @@ int Commands::run_bed_series(const Scenario& s) {
     fmt::print(stderr, "shakedem: interrupted; the periods up to then are kept\n");
     return 130;
   }
-  if (!run_no_figures_ && !r.periods.empty()) {
-    try {
-      for (const Figure& f : draw_bed_figures(dir, m.bed.grains, s.amplitude_m, run_frequency_hz_,
-                                              s.amplitude_m * w * w / m.sim.gravity_m_s2))
-        fmt::print("figure {}.png, {}.svg: {}\n", (dir / f.name).string(), (dir / f.name).string(), f.title);
-    } catch (const ToolError& e) {
-      throw ToolError(fmt::format("{}\nbed.csv in {} is saved; draw it with gnuplot -c plots/bed.gp there",
-                                  e.what(), dir.string()));
-    }
-  }
+  if (!run_no_figures_ && !r.periods.empty())
+    draw_bed_figures_or_explain(dir, stdout, "bed.csv", false, "bed.gp", [&] {
+      return draw_bed_figures(dir, m.bed.grains, s.amplitude_m, run_frequency_hz_, gamma);
+    });
   return 0;
 }
 

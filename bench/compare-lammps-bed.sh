@@ -273,6 +273,11 @@ lmp_timed() {  # lmp_timed N REP -> "ns_per_particle_step cpu_ns bytes_per_parti
     /^ *Step/ { on = 1; next } /^Loop/ { on = 0 } on && NF == 4 { a = $2; p = $4 }
     END { printf "%.2f %.2f %.0f %d %d %d\n", loop / (k * n) * 1e9, loop * cpu / 100 / (k * n) * 1e9, mem * 1048576 / n, p, a, nb }' "$log"
 }
+sd_json() {  # sd_json T N -> bench_bed's JSON line (or its error) for T threads at N, from the settled bed
+  local run=(); [ "$1" = 1 ] && run=(pin)
+  "${run[@]}" "$BENCH_BED" --read-lammps-data "${SETTLED[$2]}" --threads "$1" --settle-steps "$SETTLE" \
+    --steps "$(steps_of "$2")" --dt "$DT" --integrator "$INTEGRATOR" 2>&1
+}
 declare -A RES
 for rep in $(seq 1 "$REPS"); do
   for n in $SIZES; do
@@ -287,9 +292,7 @@ for rep in $(seq 1 "$REPS"); do
     threads="1"; [ "$n" = "$THREAD_N" ] && threads="1 2"
     for t in $threads; do
       l0=$(load)
-      run=(); [ "$t" = 1 ] && run=(pin)
-      if J=$("${run[@]}" "$BENCH_BED" --read-lammps-data "${SETTLED[$n]}" --threads "$t" --settle-steps "$SETTLE" \
-               --steps "$k" --dt "$DT" --integrator "$INTEGRATOR" 2>&1); then
+      if J=$(sd_json "$t" "$n"); then
         ns=$(jget ns_per_particle_step "$J"); cns=$(jget cpu_ns_per_particle_step "$J")
         RES[sd$t,$n]+="$ns "; RES[sdc$t,$n]+="$cns "; RES[sdb$t,$n]=$(jget bytes_per_particle "$J")
         echo "$J" >>"$WORK/bench_bed.jsonl"
@@ -310,9 +313,8 @@ done
 # 2 threads run back to back, TRIPLES times, the order reversed every other triple (ABC CBA ...), and
 # each triple gives its own two ratios; printed: their median, quartiles and how many meet the goal.
 run_sd() {  # run_sd T -> ns_per_particle_step of shakedem at THREAD_N
-  local run=() J; [ "$1" = 1 ] && run=(pin)
-  J=$("${run[@]}" "$BENCH_BED" --read-lammps-data "${SETTLED[$THREAD_N]}" --threads "$1" --settle-steps "$SETTLE" \
-        --steps "$(steps_of "$THREAD_N")" --dt "$DT" --integrator "$INTEGRATOR" 2>&1) || die "bench_bed failed: $(head -1 <<<"$J")"
+  local J
+  J=$(sd_json "$1" "$THREAD_N") || die "bench_bed failed: $(head -1 <<<"$J")"
   jget ns_per_particle_step "$J"
 }
 TRIPLE_ONE="" TRIPLE_TWO=""

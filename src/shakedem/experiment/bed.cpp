@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "shakedem/experiment/rigid_bed.hpp"
+#include "shakedem/geometry/drive.hpp"
 #include "shakedem/geometry/spatial_order.hpp"
 #include "shakedem/io/atomic_file.hpp"
 
@@ -760,8 +761,7 @@ BedOnsetResult find_bed_onset(const BedModel& m, const SettledBed& settled, doub
     res.critical_frequency_hz = hi;
     res.bracket_low_hz = lo;
   }
-  const double w = 2.0 * std::numbers::pi * res.critical_frequency_hz;
-  res.gamma = amplitude_m * w * w / m.sim.gravity_m_s2;
+  res.gamma = drive_gamma(amplitude_m, res.critical_frequency_hz, m.sim.gravity_m_s2);
   return res;
 }
 
@@ -770,12 +770,10 @@ std::string bed_onset_csv(const BedOnsetResult& r, double g_m_s2) {
   std::stable_sort(runs.begin(), runs.end(),
                    [](const BedOnsetRun& a, const BedOnsetRun& b) { return a.frequency_hz < b.frequency_hz; });
   std::string out = std::string(kBedOnsetCsvHeader) + "\n";
-  for (const BedOnsetRun& run : runs) {
-    const double w = 2.0 * std::numbers::pi * run.frequency_hz;
-    out += fmt::format("{:.9g},{:.9g},{},{:.6g},{:.6g},{:.6g},{}\n", run.frequency_hz, r.amplitude_m * w * w / g_m_s2,
-                       run.fluidized ? 1 : 0, run.max_airborne_fraction, run.max_expansion_m,
+  for (const BedOnsetRun& run : runs)
+    out += fmt::format("{:.9g},{:.9g},{},{:.6g},{:.6g},{:.6g},{}\n", run.frequency_hz,
+                       drive_gamma(r.amplitude_m, run.frequency_hz, g_m_s2), run.fluidized ? 1 : 0, run.max_airborne_fraction, run.max_expansion_m,
                        run.max_temperature_m2_s2, run.steps);
-  }
   return out;
 }
 

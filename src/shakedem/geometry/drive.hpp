@@ -22,6 +22,13 @@
 
 namespace shakedem {
 
+// The drive's peak acceleration in units of g, Gamma = A w^2 / g with
+// w = 2 pi f [-] (the paper's Froude number): A [m], f [Hz], g [m/s^2].
+inline double drive_gamma(double amplitude_m, double frequency_hz, double g_m_s2) {
+  const double w = 2.0 * std::numbers::pi * frequency_hz;
+  return amplitude_m * w * w / g_m_s2;
+}
+
 struct Kinematics {
   double position_m = 0.0;
   double velocity_m_s = 0.0;
