@@ -378,10 +378,16 @@ int main(int argc, char** argv) try {
     zmax = std::max(zmax, x[2]), zmin = std::min(zmin, x[2]);
     if (x[0] < 0 || x[0] > bed.side_m || x[1] < 0 || x[1] > bed.side_m || x[2] < -2 * a.amplitude) ++outside;
   }
+  std::string shares = "[";  // the blocks' final shares of the work (rebalance moves them by measured speed)
+  for (const double x : sim.block_shares()) {
+    if (shares.size() > 1) shares += ',';
+    shares += std::to_string(x);
+  }
+  shares += "]";
   std::printf(
       "{\"grains\":%zu,\"threads\":%d,\"steps\":%ld,\"settle_steps\":%ld,\"dt_s\":%g,\"ns_per_particle_step\":%.2f,"
       "\"cpu_ns_per_particle_step\":%.2f,"
-      "\"contacts\":%zu,\"contacts_per_particle\":%.3f,\"boundary_pairs\":%zu,\"rebuilds_timed\":%ld,\"bytes_per_particle\":%.0f,\"pair_search\":\"%s\","
+      "\"contacts\":%zu,\"contacts_per_particle\":%.3f,\"boundary_pairs\":%zu,\"block_shares\":%s,\"rebuilds_timed\":%ld,\"bytes_per_particle\":%.0f,\"pair_search\":\"%s\","
       "\"integrator\":\"%s\",\"box_side_m\":%.6g,\"packing_fraction\":%.4f,\"z_min_m\":%.6g,\"z_max_m\":%.6g,"
       "\"outside_box\":%zu,\"max_overlap_fraction\":%.3g,\"dt_over_contact_time\":%.3g,\"dt_over_damping_time\":%.3g,"
       "\"init_s\":%.3f,\"settle_s\":%.3f,\"timed_s\":%.3f,"
@@ -391,7 +397,7 @@ int main(int argc, char** argv) try {
       sim.size(), a.threads, a.steps, a.settle_steps, a.dt,
       a.steps > 0 ? timed_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0,
       a.steps > 0 ? cpu_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0, sim.contact_count(),
-      static_cast<double>(sim.contact_count()) / n, sim.boundary_pairs(), rebuilds() - rebuilds0, static_cast<double>(rss1 - rss0) / n, search.c_str(),
+      static_cast<double>(sim.contact_count()) / n, sim.boundary_pairs(), shares.c_str(), rebuilds() - rebuilds0, static_cast<double>(rss1 - rss0) / n, search.c_str(),
       a.integrator.c_str(), bed.side_m, packing_fraction(sim, bed.side_m, a.radius), zmin, zmax, outside,
       sim.max_overlap_fraction_seen(), rep.dt_over_contact_time, rep.dt_over_damping_time, init_s, settle_s,
       timed_s, a.radius, steel.density_kg_m3, steel.young_pa, steel.poisson, opt.contact.dissipation_s,

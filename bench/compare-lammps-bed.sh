@@ -32,7 +32,13 @@
 #   5. Then TRIPLES (default 6) back-to-back triples at THREAD_N: LAMMPS, shakedem 1 thread, shakedem
 #      2 threads, the order reversed every other triple; each triple gives its own LAMMPS / shakedem
 #      and 1 -> 2 thread ratios (printed: median, quartiles, how many meet the goal), which the host's
-#      drift between runs a minute apart does not enter.
+#      drift between runs a minute apart does not enter. Each triple also runs shakedem on 1 thread
+#      on the other CPU (OTHER_CPU), next to the pinned one: the two vCPUs of a shared host can
+#      differ by 30 % at the same moment, and a 2-thread run needs both. From the two one-thread
+#      times t_pin and t_other: the capacity of the two CPUs in units of the pinned one,
+#      1 + t_pin / t_other (the speed-up a perfectly parallel run would reach against t_pin), the
+#      speed-up against the faster CPU, min(t_pin, t_other) / t_2, and the measured speed-up over
+#      the capacity (the parallel efficiency on the CPU time the host gave).
 #
 # Parameter mapping (bench_bed -> LAMMPS 29Sep2021 as packaged by Debian bookworm; see bench/RESULTS.md
 # for the derivation on the column and bench/RESULTS-bed.md for this bed):
@@ -87,6 +93,8 @@ NPROC=$(nproc --all 2>/dev/null || getconf _NPROCESSORS_ONLN)
 # never pinned.
 PIN_CPU=${PIN_CPU-$((NPROC - 1))}
 pin() { if [ -n "$PIN_CPU" ] && command -v taskset >/dev/null 2>&1; then taskset -c "$PIN_CPU" "$@"; else "$@"; fi; }
+# The CPU of the triples' extra one-thread run (empty: none): by default CPU 0 when the pinned one is another.
+OTHER_CPU=${OTHER_CPU-$([ -n "$PIN_CPU" ] && [ "$PIN_CPU" != 0 ] && command -v taskset >/dev/null 2>&1 && echo 0)}
 export OMP_NUM_THREADS=1
 
 say() { printf '[compare-lammps-bed] %s\n' "$*" >&2; }
@@ -273,8 +281,8 @@ lmp_timed() {  # lmp_timed N REP -> "ns_per_particle_step cpu_ns bytes_per_parti
     /^ *Step/ { on = 1; next } /^Loop/ { on = 0 } on && NF == 4 { a = $2; p = $4 }
     END { printf "%.2f %.2f %.0f %d %d %d\n", loop / (k * n) * 1e9, loop * cpu / 100 / (k * n) * 1e9, mem * 1048576 / n, p, a, nb }' "$log"
 }
-sd_json() {  # sd_json T N -> bench_bed's JSON line (or its error) for T threads at N, from the settled bed
-  local run=(); [ "$1" = 1 ] && run=(pin)
+sd_json() {  # sd_json T N [CPU] -> bench_bed's JSON line (or its error) for T threads at N, from the settled bed
+  local run=(); [ "$1" = 1 ] && run=(pin); [ -n "${3:-}" ] && run=(taskset -c "$3")
   "${run[@]}" "$BENCH_BED" --read-lammps-data "${SETTLED[$2]}" --threads "$1" --settle-steps "$SETTLE" \
     --steps "$(steps_of "$2")" --dt "$DT" --integrator "$INTEGRATOR" 2>&1
 }
@@ -312,24 +320,34 @@ done
 # (either engine's run can be slowed by 30 %). Here LAMMPS 1 thread, shakedem 1 thread and shakedem
 # 2 threads run back to back, TRIPLES times, the order reversed every other triple (ABC CBA ...), and
 # each triple gives its own two ratios; printed: their median, quartiles and how many meet the goal.
-run_sd() {  # run_sd T -> ns_per_particle_step of shakedem at THREAD_N
+run_sd() {  # run_sd T [CPU] -> ns_per_particle_step of shakedem at THREAD_N
   local J
-  J=$(sd_json "$1" "$THREAD_N") || die "bench_bed failed: $(head -1 <<<"$J")"
+  J=$(sd_json "$1" "$THREAD_N" "${2:-}") || die "bench_bed failed: $(head -1 <<<"$J")"
   jget ns_per_particle_step "$J"
 }
-TRIPLE_ONE="" TRIPLE_TWO=""
+TRIPLE_ONE="" TRIPLE_TWO="" TRIPLE_CAP="" TRIPLE_BEST="" TRIPLE_EFF=""
 if [ "$LMP_ONLY" != 1 ] && [ "$TRIPLES" -gt 0 ] && [[ " $LMP_SIZES " == *" $THREAD_N "* ]]; then
   for tr in $(seq 1 "$TRIPLES"); do
-    l0=$(load)
+    l0=$(load) S0=""
     if [ $((tr % 2)) = 1 ]; then
-      read -r L _ < <(lmp_timed "$THREAD_N" "t$tr"); S1=$(run_sd 1); S2=$(run_sd 2)
+      read -r L _ < <(lmp_timed "$THREAD_N" "t$tr"); S1=$(run_sd 1)
+      [ -n "$OTHER_CPU" ] && S0=$(run_sd 1 "$OTHER_CPU"); S2=$(run_sd 2)
     else
-      S2=$(run_sd 2); S1=$(run_sd 1); read -r L _ < <(lmp_timed "$THREAD_N" "t$tr")
+      S2=$(run_sd 2); [ -n "$OTHER_CPU" ] && S0=$(run_sd 1 "$OTHER_CPU")
+      S1=$(run_sd 1); read -r L _ < <(lmp_timed "$THREAD_N" "t$tr")
     fi
     r1=$(calc "printf \"%.3f\", $L / $S1"); r2=$(calc "printf \"%.3f\", $S1 / $S2")
     TRIPLE_ONE+="$r1 "; TRIPLE_TWO+="$r2 "
-    printf 'triple %d  N = %d: LAMMPS %s, shakedem T=1 %s, T=2 %s ns/particle-step: LAMMPS / shakedem %s, 1 -> 2 threads %s (load %s)\n' \
-      "$tr" "$THREAD_N" "$L" "$S1" "$S2" "$r1" "$r2" "$l0"
+    other=""
+    if [ -n "$S0" ]; then
+      cap=$(calc "printf \"%.3f\", 1 + $S1 / $S0"); best=$(calc "printf \"%.3f\", ($S1 < $S0 ? $S1 : $S0) / $S2")
+      eff=$(calc "printf \"%.3f\", $r2 / $cap")
+      TRIPLE_CAP+="$cap "; TRIPLE_BEST+="$best "; TRIPLE_EFF+="$eff "
+      other=$(printf '; T=1 on CPU %s %s: capacity %s, speed-up against the faster CPU %s, efficiency %s' \
+        "$OTHER_CPU" "$S0" "$cap" "$best" "$eff")
+    fi
+    printf 'triple %d  N = %d: LAMMPS %s, shakedem T=1 %s, T=2 %s ns/particle-step: LAMMPS / shakedem %s, 1 -> 2 threads %s%s (load %s)\n' \
+      "$tr" "$THREAD_N" "$L" "$S1" "$S2" "$r1" "$r2" "$other" "$l0"
   done
 fi
 
@@ -361,4 +379,6 @@ quartiles() { printf '%s\n' $* | sort -g | awk '{ v[NR] = $1 } END { q1 = v[int(
 meets() { printf '%s\n' $2 | awk -v g="$1" '$1 >= g { k++ } END { printf "%d of %d", k, NR }'; }
 if [ -n "$TRIPLE_ONE" ]; then
   echo "back-to-back triples at N = $THREAD_N: LAMMPS / shakedem (1 thread) $(quartiles $TRIPLE_ONE), >= 2 in $(meets 2 "$TRIPLE_ONE"); 1 -> 2 threads $(quartiles $TRIPLE_TWO), >= 1.7 in $(meets 1.7 "$TRIPLE_TWO")"
+  [ -z "$TRIPLE_CAP" ] ||
+    echo "the two CPUs in the triples: capacity (1 + t_pin / t_other) $(quartiles $TRIPLE_CAP); speed-up against the faster CPU $(quartiles $TRIPLE_BEST), >= 1.7 in $(meets 1.7 "$TRIPLE_BEST"); efficiency (speed-up / capacity) $(quartiles $TRIPLE_EFF)"
 fi

@@ -260,6 +260,24 @@ TEST(Threads, BlocksCutAgainDuringARunGiveTheSerialBits) {
   EXPECT_THROW(Simulation<3>{bad}, shakedem::ParameterError);
 }
 
+// block_shares() reports the cut in force: equal shares at the start, the
+// normalized forced shares after set_block_shares, none in a serial run.
+TEST(Threads, BlockSharesReportTheCut) {
+  shakedem::SimulationOptions opt = box_options(2);
+  opt.rebalance_every = 0;
+  Simulation<3> sim(opt);
+  fill_box(sim);
+  sim.initialize();
+  ASSERT_TRUE(sim.runs_parallel());
+  EXPECT_EQ(sim.block_shares(), (std::vector<double>{0.5, 0.5}));
+  sim.set_block_shares({1.0, 3.0});
+  EXPECT_EQ(sim.block_shares(), (std::vector<double>{0.25, 0.75}));
+  Simulation<3> serial(box_options(1));
+  fill_box(serial);
+  serial.initialize();
+  EXPECT_TRUE(serial.block_shares().empty());
+}
+
 // Cundall-Strack adds the tangential displacements, carried over at the rebuilds.
 TEST(SlowThreads, OneAndTwoThreadsGiveTheSameBits) {
   for (const auto& [integrator, tangential] : {std::pair<std::string, std::string>{"gear5", "haff_werner"},

@@ -304,6 +304,9 @@ class Simulation {
     for (std::size_t t = 0; t < shares.size(); ++t) share_[t] = shares[t] / sum;
     build_parts();
   }
+  // Each block's share of the estimated work now (one per thread; empty
+  // when the run is not parallel): 1 / threads until rebalance moves them.
+  const std::vector<double>& block_shares() const { return share_; }
   // Pairs between two blocks of a parallel run (computed into slots), at the last rebuild.
   std::size_t boundary_pairs() const { return bnd_.size(); }
   // Threads resolved from SimulationOptions::threads (0 -> the core count).
