@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <numbers>
 #include <limits>
@@ -662,30 +663,35 @@ class Simulation {
     return worst > limit2;
   }
   // The largest squared displacement since the last build of grains [a, e) [m^2].
+  // One loop over the grains, vectorized as a max reduction (max is exact in
+  // any order: the same result as one running max). The components are summed
+  // in the order x, y, z as before. Axial mode: the vertical component alone
+  // (the others never move). The previous form, eight running maxima through a
+  // lambda with a run-time first component, took 6.7 us per step of the 5184
+  // bench bed inside the threaded loop's region (this one 3.5 us).
   double max_displacement2(std::size_t a, std::size_t e) const {
     const std::size_t n = s_.n;
     const double* __restrict p = s_.pos.data();
     const double* __restrict p0 = pos_at_build_.data();
-    // No early exit, and eight running maxima: one is a chain of dependent
-    // max operations (the loop ran at their latency, ~2 % of a serial step on
-    // the 5184 bench bed). max is exact in any order, NaN-blind in each lane
-    // alike: the same result as one running max.
-    double worst[kLanes] = {};
-    const std::size_t d0 = axial_ ? D - 1 : 0;
-    std::size_t i = a;
-    const auto disp2 = [&](std::size_t g) {
+    double w = 0.0;
+    if (axial_) {
+      const std::size_t up = (D - 1) * n;
+#pragma omp simd reduction(max : w)
+      for (std::size_t i = a; i < e; ++i) {
+        const double dz = p[up + i] - p0[up + i];
+        w = std::max(w, dz * dz);
+      }
+      return w;
+    }
+#pragma omp simd reduction(max : w)
+    for (std::size_t i = a; i < e; ++i) {
       double d2 = 0.0;
-      for (std::size_t d = d0; d < static_cast<std::size_t>(D); ++d) {
-        const double dx = p[d * n + g] - p0[d * n + g];
+      for (std::size_t d = 0; d < static_cast<std::size_t>(D); ++d) {
+        const double dx = p[d * n + i] - p0[d * n + i];
         d2 += dx * dx;
       }
-      return d2;
-    };
-    for (; i + kLanes <= e; i += kLanes)
-      for (std::size_t l = 0; l < kLanes; ++l) worst[l] = std::max(worst[l], disp2(i + l));
-    for (; i < e; ++i) worst[0] = std::max(worst[0], disp2(i));
-    double w = 0.0;
-    for (const double v : worst) w = std::max(w, v);
+      w = std::max(w, d2);
+    }
     return w;
   }
 
@@ -1208,29 +1214,35 @@ class Simulation {
     set_block_shares(speed_);
   }
 
-  // Sum of the forces and positions of grains [a, e), components d0 .. D-1:
-  // NaN or inf if any is (check_sanity; the threaded loop, per block).
+  // The sum of the forces and positions of grains [a, e), components d0 ..
+  // D-1: NaN or inf if any is (check_sanity; the threaded loop, per block;
+  // only whether it is finite is used, so the order does not matter). Eight
+  // running sums in four two-lane vectors, written as such (GNU vector
+  // extension): one sum is a chain of dependent additions, and the same eight
+  // sums as an array of doubles, left to the vectorizer, took 2.5 us per step
+  // of the 5184 bench bed in the serial loop but 8 us inside the threaded
+  // loop's region (these take 2.5 us in both).
   double finite_sum(std::size_t d0, std::size_t a, std::size_t e) const {
+    using V2 = double __attribute__((vector_size(16)));
+    const auto load = [](const double* p) {
+      V2 v;
+      std::memcpy(&v, p, sizeof v);
+      return v;
+    };
     const std::size_t n = s_.n;
-    const double* __restrict f = s_.force.data();
-    const double* __restrict x = s_.pos.data();
-    // Eight partial sums: a single one is a chain of dependent additions
-    // (the loop ran at the adder's latency: ~1.3 % of a serial step on the
-    // 5184 bench bed). Only whether the sum is finite matters.
-    double acc[kLanes] = {};
+    V2 acc[4] = {};
+    double tail = 0.0;
     for (std::size_t d = d0; d < static_cast<std::size_t>(D); ++d) {
-      const double* __restrict fd = f + d * n;
-      const double* __restrict xd = x + d * n;
+      const double* __restrict f = s_.force.data() + d * n;
+      const double* __restrict x = s_.pos.data() + d * n;
       std::size_t i = a;
-      for (; i + kLanes <= e; i += kLanes)
-        for (std::size_t l = 0; l < kLanes; ++l) acc[l] += fd[i + l] + xd[i + l];
-      for (; i < e; ++i) acc[0] += fd[i] + xd[i];
+      for (; i + 8 <= e; i += 8)
+        for (std::size_t l = 0; l < 4; ++l) acc[l] += load(f + i + 2 * l) + load(x + i + 2 * l);
+      for (; i < e; ++i) tail += f[i] + x[i];
     }
-    double sum = 0.0;
-    for (const double v : acc) sum += v;
-    return sum;
+    const V2 s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    return s[0] + s[1] + tail;
   }
-  static constexpr std::size_t kLanes = 8;  // independent accumulators of the reductions over grains
 
   bool pair_touches(std::size_t k) const {
     const std::size_t i = pairs_[k].i, j = pairs_[k].j;
@@ -1310,7 +1322,8 @@ class Simulation {
   // NaN anywhere, or an overlap far outside the contact law's validity, stops
   // the run with a diagnostic instead of producing garbage.
   // threaded: the threaded loop summed each block's forces and positions
-  // into threaded_finite_check_ (each thread its own, as for needs_rebuild).
+  // into threaded_finite_check_ (finite_sum, each thread its own, as for
+  // needs_rebuild).
   void check_sanity(double t, bool threaded = false) const {
     double sum = chain_finite_check_;  // NaN or inf if any term is: the order of the sum does not matter
     if (threaded) {
