@@ -63,6 +63,18 @@ class Gear5 {
     const double h2 = 0.5 * sim.dt() * sim.dt();
     init_block(tr_, s.force, s.inv_mass, s.n, h2);
     init_block(rot_, s.torque, s.inv_inertia, s.n, h2);
+    // r2..r4 start in the State's layout: one block of all n grains.
+    const std::size_t blocks = static_cast<std::size_t>(std::max(1, integrator_threads(sim)));
+    for (auto* v : {&cut_, &next_cut_, &next_base_}) v->reserve(blocks + 1);
+    cut_.assign({0, s.n});
+    for (Block* b : {&tr_, &rot_}) {
+      b->comps = s.n > 0 ? b->r2.size() / s.n : 0;
+      b->base.reserve(blocks + 1);
+      b->base.assign({0, b->r2.size()});
+      const std::size_t cap = b->r2.size() + blocks * kPad;
+      for (auto* v : {&b->r2, &b->r3, &b->r4}) v->reserve(cap);
+      b->scratch.reserve(cap);
+    }
     // The spare arrays start as copies, so the components that never move
     // (axial mode) hold the same values in both.
     tr_.x = s.pos;
@@ -93,14 +105,16 @@ class Gear5 {
     // working on the cache lines it wrote; any split gives the same bits.
     // The prediction for this step: made at the end of the last one (the
     // fused pass below), or, at the first step, now.
+    lay_out_for(sim, nt, s.n);
     if (predicted_) {
       if (!in_place_) swap_in(s, rot);
     } else {
       for_each_block(sim, nt, s.n, [&](std::size_t t, std::size_t a, std::size_t e) {
         for (std::size_t base = t0; base < t1; base += s.n)
-          predict_range(tr_, s.pos.data(), s.vel, base + a, base + e, dt);
+          predict_range(tr_, s.pos.data(), s.vel, base / s.n, s.n, a, e, dt);
         positions_written(sim, t, a, e);
-        for (std::size_t base = 0; base < r1; base += s.n) predict_range(rot_, nullptr, s.angvel, base + a, base + e, dt);
+        for (std::size_t base = 0; base < r1; base += s.n)
+          predict_range(rot_, nullptr, s.angvel, base / s.n, s.n, a, e, dt);
       });
       positions_complete(sim);
     }
@@ -133,9 +147,74 @@ class Gear5 {
   // r2..r4 (between steps: r2 and r3 of the next prediction, r4 corrected),
   // and the spare positions and velocities (between steps: the next
   // prediction; the rotation's block has no x).
+  // r2..r4 are laid out block by block (cut_): block t holds its grains'
+  // `comps` components one after the other from base[t], and kPad unused
+  // doubles follow each block. A thread's passes over its block then end in
+  // that gap, not in the next block's values, which another thread writes:
+  // the hardware prefetcher runs some KiB past the end of a stream, and lines
+  // it pulls across from the other core cost both threads (bench/RESULTS-bed.md,
+  // 2026-12-17, seventh session; bench/two_core_check, padded). One block
+  // (serial runs) is the State's own layout. x and v keep the State's layout
+  // (they are swapped with it).
   struct Block {
     std::vector<double> r2, r3, r4, x, v;
+    std::size_t comps = 0;          // components per grain (D, or the rotation's)
+    std::vector<std::size_t> base;  // cut_.size() entries: block t's values start at base[t]
+    std::vector<double> scratch;    // for the change of layout (reserved: no allocation then)
   };
+  static constexpr std::size_t kPad = 4096 / sizeof(double);
+
+  // Index of component d of grain i in r2..r4 of block b (cut_ in force).
+  std::size_t where(const Block& b, std::size_t t, std::size_t d, std::size_t i) const {
+    return b.base[t] + d * (cut_[t + 1] - cut_[t]) + (i - cut_[t]);
+  }
+  // The pieces of grains [a, e) that lie in one block of cut_: piece(t, p, q).
+  template <class Piece>
+  void for_pieces(std::size_t a, std::size_t e, Piece&& piece) const {
+    for (std::size_t t = 0; t + 1 < cut_.size() && a < e; ++t) {
+      const std::size_t p = std::max(a, cut_[t]), q = std::min(e, cut_[t + 1]);
+      if (p < q) piece(t, p, q);
+    }
+  }
+  // Lays r2..r4 out for the simulation's blocks now, if they moved (a
+  // rebuild or rebalance cut them again; a cut changed during a step is
+  // followed through for_pieces until the next step). The same values, moved.
+  template <class Sim>
+  void lay_out_for(const Sim& sim, int nt, std::size_t n) {
+    if (nt <= 1 || n == 0) return;
+    bool same = cut_.size() == static_cast<std::size_t>(nt) + 1;
+    for (int t = 0; same && t < nt; ++t) same = integrator_block(sim, t, n).first == cut_[static_cast<std::size_t>(t)];
+    if (same) return;
+    std::vector<std::size_t>& next = next_cut_;
+    next.resize(static_cast<std::size_t>(nt) + 1);
+    for (int t = 0; t < nt; ++t) next[static_cast<std::size_t>(t)] = integrator_block(sim, t, n).first;
+    next[static_cast<std::size_t>(nt)] = n;
+    for (Block* b : {&tr_, &rot_}) {
+      if (b->comps == 0) continue;
+      next_base_.resize(next.size());
+      std::size_t at = 0;
+      for (std::size_t t = 0; t + 1 < next.size(); ++t) {
+        next_base_[t] = at;
+        at += b->comps * (next[t + 1] - next[t]) + kPad;
+      }
+      next_base_.back() = at;
+      for (auto* arr : {&b->r2, &b->r3, &b->r4}) {
+        b->scratch.assign(at, 0.0);
+        for (std::size_t t = 0; t + 1 < next.size(); ++t)
+          for (std::size_t d = 0; d < b->comps; ++d)
+            for (std::size_t i = next[t]; i < next[t + 1]; ++i)
+              b->scratch[next_base_[t] + d * (next[t + 1] - next[t]) + (i - next[t])] =
+                  (*arr)[where(*b, block_in_cut(i), d, i)];
+        arr->swap(b->scratch);
+      }
+      b->base.assign(next_base_.begin(), next_base_.end());
+    }
+    cut_.assign(next.begin(), next.end());
+  }
+  // The block of cut_ that holds grain i.
+  std::size_t block_in_cut(std::size_t i) const {
+    return static_cast<std::size_t>(std::upper_bound(cut_.begin(), cut_.end(), i) - cut_.begin()) - 1;
+  }
 
   // Exchanges the State's positions and velocities (and angular velocities
   // when they move) with the spare ones, without copying.
@@ -154,27 +233,34 @@ class Gear5 {
     for (std::size_t k = 0; k < f.size(); ++k) b.r2[k] = h2 * f[k] * inv_m[k % n];
   }
 
-  // Values k0 .. k1 of one block (any split gives the same bits); x the
-  // positions' array, or nullptr for the rotation.
-  static void predict_range(Block& b, double* x, std::vector<double>& v, std::size_t k0, std::size_t k1, double dt) {
-    if (k1 <= k0) return;
-    gear5_predict(x ? x + k0 : nullptr, v.data() + k0, b.r2.data() + k0, b.r3.data() + k0, b.r4.data() + k0, k1 - k0,
-                  dt);
+  // Component d of grains [a, e) of one block (any split gives the same
+  // bits); x the positions' array (the State's layout, n values per
+  // component), or nullptr for the rotation.
+  void predict_range(Block& b, double* x, std::vector<double>& v, std::size_t d, std::size_t n, std::size_t a,
+                     std::size_t e, double dt) const {
+    for_pieces(a, e, [&](std::size_t t, std::size_t p, std::size_t q) {
+      const std::size_t o = d * n + p, w = where(b, t, d, p);
+      gear5_predict(x ? x + o : nullptr, v.data() + o, b.r2.data() + w, b.r3.data() + w, b.r4.data() + w, q - p, dt);
+    });
   }
   // Grains a .. e of the component starting at value `base`: corrected into
   // b.x, b.v if `keep` (r4 in place), next prediction into x, v, r2, r3.
   void correct_predict_range(Block& b, double* x, std::vector<double>& v, const std::vector<double>& f,
                              const std::vector<double>& inv_m, std::size_t base, std::size_t a, std::size_t e,
                              double dt, double h2, bool keep) const {
-    if (e <= a) return;
-    const std::size_t o = base + a;
-    gear5_correct_predict(x ? x + o : nullptr, v.data() + o, keep && x ? b.x.data() + o : nullptr,
-                          keep ? b.v.data() + o : nullptr, b.r2.data() + o, b.r3.data() + o, b.r4.data() + o,
-                          f.data() + o, inv_m.data() + a, e - a, c_.data(), dt, h2);
+    const std::size_t n = inv_m.size(), d = base / n;
+    for_pieces(a, e, [&](std::size_t t, std::size_t p, std::size_t q) {
+      const std::size_t o = base + p, w = where(b, t, d, p);
+      gear5_correct_predict(x ? x + o : nullptr, v.data() + o, keep && x ? b.x.data() + o : nullptr,
+                            keep ? b.v.data() + o : nullptr, b.r2.data() + w, b.r3.data() + w, b.r4.data() + w,
+                            f.data() + o, inv_m.data() + p, q - p, c_.data(), dt, h2);
+    });
   }
 
   std::array<double, 5> c_;
   Block tr_, rot_;
+  std::vector<std::size_t> cut_;  // the blocks r2..r4 are laid out for (grain starts, then n)
+  std::vector<std::size_t> next_cut_, next_base_;  // scratch of lay_out_for
   bool predicted_ = false;  // this step's prediction is made (in the spare arrays, or in the State if in_place_)
   bool in_place_ = false;   // the last step was unobserved: the State holds the prediction, the spares are stale
 };
