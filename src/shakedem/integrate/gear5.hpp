@@ -61,19 +61,23 @@ class Gear5 {
   void initialize(Sim& sim) {
     auto& s = sim.state();
     const double h2 = 0.5 * sim.dt() * sim.dt();
+    // r2..r4 start in the State's layout: one block of all n grains. Room for
+    // the blocks of a parallel run is reserved first, so that lay_out_for
+    // allocates nothing (a serial run has one block and reserves nothing).
+    const std::size_t blocks = static_cast<std::size_t>(std::max(1, integrator_threads(sim)));
+    if (blocks > 1) {
+      for (auto* v : {&cut_, &next_cut_, &next_base_, &tr_.base, &rot_.base}) v->reserve(blocks + 1);
+      const std::size_t cap = std::max(s.force.size(), s.torque.size()) + blocks * kPad;
+      for (Block* b : {&tr_, &rot_})
+        for (auto* v : {&b->r2, &b->r3, &b->r4}) v->reserve(cap);
+      scratch_.reserve(cap);
+    }
     init_block(tr_, s.force, s.inv_mass, s.n, h2);
     init_block(rot_, s.torque, s.inv_inertia, s.n, h2);
-    // r2..r4 start in the State's layout: one block of all n grains.
-    const std::size_t blocks = static_cast<std::size_t>(std::max(1, integrator_threads(sim)));
-    for (auto* v : {&cut_, &next_cut_, &next_base_}) v->reserve(blocks + 1);
     cut_.assign({0, s.n});
     for (Block* b : {&tr_, &rot_}) {
       b->comps = s.n > 0 ? b->r2.size() / s.n : 0;
-      b->base.reserve(blocks + 1);
       b->base.assign({0, b->r2.size()});
-      const std::size_t cap = b->r2.size() + blocks * kPad;
-      for (auto* v : {&b->r2, &b->r3, &b->r4}) v->reserve(cap);
-      b->scratch.reserve(cap);
     }
     // The spare arrays start as copies, so the components that never move
     // (axial mode) hold the same values in both.
@@ -160,7 +164,6 @@ class Gear5 {
     std::vector<double> r2, r3, r4, x, v;
     std::size_t comps = 0;          // components per grain (D, or the rotation's)
     std::vector<std::size_t> base;  // cut_.size() entries: block t's values start at base[t]
-    std::vector<double> scratch;    // for the change of layout (reserved: no allocation then)
   };
   static constexpr std::size_t kPad = 4096 / sizeof(double);
 
@@ -199,13 +202,13 @@ class Gear5 {
       }
       next_base_.back() = at;
       for (auto* arr : {&b->r2, &b->r3, &b->r4}) {
-        b->scratch.assign(at, 0.0);
+        scratch_.assign(at, 0.0);
         for (std::size_t t = 0; t + 1 < next.size(); ++t)
           for (std::size_t d = 0; d < b->comps; ++d)
             for (std::size_t i = next[t]; i < next[t + 1]; ++i)
-              b->scratch[next_base_[t] + d * (next[t + 1] - next[t]) + (i - next[t])] =
+              scratch_[next_base_[t] + d * (next[t + 1] - next[t]) + (i - next[t])] =
                   (*arr)[where(*b, block_in_cut(i), d, i)];
-        arr->swap(b->scratch);
+        arr->swap(scratch_);
       }
       b->base.assign(next_base_.begin(), next_base_.end());
     }
@@ -261,6 +264,7 @@ class Gear5 {
   Block tr_, rot_;
   std::vector<std::size_t> cut_;  // the blocks r2..r4 are laid out for (grain starts, then n)
   std::vector<std::size_t> next_cut_, next_base_;  // scratch of lay_out_for
+  std::vector<double> scratch_;  // lay_out_for's new array, swapped in (reserved for the largest)
   bool predicted_ = false;  // this step's prediction is made (in the spare arrays, or in the State if in_place_)
   bool in_place_ = false;   // the last step was unobserved: the State holds the prediction, the spares are stale
 };
