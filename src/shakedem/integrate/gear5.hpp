@@ -167,9 +167,14 @@ class Gear5 {
   };
   static constexpr std::size_t kPad = 4096 / sizeof(double);
 
-  // Index of component d of grain i in r2..r4 of block b (cut_ in force).
+  // Index of component d of grain i, in block t of the layout (cut, base).
+  static std::size_t index_in(const std::vector<std::size_t>& cut, const std::vector<std::size_t>& base,
+                              std::size_t t, std::size_t d, std::size_t i) {
+    return base[t] + d * (cut[t + 1] - cut[t]) + (i - cut[t]);
+  }
+  // The same in r2..r4 of block b as laid out now (cut_).
   std::size_t where(const Block& b, std::size_t t, std::size_t d, std::size_t i) const {
-    return b.base[t] + d * (cut_[t + 1] - cut_[t]) + (i - cut_[t]);
+    return index_in(cut_, b.base, t, d, i);
   }
   // The pieces of grains [a, e) that lie in one block of cut_: piece(t, p, q).
   template <class Piece>
@@ -192,9 +197,9 @@ class Gear5 {
     next.resize(static_cast<std::size_t>(nt) + 1);
     for (int t = 0; t < nt; ++t) next[static_cast<std::size_t>(t)] = integrator_block(sim, t, n).first;
     next[static_cast<std::size_t>(nt)] = n;
+    next_base_.resize(next.size());
     for (Block* b : {&tr_, &rot_}) {
       if (b->comps == 0) continue;
-      next_base_.resize(next.size());
       std::size_t at = 0;
       for (std::size_t t = 0; t + 1 < next.size(); ++t) {
         next_base_[t] = at;
@@ -205,18 +210,15 @@ class Gear5 {
         scratch_.assign(at, 0.0);
         for (std::size_t t = 0; t + 1 < next.size(); ++t)
           for (std::size_t d = 0; d < b->comps; ++d)
-            for (std::size_t i = next[t]; i < next[t + 1]; ++i)
-              scratch_[next_base_[t] + d * (next[t + 1] - next[t]) + (i - next[t])] =
-                  (*arr)[where(*b, block_in_cut(i), d, i)];
+            for_pieces(next[t], next[t + 1], [&](std::size_t old, std::size_t p, std::size_t q) {
+              std::copy_n(arr->data() + where(*b, old, d, p), q - p,
+                          scratch_.data() + index_in(next, next_base_, t, d, p));
+            });
         arr->swap(scratch_);
       }
       b->base.assign(next_base_.begin(), next_base_.end());
     }
     cut_.assign(next.begin(), next.end());
-  }
-  // The block of cut_ that holds grain i.
-  std::size_t block_in_cut(std::size_t i) const {
-    return static_cast<std::size_t>(std::upper_bound(cut_.begin(), cut_.end(), i) - cut_.begin()) - 1;
   }
 
   // Exchanges the State's positions and velocities (and angular velocities
