@@ -6,6 +6,11 @@
 #   SIZES="5184 10000 20000" REPS=3 STEPS=5000 STEPS_LARGE=2000 SETTLE=1000 bench/compare-lammps-bed.sh
 #   LMP_ONLY=1 bench/compare-lammps-bed.sh            # LAMMPS figures only (bench_bed still writes the lattice)
 #
+# Output: the results on stdout, progress on stderr. Besides its temporary work folder the script
+# writes only the settled beds' cache (CACHE); to keep a log, redirect it outside bench/, e.g.
+#   mkdir -p build/bench-logs && bench/compare-lammps-bed.sh 2>&1 | tee build/bench-logs/bed.txt
+# The current numbers and what they mean are in bench/RESULTS.md.
+#
 # What it does
 #   1. Installs Debian's lammps if `lmp` is missing; builds bench_bed (target bench_bed of the release
 #      preset) unless BENCH_BED points at one.
@@ -19,7 +24,7 @@
 #      all at PREP_DT = 1e-6 s (coarse, ~6 steps per contact, but velocity Verlet is stable there:
 #      dt c / m_eff < 0.5 at these speeds), then PREP_FINE = 10000 steps at DT; `write_data settled.data`.
 #      Checked: no atom lost, kinetic energy small, bulk packing fraction. The timed runs of BOTH
-#      engines start from settled.data: the same state, at rest, dense (about 6 contacts per grain).
+#      engines start from settled.data: the same state, at rest, dense (coordination about 4.4).
 #   4. Timed runs, from settled.data, the floor driven by wiggle z = A (1 - cos w t) from t = 0 of the
 #      run (A = 1 mm, f = 30 Hz, Gamma = A w^2 / g = 3.6), dt = DT (default 1e-7 s): SETTLE untimed
 #      steps, then K timed steps (K = STEPS for N <= 5184, STEPS_LARGE above). REPS repetitions,
@@ -40,8 +45,8 @@
 #      speed-up against the faster CPU, min(t_pin, t_other) / t_2, and the measured speed-up over
 #      the capacity (the parallel efficiency on the CPU time the host gave).
 #
-# Parameter mapping (bench_bed -> LAMMPS 29Sep2021 as packaged by Debian bookworm; see bench/RESULTS.md
-# for the derivation on the column and bench/RESULTS-bed.md for this bed):
+# Parameter mapping (bench_bed -> LAMMPS 29Sep2021 as packaged by Debian bookworm; bench/RESULTS.md
+# has the derivation, on the column, and this bed's table):
 #   m = (4/3) pi R^3 density (LAMMPS: atom_style sphere, density in the data file), I = 2/5 m R^2.
 #   E* = Y / (2 (1 - nu^2)).  pair_style granular, pair_coeff * * hertz/material E eta_n0 nu
 #     tangential linear_nohistory x_gt mu damping viscoelastic limit_damping

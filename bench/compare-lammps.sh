@@ -28,6 +28,11 @@
 #   0.1 Hz), 1 when one fails, 2 on a setup error. Options (environment): BALLS, AMPLITUDE,
 #   TIMING_FREQ, TIMING_DURATION, REPS, ONSET (0 = timings only), LMP_SCAN_START (shortcut:
 #   start LAMMPS' scan there; printed), SHAKEDEM (binary), KEEP (1 = keep the work folder).
+# Output: the results on stdout, progress and the calibration on stderr. Apart from building
+#   shakedem when it is missing, the script writes only into its temporary work folder; to keep a
+#   log, redirect it outside bench/, e.g.
+#   mkdir -p build/bench-logs && bench/compare-lammps.sh 2>&1 | tee build/bench-logs/column.txt
+#   The current numbers are in bench/RESULTS.md.
 #
 # Parameter mapping (shakedem -> LAMMPS 29Sep2021 as packaged by Debian bookworm; derivation in
 # bench/RESULTS.md). Symbols: Y Young's modulus, nu Poisson ratio, R radius, m = (4/3) pi R^3 density,
@@ -288,7 +293,8 @@ timed() {  # timed OUT CMD... -> "wall user sys" on stdout, output of CMD to OUT
 }
 SD_CMD=("$SHAKEDEM" run "$SCEN" --balls "$BALLS" --amplitude "$AMPLITUDE" --frequency "$TIMING_FREQ"
         --duration "$TIMING_DURATION" --protocol wiggle)
-# Newer shakedem draws figures after a run (gnuplot): not part of the simulation, left out.
+# `shakedem run` can draw figures with gnuplot: not part of the simulation, so it gets
+# --no-figures when the binary has that option.
 SD_RUN_HELP=$("$SHAKEDEM" run --help 2>/dev/null || true)
 if grep -q -- '--no-figures' <<<"$SD_RUN_HELP"; then SD_CMD+=(--no-figures); fi
 LMP_CMD=(lmp -in "$WORK/timing.in" -log none -echo none -nocite)
