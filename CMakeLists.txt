@@ -50,30 +50,60 @@ add_custom_command(
   COMMENT "Embedding plots/*.gp"
   VERBATIM)
 
-add_library(shakedem
-  src/shakedem/contact/model.cpp
-  src/shakedem/contact/chain.cpp
-  src/shakedem/integrate/gear5.cpp
-  src/shakedem/contact/restitution_theory.cpp
-  src/shakedem/experiment/collision.cpp
-  src/shakedem/experiment/onset.cpp
-  src/shakedem/experiment/bed.cpp
-  src/shakedem/io/scenario.cpp
-  src/shakedem/io/onset_table.cpp
-  src/shakedem/experiment/sweep.cpp
-  src/shakedem/experiment/time_series.cpp
-  src/shakedem/io/experiment_data.cpp
-  src/shakedem/io/frames_csv.cpp
-  src/shakedem/io/gnuplot.cpp
-  src/shakedem/io/plot.cpp
-  src/shakedem/io/run_summary.cpp
-  src/shakedem/io/vtk.cpp
-  ${CMAKE_BINARY_DIR}/generated/plot_scripts.cpp
-)
-target_include_directories(shakedem PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(shakedem PUBLIC fmt::fmt Threads::Threads OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus shakedem_warnings)
-target_compile_definitions(shakedem PUBLIC SHAKEDEM_VERSION="${PROJECT_VERSION}"
-                                           SHAKEDEM_GIT_DESCRIBE="${SHAKEDEM_GIT_DESCRIBE}")
+# One library target per layer, lowest first; a layer links only the ones
+# below it and no source includes a higher one (tests/unit_layers_test.cpp):
+#   base < model < geometry < engine < observe < experiment < io < apps/.
+set(SD ${CMAKE_SOURCE_DIR}/src/shakedem)
+
+# base: vectors, errors and units, atomic files.
+add_library(shakedem_base INTERFACE)
+target_include_directories(shakedem_base INTERFACE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(shakedem_base INTERFACE fmt::fmt)
+target_compile_definitions(shakedem_base INTERFACE SHAKEDEM_VERSION="${PROJECT_VERSION}"
+                                                   SHAKEDEM_GIT_DESCRIBE="${SHAKEDEM_GIT_DESCRIBE}")
+
+# model: materials, contact laws, restitution theory.
+add_library(shakedem_model STATIC ${SD}/model/model.cpp ${SD}/model/restitution_theory.cpp)
+target_link_libraries(shakedem_model PUBLIC shakedem_base PRIVATE shakedem_warnings)
+
+# geometry: walls and drives.
+add_library(shakedem_geometry INTERFACE)
+target_link_libraries(shakedem_geometry INTERFACE shakedem_model)
+
+# engine: state, neighbour search, force loops, integrators, the simulation.
+add_library(shakedem_engine STATIC ${SD}/engine/loops/chain.cpp ${SD}/engine/integrate/gear5.cpp)
+target_link_libraries(shakedem_engine PUBLIC shakedem_geometry Threads::Threads OpenMP::OpenMP_CXX
+                                      PRIVATE shakedem_warnings)
+
+# observe: what is measured on a running simulation (frames, observables).
+add_library(shakedem_observe INTERFACE)
+target_link_libraries(shakedem_observe INTERFACE shakedem_engine)
+
+# experiment: one folder per experiment (collision, column, bed).
+add_library(shakedem_experiment STATIC
+  ${SD}/experiment/collision/collision.cpp
+  ${SD}/experiment/column/onset.cpp
+  ${SD}/experiment/column/time_series.cpp
+  ${SD}/experiment/bed/bed.cpp)
+target_link_libraries(shakedem_experiment PUBLIC shakedem_observe PRIVATE shakedem_warnings)
+
+# io: scenario files, tables, sweeps, figures, ParaView, reports' data.
+add_library(shakedem_io STATIC
+  ${SD}/io/scenario.cpp
+  ${SD}/io/onset_table.cpp
+  ${SD}/io/sweep.cpp
+  ${SD}/io/experiment_data.cpp
+  ${SD}/io/frames_csv.cpp
+  ${SD}/io/gnuplot.cpp
+  ${SD}/io/plot.cpp
+  ${SD}/io/run_summary.cpp
+  ${SD}/io/vtk.cpp
+  ${CMAKE_BINARY_DIR}/generated/plot_scripts.cpp)
+target_link_libraries(shakedem_io PUBLIC shakedem_experiment PRIVATE tomlplusplus::tomlplusplus shakedem_warnings)
+
+# Everything below apps/, for the program, the tests and the benchmarks.
+add_library(shakedem INTERFACE)
+target_link_libraries(shakedem INTERFACE shakedem_io)
 
 add_executable(shakedem_cli apps/shakedem.cpp apps/commands.cpp apps/report.cpp)
 set_target_properties(shakedem_cli PROPERTIES OUTPUT_NAME shakedem)

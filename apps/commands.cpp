@@ -9,11 +9,11 @@
 #include <fmt/format.h>
 
 #include "report.hpp"
-#include "shakedem/contact/restitution_theory.hpp"
-#include "shakedem/experiment/collision.hpp"
-#include "shakedem/experiment/sweep.hpp"
-#include "shakedem/experiment/time_series.hpp"
-#include "shakedem/io/atomic_file.hpp"
+#include "shakedem/model/restitution_theory.hpp"
+#include "shakedem/experiment/collision/collision.hpp"
+#include "shakedem/io/sweep.hpp"
+#include "shakedem/experiment/column/time_series.hpp"
+#include "shakedem/base/atomic_file.hpp"
 #include "shakedem/io/frames_csv.hpp"
 #include "shakedem/geometry/drive.hpp"
 #include "shakedem/io/gnuplot.hpp"

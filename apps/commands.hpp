@@ -8,9 +8,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "shakedem/contact/material.hpp"
-#include "shakedem/contact/model.hpp"
-#include "shakedem/experiment/bed.hpp"
+#include "shakedem/model/material.hpp"
+#include "shakedem/model/model.hpp"
+#include "shakedem/experiment/bed/bed.hpp"
 #include "shakedem/io/scenario.hpp"
 
 namespace shakedem::cli {

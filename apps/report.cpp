@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "shakedem/io/atomic_file.hpp"
+#include "shakedem/base/atomic_file.hpp"
 #include "shakedem/io/frames_csv.hpp"
 #include "shakedem/io/gnuplot.hpp"
 #include "shakedem/io/run_summary.hpp"

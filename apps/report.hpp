@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "shakedem/experiment/sweep.hpp"
+#include "shakedem/io/sweep.hpp"
 #include "shakedem/io/experiment_data.hpp"
 #include "shakedem/io/plot.hpp"
 

@@ -15,7 +15,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "shakedem/core/error.hpp"
+#include "shakedem/base/error.hpp"
 #include "shakedem/io/gnuplot.hpp"
 
 namespace {

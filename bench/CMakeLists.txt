@@ -7,6 +7,6 @@ target_link_libraries(shakedem_bench PRIVATE shakedem benchmark::benchmark bench
 add_executable(bench_bed bench_bed.cpp)
 target_link_libraries(bench_bed PRIVATE shakedem shakedem_warnings)
 
-# What a second thread can give on this machine at all (compute, streaming, barrier cost): bench/RESULTS-bed.md.
+# What a second thread can give on this machine at all (compute, streaming, barrier cost): bench/RESULTS.md.
 add_executable(two_core_check two_core_check.cpp)
 target_link_libraries(two_core_check PRIVATE shakedem shakedem_warnings)

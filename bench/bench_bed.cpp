@@ -45,9 +45,9 @@
 #include <string>
 #include <vector>
 
-#include "shakedem/core/simulation.hpp"
+#include "shakedem/engine/simulation.hpp"
 #include "shakedem/geometry/drive.hpp"
-#include "shakedem/geometry/spatial_order.hpp"
+#include "shakedem/engine/neighbor/spatial_order.hpp"
 #include "shakedem/geometry/wall.hpp"
 
 namespace {
@@ -98,7 +98,7 @@ Args parse(int argc, char** argv) {
   Args a;
   for (int k = 1; k < argc; ++k) {
     const std::string opt = argv[k];
-    if (opt == "-h" || opt == "--help") usage_fail("the 3D vibrated-bed benchmark (see bench/RESULTS-bed.md)");
+    if (opt == "-h" || opt == "--help") usage_fail("the 3D vibrated-bed benchmark (see bench/RESULTS.md)");
     if (k + 1 >= argc) usage_fail(opt + " needs a value");
     const std::string val = argv[++k];
     try {
@@ -329,7 +329,7 @@ int main(int argc, char** argv) try {
 
   const long rss0 = rss_bytes();
   Simulation<D> sim(opt, {steel});
-  // Numbered in spatial order (geometry/spatial_order.hpp), as the bed
+  // Numbered in spatial order (engine/neighbor/spatial_order.hpp), as the bed
   // scenario numbers its grains (LAMMPS sorts its atoms spatially too, by
   // default every 1000 steps), not in the files' id order; the final data
   // file gives every grain its id again.

@@ -15,10 +15,10 @@
 
 #include <benchmark/benchmark.h>
 
-#include "shakedem/contact/normal_force.hpp"
-#include "shakedem/experiment/column.hpp"
-#include "shakedem/geometry/cell_list.hpp"
-#include "shakedem/geometry/pair_search.hpp"
+#include "shakedem/model/normal_force.hpp"
+#include "shakedem/experiment/column/column.hpp"
+#include "shakedem/engine/neighbor/cell_list.hpp"
+#include "shakedem/engine/neighbor/pair_search.hpp"
 
 #include <memory>
 

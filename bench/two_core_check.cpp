@@ -1,5 +1,5 @@
 // two_core_check: how much a second OpenMP thread can give on this machine,
-// independent of shakedem's code (bench/RESULTS-bed.md quotes it next to the
+// independent of shakedem's code (bench/RESULTS.md quotes it next to the
 // bed's thread speed-up). Three kernels, each timed with 1 and 2 threads,
 // interleaved, REPS times, best time kept:
 //   compute  a dependent chain of sqrt per thread (no memory traffic): the
@@ -11,7 +11,7 @@
 //            (each thread's range starts a page's worth of doubles after the
 //            other's ends): what the hardware prefetcher's run past the end of
 //            a thread's range, into lines the other thread writes, costs the
-//            unpadded split (bench/RESULTS-bed.md, 2026-12-17, seventh session);
+//            unpadded split (bench/RESULTS.md, two_core_check);
 //   barrier  an empty loop with one barrier per iteration: its cost [us].
 // Usage: two_core_check [M (default 31104 = 5184 grains x 6 components)] [REPS (default 5)]
 #include <omp.h>

@@ -3,7 +3,7 @@
 # Run at build time (cmake -P), so an edited script is compiled in again.
 string(REPLACE "|" ";" SCRIPTS "${SCRIPTS}")
 set(code "// Generated from plots/*.gp by cmake/embed_plot_scripts.cmake: edit the scripts, not this file.\n")
-string(APPEND code "#include <map>\n#include <string>\n\n#include \"shakedem/core/error.hpp\"\n#include \"shakedem/io/gnuplot.hpp\"\n\n")
+string(APPEND code "#include <map>\n#include <string>\n\n#include \"shakedem/base/error.hpp\"\n#include \"shakedem/io/gnuplot.hpp\"\n\n")
 string(APPEND code "namespace shakedem {\n\nnamespace {\nconst std::map<std::string, std::string>& scripts() {\n")
 string(APPEND code "  static const std::map<std::string, std::string> table{\n")
 foreach(path IN LISTS SCRIPTS)

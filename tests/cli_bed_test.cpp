@@ -175,7 +175,7 @@ TEST(CliBed, OnsetOutWritesTheRunsTheRigidCurveAndTheFigure) {
     fluidized += rows[k].find(",1,") != std::string::npos;
   }
   EXPECT_GE(fluidized, 1);
-  // The rigid body: no flight up to Gamma = 1, some above (experiment/rigid_bed.hpp).
+  // The rigid body: no flight up to Gamma = 1, some above (experiment/bed/rigid_bed.hpp).
   const auto rigid = cli_test::lines_of(cli_test::read_file(d / "out" / "rigid_bed.csv"));
   ASSERT_EQ(rigid.size(), 1u + 400u);
   EXPECT_EQ(rigid[0], "gamma,flight_fraction");

@@ -14,7 +14,7 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/contact/restitution_theory.hpp"
+#include "shakedem/model/restitution_theory.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "shakedem/experiment/onset.hpp"
+#include "shakedem/experiment/column/onset.hpp"
 #include "shakedem/io/scenario.hpp"
 
 namespace onset_test {

@@ -23,7 +23,7 @@
 #include <gtest/gtest.h>
 
 #include "onset_test_support.hpp"
-#include "shakedem/core/simulation.hpp"
+#include "shakedem/engine/simulation.hpp"
 
 namespace {
 

@@ -40,8 +40,8 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/experiment/bed.hpp"
-#include "shakedem/experiment/rigid_bed.hpp"
+#include "shakedem/experiment/bed/bed.hpp"
+#include "shakedem/experiment/bed/rigid_bed.hpp"
 
 namespace {
 
@@ -258,7 +258,7 @@ TEST(Bed, OneAndTwoThreadsGiveTheSameObservables) {
 // follows the floor as one body: it leaves the floor when the floor's downward
 // acceleration reaches g, Gamma = 1. Above: a completely inelastic rigid bed is
 // airborne 5 % of a period (the criterion) at Gamma* = 1.0031 and 20 % at
-// 1.0508 (experiment/rigid_bed.hpp, tested in unit_rigid_bed_test.cpp;
+// 1.0508 (experiment/bed/rigid_bed.hpp, tested in unit_rigid_bed_test.cpp;
 // docs/model.md section 16.5), so a bed still at rest there is not moving
 // with the floor. Below: at the top of the cycle the top layer is
 // nearly weightless (effective gravity g (1 - Gamma)) while the driven bed

@@ -15,7 +15,7 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/experiment/column.hpp"
+#include "shakedem/experiment/column/column.hpp"
 
 namespace {
 

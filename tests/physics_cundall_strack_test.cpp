@@ -1,4 +1,4 @@
-// The Cundall-Strack tangential law (contact/tangential_force.hpp): static
+// The Cundall-Strack tangential law (model/tangential_force.hpp): static
 // friction from a tangential spring, against closed forms.
 //
 //  1. A sphere on an incline with tan(theta) < (7/2) mu rolls without slipping:
@@ -26,7 +26,7 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/core/simulation.hpp"
+#include "shakedem/engine/simulation.hpp"
 
 namespace {
 

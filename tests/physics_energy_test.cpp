@@ -23,7 +23,7 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/core/simulation.hpp"
+#include "shakedem/engine/simulation.hpp"
 
 namespace {
 

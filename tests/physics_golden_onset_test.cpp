@@ -14,7 +14,7 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/io/atomic_file.hpp"
+#include "shakedem/base/atomic_file.hpp"
 #include "shakedem/io/onset_table.hpp"
 #include "shakedem/io/scenario.hpp"
 

@@ -1,6 +1,6 @@
 // Restitution, contact time and maximum overlap of a head-on collision of two
 // steel balls (R = 12.5 mm, Y = 210 GPa, nu = 0.29, 7700 kg/m^3), simulated by
-// the engine (experiment/collision.hpp, simulate_collision) and compared with
+// the engine (experiment/collision/collision.hpp, simulate_collision) and compared with
 // an independent calculation written here.
 //
 // Theory (Schwager & Poschel, PRE 57, 650 (1998)). With xi the overlap,
@@ -13,7 +13,7 @@
 //
 // The independent calculation (IndependentCollision below) does not integrate
 // in time at all, so it shares neither method nor formulation with
-// contact/restitution_theory.cpp (RK4 in time on (x, x'), linear interpolation
+// model/restitution_theory.cpp (RK4 in time on (x, x'), linear interpolation
 // of the end event). It works in the phase plane with p = x':
 //   A  compression, independent variable s = sqrt(x) (removes the sqrt(x)
 //      singularity at the start): dp/ds = -2 s^2 (s^2 + a p) / p, dt/ds = 2 s / p,
@@ -35,8 +35,8 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/contact/restitution_theory.hpp"
-#include "shakedem/experiment/collision.hpp"
+#include "shakedem/model/restitution_theory.hpp"
+#include "shakedem/experiment/collision/collision.hpp"
 
 namespace {
 

@@ -20,8 +20,8 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/experiment/bed.hpp"
-#include "shakedem/experiment/column.hpp"
+#include "shakedem/experiment/bed/bed.hpp"
+#include "shakedem/experiment/column/column.hpp"
 
 namespace {
 std::atomic<bool> g_counting{false};

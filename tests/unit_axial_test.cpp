@@ -1,4 +1,4 @@
-// Axial mode (core/simulation.hpp): a column on one vertical line is
+// Axial mode (engine/simulation.hpp): a column on one vertical line is
 // integrated with the 1D kernel. It must be taken exactly when it applies,
 // and give the numbers of the general 2D loop. The two differ only by the
 // general loop's round-off in the tangential projection (~1e-16 of the normal
@@ -6,7 +6,7 @@
 // 1e5 steps moves the grains by far less than 1e-12 m, 1e-5 of a resting overlap.
 #include <gtest/gtest.h>
 
-#include "shakedem/experiment/onset.hpp"
+#include "shakedem/experiment/column/onset.hpp"
 
 namespace {
 

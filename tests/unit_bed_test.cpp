@@ -15,7 +15,7 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/experiment/bed.hpp"
+#include "shakedem/experiment/bed/bed.hpp"
 
 namespace {
 

@@ -18,11 +18,11 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/core/error.hpp"
-#include "shakedem/core/simulation.hpp"
-#include "shakedem/geometry/cell_list.hpp"
-#include "shakedem/geometry/pair_search.hpp"
-#include "shakedem/geometry/pair_search_choice.hpp"
+#include "shakedem/base/error.hpp"
+#include "shakedem/engine/simulation.hpp"
+#include "shakedem/engine/neighbor/cell_list.hpp"
+#include "shakedem/engine/neighbor/pair_search.hpp"
+#include "shakedem/engine/neighbor/pair_search_choice.hpp"
 
 namespace {
 

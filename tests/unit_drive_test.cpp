@@ -24,7 +24,7 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/core/error.hpp"
+#include "shakedem/base/error.hpp"
 #include "shakedem/geometry/drive.hpp"
 
 namespace {

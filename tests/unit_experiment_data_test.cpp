@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/core/error.hpp"
+#include "shakedem/base/error.hpp"
 #include "shakedem/io/experiment_data.hpp"
 
 namespace {

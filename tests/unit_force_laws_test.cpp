@@ -1,4 +1,4 @@
-// The tangential law of Haff & Werner as a pure function (contact/
+// The tangential law of Haff & Werner as a pure function (model/
 // tangential_force.hpp), against its closed form
 //   F_t = -v_t/|v_t| min(gamma_t |v_t|, mu F_n):
 //  - below the cap (gamma_t |v_t| < mu F_n) the force is viscous, -gamma_t v_t;
@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/contact/tangential_force.hpp"
+#include "shakedem/model/tangential_force.hpp"
 
 namespace {
 

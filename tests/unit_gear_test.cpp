@@ -1,4 +1,4 @@
-// Convergence of the integrators (integrate/gear5.hpp, velocity_verlet.hpp) on
+// Convergence of the integrators (engine/integrate/gear5.hpp, velocity_verlet.hpp) on
 // a harmonic oscillator, through a minimal simulation type that has exactly the
 // interface the integrators use: state(), dt(), time(), compute_forces(t),
 // advance_time().
@@ -32,10 +32,10 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/core/error.hpp"
-#include "shakedem/core/state.hpp"
-#include "shakedem/integrate/gear5.hpp"
-#include "shakedem/integrate/velocity_verlet.hpp"
+#include "shakedem/base/error.hpp"
+#include "shakedem/engine/state.hpp"
+#include "shakedem/engine/integrate/gear5.hpp"
+#include "shakedem/engine/integrate/velocity_verlet.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// The rigid bed (experiment/rigid_bed.hpp): a completely inelastic rigid body
+// The rigid bed (experiment/bed/rigid_bed.hpp): a completely inelastic rigid body
 // on a floor A cos(w t), the reference of the bed's onset test window.
 //  - no flight up to Gamma = 1; bad Gamma and fractions refused;
 //  - the closed form near Gamma = 1, (2 / pi) sqrt(2 (1 - 1/Gamma)), approached
@@ -13,7 +13,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "shakedem/experiment/rigid_bed.hpp"
+#include "shakedem/experiment/bed/rigid_bed.hpp"
 
 namespace {
 

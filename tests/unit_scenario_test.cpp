@@ -14,8 +14,8 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/contact/material.hpp"
-#include "shakedem/contact/restitution_theory.hpp"
+#include "shakedem/model/material.hpp"
+#include "shakedem/model/restitution_theory.hpp"
 #include "shakedem/io/scenario.hpp"
 
 namespace {

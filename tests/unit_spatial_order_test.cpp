@@ -1,6 +1,6 @@
-// spatial_order (geometry/spatial_order.hpp): cells along the longest axis,
+// spatial_order (engine/neighbor/spatial_order.hpp): cells along the longest axis,
 // then the middle one, then the coordinate along the shortest; ties by index.
-#include "shakedem/geometry/spatial_order.hpp"
+#include "shakedem/engine/neighbor/spatial_order.hpp"
 
 #include <gtest/gtest.h>
 

@@ -10,11 +10,11 @@
 
 #include <gtest/gtest.h>
 
-#include "shakedem/contact/restitution_theory.hpp"
-#include "shakedem/core/error.hpp"
-#include "shakedem/core/simulation.hpp"
-#include "shakedem/experiment/collision.hpp"
-#include "shakedem/experiment/column.hpp"
+#include "shakedem/model/restitution_theory.hpp"
+#include "shakedem/base/error.hpp"
+#include "shakedem/engine/simulation.hpp"
+#include "shakedem/experiment/collision/collision.hpp"
+#include "shakedem/experiment/column/column.hpp"
 #include "shakedem/geometry/drive.hpp"
 
 namespace {

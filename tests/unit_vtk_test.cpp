@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "figure_test_support.hpp"
-#include "shakedem/experiment/column.hpp"
-#include "shakedem/experiment/frame.hpp"
+#include "shakedem/experiment/column/column.hpp"
+#include "shakedem/observe/frame.hpp"
 #include "shakedem/io/scenario.hpp"
 #include "shakedem/io/vtk.hpp"
 

@@ -12,7 +12,7 @@
 
 #include <fmt/format.h>
 
-#include "shakedem/core/error.hpp"
+#include "shakedem/base/error.hpp"
 
 namespace shakedem {
 

@@ -21,18 +21,18 @@
 
 #include <omp.h>
 
-#include "shakedem/contact/material.hpp"
-#include "shakedem/contact/model.hpp"
-#include "shakedem/contact/restitution_theory.hpp"
-#include "shakedem/core/error.hpp"
-#include "shakedem/core/state.hpp"
-#include "shakedem/core/vec.hpp"
-#include "shakedem/contact/chain.hpp"
-#include "shakedem/geometry/pair_search.hpp"
-#include "shakedem/geometry/pair_search_choice.hpp"
+#include "shakedem/model/material.hpp"
+#include "shakedem/model/model.hpp"
+#include "shakedem/model/restitution_theory.hpp"
+#include "shakedem/base/error.hpp"
+#include "shakedem/engine/state.hpp"
+#include "shakedem/base/vec.hpp"
+#include "shakedem/engine/loops/chain.hpp"
+#include "shakedem/engine/neighbor/pair_search.hpp"
+#include "shakedem/engine/neighbor/pair_search_choice.hpp"
 #include "shakedem/geometry/wall.hpp"
-#include "shakedem/integrate/gear5.hpp"
-#include "shakedem/integrate/velocity_verlet.hpp"
+#include "shakedem/engine/integrate/gear5.hpp"
+#include "shakedem/engine/integrate/velocity_verlet.hpp"
 
 namespace shakedem {
 
@@ -77,7 +77,7 @@ struct SimulationOptions {
   // and the integrator run in parallel: the grains are split into one block
   // of consecutive indices per thread, each thread sums its own grains' forces
   // in the serial loop's order, and the few pairs that join two blocks are
-  // computed first into slots (core/simulation.hpp, threaded_contact_loop).
+  // computed first into slots (engine/simulation.hpp, threaded_contact_loop).
   // Same bits as the serial loop for any thread count: the choice is about
   // speed only (small systems do not pay for a parallel region).
   std::size_t parallel_min_grains = 1000;
@@ -264,7 +264,7 @@ class Simulation {
   // integrating the vertical component alone gives bit-identical results.
   bool axial() const { return axial_; }
   // Chain mode (axial mode with the grains numbered bottom to top): the
-  // contacts are the pairs (k, k+1), see contact/chain.hpp; no pair list.
+  // contacts are the pairs (k, k+1), see engine/loops/chain.hpp; no pair list.
   bool chain() const { return chain_; }
   std::size_t first_moving_component() const { return axial_ ? D - 1 : 0; }
   bool rotation_moves() const { return !axial_; }
@@ -277,7 +277,7 @@ class Simulation {
   std::pair<std::size_t, std::size_t> thread_block(int t) const {
     return {part_[static_cast<std::size_t>(t)], part_[static_cast<std::size_t>(t) + 1]};
   }
-  // The integrators' hooks (integrate/integrator_threads.hpp): grains [a, e)
+  // The integrators' hooks (engine/integrate/integrator_threads.hpp): grains [a, e)
   // of block t now hold the positions of the next force evaluation. In a
   // parallel run their largest displacement since the last build is noted by
   // the thread that wrote them, while the lines are in its cache, so that
@@ -860,7 +860,7 @@ class Simulation {
   }
 
   // Chain mode: the grains numbered bottom to top with strictly increasing
-  // heights (then they stay in that order: see contact/chain.hpp).
+  // heights (then they stay in that order: see engine/loops/chain.hpp).
   bool detect_chain() const {
     const double* y = s_.pos.data() + (D - 1) * s_.n;
     for (std::size_t i = 0; i + 1 < s_.n; ++i)

@@ -10,7 +10,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "shakedem/core/vec.hpp"
+#include "shakedem/base/vec.hpp"
 
 namespace shakedem {
 

@@ -18,7 +18,7 @@
 #include <string>
 #include <string_view>
 
-#include "shakedem/core/error.hpp"
+#include "shakedem/base/error.hpp"
 
 namespace shakedem {
 

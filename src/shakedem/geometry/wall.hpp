@@ -7,8 +7,8 @@
 #include <cmath>
 #include <string>
 
-#include "shakedem/core/error.hpp"
-#include "shakedem/core/vec.hpp"
+#include "shakedem/base/error.hpp"
+#include "shakedem/base/vec.hpp"
 #include "shakedem/geometry/drive.hpp"
 
 namespace shakedem {

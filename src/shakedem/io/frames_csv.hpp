@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "shakedem/experiment/frame.hpp"
+#include "shakedem/observe/frame.hpp"
 
 namespace shakedem {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "shakedem/experiment/onset.hpp"
+#include "shakedem/experiment/column/onset.hpp"
 
 namespace shakedem {
 

@@ -9,7 +9,7 @@
 #include <map>
 #include <string>
 
-#include "shakedem/experiment/onset.hpp"
+#include "shakedem/experiment/column/onset.hpp"
 
 namespace shakedem {
 

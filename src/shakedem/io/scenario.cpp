@@ -6,8 +6,8 @@
 
 #include <toml++/toml.h>
 
-#include "shakedem/contact/restitution_theory.hpp"
-#include "shakedem/geometry/pair_search_choice.hpp"
+#include "shakedem/model/restitution_theory.hpp"
+#include "shakedem/engine/neighbor/pair_search_choice.hpp"
 #include "shakedem/io/json.hpp"
 
 namespace shakedem {

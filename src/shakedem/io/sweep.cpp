@@ -1,4 +1,4 @@
-#include "shakedem/experiment/sweep.hpp"
+#include "shakedem/io/sweep.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <thread>
 
-#include "shakedem/io/atomic_file.hpp"
+#include "shakedem/base/atomic_file.hpp"
 
 namespace shakedem {
 

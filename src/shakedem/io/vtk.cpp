@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "shakedem/io/atomic_file.hpp"
+#include "shakedem/base/atomic_file.hpp"
 
 namespace shakedem {
 

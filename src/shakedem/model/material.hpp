@@ -11,7 +11,7 @@
 #include <cmath>
 #include <string>
 
-#include "shakedem/core/error.hpp"
+#include "shakedem/base/error.hpp"
 
 namespace shakedem {
 

@@ -1,4 +1,4 @@
-#include "shakedem/contact/model.hpp"
+#include "shakedem/model/model.hpp"
 
 #include <array>
 

@@ -2,7 +2,7 @@
 // from one table (the LAMMPS GRANULAR pattern: one row per sub-model).
 //
 // The choice is resolved once into a std::variant; the force loop is compiled
-// for each combination (core/simulation.hpp visits the variants once per force
+// for each combination (engine/simulation.hpp visits the variants once per force
 // evaluation), so there is no virtual call or keyword dispatch per contact.
 #pragma once
 
@@ -10,8 +10,8 @@
 #include <string_view>
 #include <variant>
 
-#include "shakedem/contact/normal_force.hpp"
-#include "shakedem/contact/tangential_force.hpp"
+#include "shakedem/model/normal_force.hpp"
+#include "shakedem/model/tangential_force.hpp"
 
 namespace shakedem {
 

@@ -3,14 +3,14 @@
 // approach), returning the magnitude F_n [N] of the repulsion (positive pushes
 // the grains apart). A thin struct holds the validated parameters.
 //
-// Keywords (contact/model.hpp registers them): hertz_brilliantov, linear_dashpot.
+// Keywords (model/model.hpp registers them): hertz_brilliantov, linear_dashpot.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "shakedem/core/error.hpp"
+#include "shakedem/base/error.hpp"
 
 namespace shakedem {
 

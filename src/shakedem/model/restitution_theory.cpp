@@ -1,9 +1,9 @@
-#include "shakedem/contact/restitution_theory.hpp"
+#include "shakedem/model/restitution_theory.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "shakedem/core/error.hpp"
+#include "shakedem/base/error.hpp"
 
 namespace shakedem {
 

@@ -4,15 +4,15 @@
 // contact's tangential displacement, which it updates). They return the force
 // on the grain whose relative velocity is v_t.
 //
-// Keywords (contact/model.hpp registers them): haff_werner, cundall_strack,
+// Keywords (model/model.hpp registers them): haff_werner, cundall_strack,
 // frictionless.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 
-#include "shakedem/core/error.hpp"
-#include "shakedem/core/vec.hpp"
+#include "shakedem/base/error.hpp"
+#include "shakedem/base/vec.hpp"
 
 namespace shakedem {
 

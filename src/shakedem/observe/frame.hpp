@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "shakedem/core/simulation.hpp"
+#include "shakedem/engine/simulation.hpp"
 
 namespace shakedem {
 

@@ -1,4 +1,4 @@
-#include "shakedem/integrate/gear5.hpp"
+#include "shakedem/engine/integrate/gear5.hpp"
 
 namespace shakedem {
 

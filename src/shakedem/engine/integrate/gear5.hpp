@@ -27,8 +27,8 @@
 #include <array>
 #include <vector>
 
-#include "shakedem/core/error.hpp"
-#include "shakedem/integrate/integrator_threads.hpp"
+#include "shakedem/base/error.hpp"
+#include "shakedem/engine/integrate/integrator_threads.hpp"
 
 namespace shakedem {
 
@@ -96,7 +96,7 @@ class Gear5 {
     const double dt = sim.dt();
     const double h2 = 0.5 * dt * dt;
     // Only the components that can move: all of them, or the axial one alone
-    // for a column on one vertical line (core/simulation.hpp, axial mode).
+    // for a column on one vertical line (engine/simulation.hpp, axial mode).
     const std::size_t t0 = sim.first_moving_component() * s.n, t1 = s.pos.size();
     const bool rot = sim.rotation_moves();
     // Threads for large systems only (integrator_threads); every
@@ -156,8 +156,8 @@ class Gear5 {
   // doubles follow each block. A thread's passes over its block then end in
   // that gap, not in the next block's values, which another thread writes:
   // the hardware prefetcher runs some KiB past the end of a stream, and lines
-  // it pulls across from the other core cost both threads (bench/RESULTS-bed.md,
-  // 2026-12-17, seventh session; bench/two_core_check, padded). One block
+  // it pulls across from the other core cost both threads (bench/RESULTS.md,
+  // the bed; bench/two_core_check, padded). One block
   // (serial runs) is the State's own layout. x and v keep the State's layout
   // (they are swapped with it).
   struct Block {

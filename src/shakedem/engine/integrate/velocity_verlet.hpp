@@ -9,7 +9,7 @@
 
 #include <vector>
 
-#include "shakedem/integrate/integrator_threads.hpp"
+#include "shakedem/engine/integrate/integrator_threads.hpp"
 
 namespace shakedem {
 

@@ -1,4 +1,4 @@
-#include "shakedem/contact/chain.hpp"
+#include "shakedem/engine/loops/chain.hpp"
 
 #include <algorithm>
 #include <cmath>

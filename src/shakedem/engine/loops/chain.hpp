@@ -17,7 +17,7 @@
 
 #include <cstddef>
 
-#include "shakedem/contact/normal_force.hpp"
+#include "shakedem/model/normal_force.hpp"
 
 namespace shakedem {
 

@@ -39,7 +39,7 @@
 #include <string_view>
 #include <vector>
 
-#include "shakedem/geometry/pair_search.hpp"
+#include "shakedem/engine/neighbor/pair_search.hpp"
 
 namespace shakedem {
 

@@ -4,8 +4,8 @@
 // when the list was built. It is rebuilt when some grain has moved more than
 // skin / 2 since then, so no contact can be missed in between. Building is
 // delegated to a PairSearch: AllPairs (O(N^2), the reference) or CellList
-// (geometry/cell_list.hpp, O(N), the same output in the same order), chosen
-// by keyword in geometry/pair_search_choice.hpp. build() runs only on
+// (engine/neighbor/cell_list.hpp, O(N), the same output in the same order), chosen
+// by keyword in engine/neighbor/pair_search_choice.hpp. build() runs only on
 // rebuilds, so its virtual call is outside the per-contact loop.
 #pragma once
 

@@ -10,9 +10,9 @@
 #include <string_view>
 #include <vector>
 
-#include "shakedem/core/error.hpp"
-#include "shakedem/geometry/cell_list.hpp"
-#include "shakedem/geometry/pair_search.hpp"
+#include "shakedem/base/error.hpp"
+#include "shakedem/engine/neighbor/cell_list.hpp"
+#include "shakedem/engine/neighbor/pair_search.hpp"
 
 namespace shakedem {
 

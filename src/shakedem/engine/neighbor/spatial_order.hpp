@@ -1,7 +1,7 @@
 // A numbering of the grains that follows space.
 //
 // Why: the threaded contact loop gives each thread a block of consecutive
-// grain indices (core/simulation.hpp, threaded_contact_loop). A pair whose
+// grain indices (engine/simulation.hpp, threaded_contact_loop). A pair whose
 // two grains lie in different blocks goes through a slot, and a thread then
 // reads lines another core wrote. With grains numbered at random (as a random
 // fill places them) about half of all pairs cross a block border; numbered in

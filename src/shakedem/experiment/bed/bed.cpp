@@ -1,4 +1,4 @@
-#include "shakedem/experiment/bed.hpp"
+#include "shakedem/experiment/bed/bed.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,10 +11,10 @@
 #include <random>
 #include <sstream>
 
-#include "shakedem/experiment/rigid_bed.hpp"
+#include "shakedem/experiment/bed/rigid_bed.hpp"
 #include "shakedem/geometry/drive.hpp"
-#include "shakedem/geometry/spatial_order.hpp"
-#include "shakedem/io/atomic_file.hpp"
+#include "shakedem/engine/neighbor/spatial_order.hpp"
+#include "shakedem/base/atomic_file.hpp"
 
 namespace shakedem {
 
@@ -24,7 +24,7 @@ namespace {
 // (std::uniform_real_distribution is not specified bit for bit).
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1p-53; }
 
-// The bed's grains are numbered in spatial order (geometry/spatial_order.hpp,
+// The bed's grains are numbered in spatial order (engine/neighbor/spatial_order.hpp,
 // cells of one largest diameter): the threads' blocks are then slabs of the
 // bed, and neighbours are near each other in memory. Applied to the fill,
 // at every hand-over between settling phases and to the settled bed.

@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "shakedem/contact/material.hpp"
-#include "shakedem/core/simulation.hpp"
-#include "shakedem/experiment/frame.hpp"
-#include "shakedem/experiment/onset.hpp"
+#include "shakedem/model/material.hpp"
+#include "shakedem/engine/simulation.hpp"
+#include "shakedem/observe/frame.hpp"
+#include "shakedem/experiment/column/onset.hpp"
 
 namespace shakedem {
 
@@ -97,7 +97,7 @@ SettledBed settle_bed(const BedModel& m);
 
 // Random, non-overlapping initial placement (zero velocity): the same numbers
 // on every platform (own mapping of the mt19937_64 bits to [0, 1)). The
-// grains are then numbered in spatial order (geometry/spatial_order.hpp), as
+// grains are then numbered in spatial order (engine/neighbor/spatial_order.hpp), as
 // is the settled bed.
 SettledBed random_fill(const BedSpec& b);
 
@@ -230,7 +230,7 @@ inline constexpr const char* kBedOnsetCsvHeader =
     "frequency_hz,gamma,fluidized,max_airborne_fraction,max_expansion_m,max_granular_temperature_m2_s2,steps";
 std::string bed_onset_csv(const BedOnsetResult& r, double g_m_s2);
 // DIR/rigid_bed.csv: the airborne fraction of a completely inelastic rigid
-// body on the same drive (experiment/rigid_bed.hpp) at `points` >= 2 values of
+// body on the same drive (experiment/bed/rigid_bed.hpp) at `points` >= 2 values of
 // Gamma from gamma_lo to gamma_hi, both within [0, 3]: "gamma,flight_fraction".
 std::string rigid_bed_csv(double gamma_lo, double gamma_hi, int points);
 

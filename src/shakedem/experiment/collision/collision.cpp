@@ -1,10 +1,10 @@
-#include "shakedem/experiment/collision.hpp"
+#include "shakedem/experiment/collision/collision.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "shakedem/contact/restitution_theory.hpp"
-#include "shakedem/core/simulation.hpp"
+#include "shakedem/model/restitution_theory.hpp"
+#include "shakedem/engine/simulation.hpp"
 
 namespace shakedem {
 

@@ -1,6 +1,6 @@
 // Head-on collision of two equal grains, simulated: the engine's own
 // measurement of restitution, contact time and maximum overlap, to compare
-// with contact/restitution_theory.hpp.
+// with model/restitution_theory.hpp.
 //
 // Two grains touch at t = 0 and approach at relative speed v along x; no
 // gravity, no walls, no rotation (a head-on impact applies no torque). The
@@ -11,8 +11,8 @@
 
 #include <string>
 
-#include "shakedem/contact/material.hpp"
-#include "shakedem/contact/model.hpp"
+#include "shakedem/model/material.hpp"
+#include "shakedem/model/model.hpp"
 
 namespace shakedem {
 

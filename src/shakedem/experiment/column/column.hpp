@@ -10,8 +10,8 @@
 
 #include <vector>
 
-#include "shakedem/contact/material.hpp"
-#include "shakedem/core/simulation.hpp"
+#include "shakedem/model/material.hpp"
+#include "shakedem/engine/simulation.hpp"
 
 namespace shakedem {
 

@@ -1,4 +1,4 @@
-#include "shakedem/experiment/onset.hpp"
+#include "shakedem/experiment/column/onset.hpp"
 
 #include <algorithm>
 #include <cmath>

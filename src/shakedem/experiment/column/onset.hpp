@@ -30,7 +30,7 @@
 #include <string>
 #include <string_view>
 
-#include "shakedem/experiment/column.hpp"
+#include "shakedem/experiment/column/column.hpp"
 
 namespace shakedem {
 

@@ -1,4 +1,4 @@
-#include "shakedem/experiment/time_series.hpp"
+#include "shakedem/experiment/column/time_series.hpp"
 
 #include <algorithm>
 #include <cmath>

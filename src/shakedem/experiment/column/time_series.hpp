@@ -14,8 +14,8 @@
 #include <functional>
 #include <vector>
 
-#include "shakedem/experiment/frame.hpp"
-#include "shakedem/io/scenario.hpp"
+#include "shakedem/observe/frame.hpp"
+#include "shakedem/experiment/column/scenario.hpp"
 
 namespace shakedem {
 
