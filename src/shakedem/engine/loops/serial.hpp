@@ -1,0 +1,231 @@
+// The reference force loop: every listed pair in list order, then every
+// wall's candidates. The threaded loop (loops/threaded.hpp) sums each grain's
+// forces in the same order and is tested against it bit for bit.
+// (Part of Simulation<D>: included by engine/simulation.hpp.)
+#pragma once
+
+#include <cstdint>
+
+#include "shakedem/engine/simulation.hpp"
+
+namespace shakedem {
+
+// One listed grain-grain pair k: false without overlap, else the force on i
+// (on j: its opposite), the torques on i and j, and xi / min(R_i, R_j).
+// n points from i to j; the force on i is -F_n n + F_t, F_n by the normal
+// law [N], F_t by the tangential law [N] from the contact-point velocity
+// (docs/model.md section 2; the same lines for D = 2 and 3).
+// A law with history (cundall_strack) keeps the pair's tangential
+// displacement in pair_hist_[k]: advanced here, reset to 0 without contact.
+template <int D>
+template <class NL, class TL>
+[[gnu::always_inline]] inline bool Simulation<D>::pair_contact(std::size_t k, std::size_t i, std::size_t j,
+                                                               const NL& nl, const TL& tl, V& fi, A& ti, A& tj,
+                                                               double& rel) {
+  if (!pair_touching(i, j)) {
+    if constexpr (TL::kHistory) pair_hist_[k] = V{};
+    return false;
+  }
+  pair_force(k, i, j, nl, tl, fi, ti, tj, rel);
+  return true;
+}
+
+// Whether grains i and j overlap: |x_j - x_i| < R_i + R_j.
+template <int D>
+[[gnu::always_inline]] inline bool Simulation<D>::pair_touching(std::size_t i, std::size_t j) const {
+  const V d = s_.position(j) - s_.position(i);
+  const double reach = s_.radius[i] + s_.radius[j];
+  return dot(d, d) < reach * reach;
+}
+
+// pair_contact's force of a pair known to overlap (pair_touching).
+template <int D>
+template <class NL, class TL>
+[[gnu::always_inline]] inline void Simulation<D>::pair_force(std::size_t k, std::size_t i, std::size_t j, const NL& nl,
+                                                             const TL& tl, V& fi, A& ti, A& tj, double& rel) {
+  const V d = s_.position(j) - s_.position(i);
+  const double dist2 = dot(d, d);
+  const double reach = s_.radius[i] + s_.radius[j];
+  const double dist = std::sqrt(dist2);
+  const double xi = reach - dist;                // overlap [m]
+  const double inv_dist = dist * (1.0 / dist2);  // 1/|d|: the division runs beside the root
+  const V nrm = d * inv_dist;
+  const V vi = s_.velocity(i), vj = s_.velocity(j);
+  const A wi = s_.angular_velocity(i), wj = s_.angular_velocity(j);
+  const V vrel = vi - vj;  // of i relative to j [m/s]
+  // dxi/dt = v_rel . n [m/s], as (v_rel . d) / |d|: the dot product need not
+  // wait for the square root and the division (a shorter dependency chain).
+  const double rate = dot(vrel, d) * inv_dist;
+  const double fn = nl.force(pair_coef(k), xi, rate);
+  // Contact-point velocity of i relative to j: lever +R_i n on i, -R_j n on j;
+  // its tangential part v_t = v_c - (v_c . n) n sets the direction of F_t.
+  // w_i x (R_i n) + w_j x (R_j n) = ((R_i w_i + R_j w_j) x d) / |d|: one cross
+  // product, with d so that it need not wait for 1/|d|; it is perpendicular
+  // to n, so v_c . n = v_rel . n = dxi/dt.
+  const double ri = s_.radius[i], rj = s_.radius[j];
+  const V vc = vrel + cross(wi * ri + wj * rj, d) * inv_dist;
+  const V vt = vc - nrm * rate;
+  V ft;  // capped by mu max(F_n, 0)
+  if constexpr (TL::kHistory)
+    ft = tl.template force<D>(vt, std::max(fn, 0.0), nrm, nl.stiffness(pair_coef(k), xi), hist_dt_, pair_hist_[k]);
+  else
+    ft = tl.template force<D>(vt, std::max(fn, 0.0));
+  fi = ft - nrm * fn;
+  // (R_i n) x F_t on i and (-R_j n) x (-F_t) on j [N m]: both R (n x F_t).
+  const A nxf = torque(nrm, ft);
+  ti = nxf * ri;
+  tj = nxf * rj;
+  rel = xi * std::max(inv_radius_[i], inv_radius_[j]);  // = xi / min(R_i, R_j), bit for bit
+}
+
+// Grain i against wall w: false without overlap, else the force and torque
+// on the grain and xi / R. The wall's normal m points into the grains; the
+// contact normal from grain to wall is -m; the wall moves along m only.
+// Candidate c of the wall lists (wall_cand_[c] = i) holds the history.
+template <int D>
+template <class NL, class TL>
+[[gnu::always_inline]] inline bool Simulation<D>::wall_contact(std::size_t w, std::size_t c, std::size_t i,
+                                                               const NL& nl, const TL& tl, double level,
+                                                               const V& wall_vel, V& f, A& t, double& rel) {
+  const Wall<D>& wall = walls_[w];
+  const V x = s_.position(i);
+  const double xi = s_.radius[i] - (dot(wall.normal, x) - level);
+  if (xi <= 0.0) {
+    if constexpr (TL::kHistory) wall_hist_[c] = V{};
+    return false;
+  }
+  const V nrm = -wall.normal;
+  const V vrel = s_.velocity(i) - wall_vel;
+  const double rate = dot(vrel, nrm);
+  const double fn = nl.force(wall_coef_[w * s_.n + i], xi, rate);
+  const V vc = vrel + cross(s_.angular_velocity(i), nrm * s_.radius[i]);
+  const V vt = vc - nrm * rate;  // the rotational part is perpendicular to n
+  V ft;
+  if constexpr (TL::kHistory)
+    ft = tl.template force<D>(vt, std::max(fn, 0.0), nrm, nl.stiffness(wall_coef_[w * s_.n + i], xi), hist_dt_,
+                              wall_hist_[c]);
+  else
+    ft = tl.template force<D>(vt, std::max(fn, 0.0));
+  f = ft - nrm * fn;
+  t = torque(nrm * s_.radius[i], ft);
+  rel = xi / s_.radius[i];
+  return true;
+}
+
+template <int D>
+template <class NL, class TL>
+inline void Simulation<D>::contact_loop(const NL& nl, const TL& tl) {
+  std::size_t contacts = 0;
+  double max_rel = 0.0;
+  block_forces(nl, tl, kSerial, 0, s_.n, 0, contacts, max_rel);
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    block_walls(nl, tl, w, wall_cand_begin_[w], wall_cand_begin_[w + 1], contacts, max_rel);
+  contacts_ = contacts;
+  max_rel_overlap_ = max_rel;
+}
+
+// The grain-grain forces of the block of grains [a, e): gravity, then the
+// pairs in list order, in two passes.
+// 1. Which listed pairs overlap, in list order, into touching_ (the
+//    block's pairs' own range of it): every index is written and the count
+//    advances only over those that touch, so there is no branch on the
+//    outcome. (As a branch in the force loop, the test made the cost per
+//    grain grow with N: 55 ns per particle-step on the 5184 bench bed, 82 on
+//    the 20 000 one; the predictor can apparently learn the sequence of
+//    outcomes, which repeats from step to step, only on a small bed.
+//    docs/model.md, Threads.)
+// 2. The force of each touching pair, added to i and (negated) to j in
+//    memory, in list order: grain i's terms come after everything it
+//    received from pairs (h, i), h < i, the same additions in the same
+//    order as the serial loop.
+// A pair whose j lies beyond the block (threaded loop only) was computed
+// into boundary slot `cursor` (the next one, in list order): it enters pass
+// 2 as that slot (flagged, if it touched), from which i takes its share;
+// j's block added j's before. `block` is the block's index t in part_
+// (kSerial for the serial loop: no boundary pairs).
+template <int D>
+template <class NL, class TL>
+[[gnu::always_inline]] inline void Simulation<D>::block_forces(const NL& nl, const TL& tl, std::size_t block,
+                                                               std::size_t a, std::size_t e, std::size_t cursor,
+                                                               std::size_t& contacts, double& max_rel) {
+  const std::size_t n = s_.n;
+  for (int d = 0; d < D; ++d)
+    for (std::size_t i = a; i < e; ++i) s_.force[d * n + i] = s_.mass[i] * gravity_[d];
+  for (int d = 0; d < kR; ++d)
+    for (std::size_t i = a; i < e; ++i) s_.torque[d * n + i] = 0.0;
+  if (block != kSerial) add_incoming(block);
+  const std::size_t k0 = pair_row_[a], k1 = pair_row_[e];
+  std::uint32_t* const hit = touching_.data() + k0;
+  std::size_t m = 0;
+  for (std::size_t k = k0; k < k1; ++k) {
+    const std::size_t i = pairs_[k].i, j = pairs_[k].j;
+    if (j >= e) {  // a boundary pair: computed into its slot (rare; the same pairs at every step)
+      const std::size_t b = cursor++;
+      hit[m] = static_cast<std::uint32_t>(b) | kSlotFlag;
+      m += bnd_hit_[b];
+      continue;
+    }
+    const bool touch = pair_touching(i, j);
+    if constexpr (TL::kHistory)
+      if (!touch) pair_hist_[k] = V{};
+    hit[m] = static_cast<std::uint32_t>(k);
+    m += touch;
+  }
+  for (std::size_t c = 0; c < m; ++c) {
+    const std::uint32_t u = hit[c];
+    if (u & kSlotFlag) {
+      const std::size_t b = u & ~kSlotFlag, i = pairs_[bnd_[b]].i;
+      const double* o = bnd_out_.data() + b * kPairSlot;
+      for (int d = 0; d < D; ++d) s_.force[d * n + i] += o[d];
+      for (int d = 0; d < kR; ++d) s_.torque[d * n + i] += o[D + d];
+      continue;
+    }
+    const std::size_t i = pairs_[u].i, j = pairs_[u].j;
+    V fi;
+    A ti, tj;
+    double rel;
+    pair_force(u, i, j, nl, tl, fi, ti, tj, rel);
+    add_force(i, fi);
+    add_force(j, -fi);
+    add_torque(i, ti);
+    add_torque(j, tj);
+    ++contacts;
+    max_rel = std::max(max_rel, rel);
+  }
+}
+
+// The boundary pairs whose j lies in block t, in list order: j's share
+// (-F on j, its torque), before any of the block's own pairs.
+template <int D>
+inline void Simulation<D>::add_incoming(std::size_t t) {
+  for (std::size_t c = incoming_begin_[t]; c < incoming_begin_[t + 1]; ++c) {
+    const std::size_t b = incoming_[c];
+    if (!bnd_hit_[b]) continue;
+    const std::size_t j = pairs_[bnd_[b]].j;
+    const double* o = bnd_out_.data() + b * kPairSlot;
+    for (int d = 0; d < D; ++d) s_.force[d * s_.n + j] += -o[d];
+    for (int d = 0; d < kR; ++d) s_.torque[d * s_.n + j] += o[D + kR + d];
+  }
+}
+
+// Wall w against its candidates c0 .. c1 (ascending grains), after the pairs.
+template <int D>
+template <class NL, class TL>
+[[gnu::always_inline]] inline void Simulation<D>::block_walls(const NL& nl, const TL& tl, std::size_t w, std::size_t c0,
+                                                              std::size_t c1, std::size_t& contacts, double& max_rel) {
+  const double level = walls_[w].offset_m + wall_kin_[w].position_m;
+  const V wall_vel = walls_[w].normal * wall_kin_[w].velocity_m_s;
+  for (std::size_t c = c0; c < c1; ++c) {
+    const std::size_t i = wall_cand_[c];
+    V f;
+    A t;
+    double rel;
+    if (!wall_contact(w, c, i, nl, tl, level, wall_vel, f, t, rel)) continue;
+    add_force(i, f);
+    add_torque(i, t);
+    ++contacts;
+    max_rel = std::max(max_rel, rel);
+  }
+}
+
+}  // namespace shakedem
