@@ -167,8 +167,16 @@ void ScenarioOptions::add_to(CLI::App& cmd, bool with_balls_amplitude, bool with
   o_dt = cmd.add_option("--dt", dt_s, "time step [s] (default 1e-6)");
 }
 
-Scenario ScenarioOptions::load(bool column_range) const {
-  Scenario s = file.empty() ? default_scenario() : load_scenario(file);
+Scenario ScenarioOptions::load(bool column_range, bool bed) const {
+  Scenario s = file.empty() ? (bed ? default_bed_scenario() : default_scenario()) : load_scenario(file);
+  if (bed && !s.is_bed()) {
+    s.experiment = kExperimentBed;
+    use_experiment_defaults(s);
+  } else if (!bed && s.is_bed()) {
+    throw ParameterError(fmt::format("--scenario column: {} holds a bed ([experiment] kind = \"bed\"); drop "
+                                     "--scenario or give a column scenario",
+                                     file));
+  }
   auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
   if (given(o_balls)) {
     if (balls < 1) parameter_fail("--balls", balls, "", "must be an integer >= 1");
@@ -193,14 +201,18 @@ Scenario ScenarioOptions::load(bool column_range) const {
   if (given(o_tol)) require_positive("--tolerance", tolerance_hz, "Hz"), s.onset.tolerance_hz = tolerance_hz;
   if (given(o_chirp)) require_positive("--chirp-rate", chirp_rate_hz_s, "Hz/s"), s.onset.chirp_rate_hz_s = chirp_rate_hz_s;
   if (given(o_ramp)) require_positive("--ramp-time", ramp_time_s, "s"), s.onset.ramp_time_s = ramp_time_s;
-  if (given(o_duration)) require_positive("--duration", duration_s, "s"), s.onset.duration_s = duration_s;
+  if (given(o_duration)) {
+    require_positive("--duration", duration_s, "s");
+    (bed ? s.bed_run.duration_s : s.onset.duration_s) = duration_s;
+  }
   if (given(o_diss)) {
     require_non_negative("--dissipation", dissipation_s, "s");
     s.model.sim.contact.dissipation_s = dissipation_s;
     s.restitution = 0.0;
   }
-  if (given(o_dt)) require_positive("--dt", dt_s, "s"), s.model.sim.dt_s = dt_s;
+  if (given(o_dt)) require_positive("--dt", dt_s, "s"), s.model.sim.dt_s = dt_s, s.dt_given = true;
   finalize(s);
+  if (bed) return s;
   // dt against the contact time now, so that nothing is written for a bad dt.
   try {
     (void)check_column(s.model);
@@ -247,6 +259,10 @@ void BedOptions::add_to(CLI::App& cmd, bool with_search) {
   }
 }
 
+void BedOptions::resolve(const ScenarioOptions& so) {
+  if (scenario.empty()) scenario = so.file.empty() ? kExperimentColumn : load_scenario(so.file).experiment;
+}
+
 void BedOptions::validate(const ScenarioOptions& so, const CLI::Option* column_only) const {
   if (scenario != "column" && scenario != "bed") keyword_fail("--scenario", scenario, "must be one of column, bed");
   if (bed()) {
@@ -268,19 +284,18 @@ void BedOptions::validate(const ScenarioOptions& so, const CLI::Option* column_o
       throw ParameterError(fmt::format("{}: only with --scenario bed", o->get_name()));
 }
 
-BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& so) const {
+BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& /*so*/) const {
   auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
   BedModel m = default_bed_model();
+  m.bed = s.bed;
   m.bed.material = s.model.column.material;
-  const double dt = m.sim.dt_s;
   m.sim = s.model.sim;
-  // The time step: --dt, else a scenario file's integrator.dt_s, else the bed's own default.
-  if (!given(so.o_dt) && so.file.empty()) m.sim.dt_s = dt;
   if (given(o_dimension)) m.bed.dimension = dimension;
   if (given(o_grains)) m.bed.grains = grains;
   if (given(o_grains) && grains < 1) parameter_fail("--grains", grains, "", "must be an integer >= 1");
   if (given(o_radius)) require_positive("--radius", radius_m, "m"), m.bed.radius_m = radius_m;
-  m.bed.radius_max_m = given(o_radius_max) ? radius_max_m : m.bed.radius_m;
+  if (given(o_radius_max)) m.bed.radius_max_m = radius_max_m;
+  else if (given(o_radius)) m.bed.radius_max_m = m.bed.radius_m;  // --radius alone: monodisperse
   if (m.bed.radius_max_m < m.bed.radius_m)
     parameter_fail("--radius-max", m.bed.radius_max_m, "m",
                    fmt::format("must be >= --radius = {:g} m", m.bed.radius_m));
@@ -314,9 +329,9 @@ BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& so) const {
   return m;
 }
 
-BedOnsetOptions BedOptions::onset(const ScenarioOptions& so) const {
+BedOnsetOptions BedOptions::onset(const Scenario& s, const ScenarioOptions& so) const {
   auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
-  BedOnsetOptions o;
+  BedOnsetOptions o = s.bed_onset;
   if (given(so.o_fmin)) o.fmin_hz = so.fmin_hz;
   if (given(so.o_fmax)) o.fmax_hz = so.fmax_hz;
   if (given(so.o_tol)) o.tolerance_hz = so.tolerance_hz;
@@ -349,9 +364,11 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
 
   run_ = app.add_subcommand("run", "one driven column as a time series (DIR/series.csv)");
   run_sc_.add_to(*run_, true, false);
-  run_->add_option("--frequency", run_frequency_hz_, "drive frequency f [Hz] (chirp: start frequency)")->required();
+  o_run_frequency_ = run_->add_option("--frequency", run_frequency_hz_,
+                                      "drive frequency f [Hz] (chirp: start frequency); a column needs it, a bed "
+                                      "takes [bed_run] frequency_hz without it");
   run_->add_option("--out", run_out_, "output folder DIR")->required();
-  run_sc_.o_duration->required();
+  run_sc_.o_duration->description("run length, ramp included [s] (a column needs it; a bed takes [bed_run] duration_s without it)");
   o_run_snapshots_ = run_->add_option("--snapshots", run_snapshots_,
                                       "times [s] of the column snapshots (DIR/frames.csv, snapshots.png), comma "
                                       "separated (default 0,0.2,0.35,0.5 as the paper's Fig. 7, those within "
@@ -398,7 +415,9 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
                     "uncertainty_m_s2]); copied to DIR/experiment.csv. Without it DIR/experiment.csv is used if "
                     "present");
 
-  scenario_ = app.add_subcommand("scenario", "print the built-in default scenario (the paper's Table 1) as TOML");
+  scenario_ = app.add_subcommand("scenario", "print an experiment's built-in default scenario as TOML");
+  scenario_->add_option("experiment", scenario_kind_, "column (the paper's Table 1, the default) or bed")
+      ->capture_default_str();
 }
 
 int Commands::run() {
@@ -414,7 +433,7 @@ int Commands::run() {
 }
 
 int Commands::scenario() {
-  fmt::print("{}", to_toml(default_scenario()));
+  fmt::print("{}", to_toml(default_scenario_of(scenario_kind_)));
   return 0;
 }
 
@@ -506,8 +525,9 @@ int Commands::calibrate() {
 }
 
 int Commands::onset() {
+  onset_bed_.resolve(onset_sc_);
   onset_bed_.validate(onset_sc_);
-  Scenario s = onset_sc_.load(!onset_bed_.bed());
+  Scenario s = onset_sc_.load(!onset_bed_.bed(), onset_bed_.bed());
   if (onset_bed_.bed()) return onset_bed(s);
   check_search_duration(s.onset);
   s.onset.cancel = &interrupted_;
@@ -539,9 +559,14 @@ int Commands::onset() {
 }
 
 int Commands::run_series() {
+  run_bed_.resolve(run_sc_);
   run_bed_.validate(run_sc_, o_run_snapshots_);
-  Scenario s = run_sc_.load();
+  Scenario s = run_sc_.load(true, run_bed_.bed());
   if (run_bed_.bed()) return run_bed_series(s);
+  if (o_run_frequency_->count() == 0)
+    throw ParameterError("--frequency: required for a column run (the drive frequency f [Hz], > 0)");
+  if (run_sc_.o_duration->count() == 0)
+    throw ParameterError("--duration: required for a column run (the run length [s], > 0)");
   require_positive("--frequency", run_frequency_hz_, "Hz");
   const double duration = s.onset.duration_s;
   std::vector<double> snapshots;
@@ -640,13 +665,28 @@ void write_bed_onset_folder(const std::filesystem::path& dir, const BedModel& m,
 }
 }  // namespace
 
+// The scenario a bed command used: the file's, with the command line's overrides.
+static Scenario bed_scenario_used(const Scenario& s, const BedModel& m, const BedOnsetOptions& o) {
+  Scenario used = s;
+  used.experiment = kExperimentBed;
+  used.bed = m.bed;
+  used.model.column.material = m.bed.material;
+  used.model.sim = m.sim;
+  used.dt_given = true;
+  used.bed_onset = o;
+  used.bed_onset.cancel = nullptr;
+  used.restitution = 0.0;  // already converted into contact.dissipation_s
+  return used;
+}
+
 int Commands::onset_bed(const Scenario& s) {
   const BedModel m = onset_bed_.model(s, onset_sc_);
-  BedOnsetOptions o = onset_bed_.onset(onset_sc_);
+  BedOnsetOptions o = onset_bed_.onset(s, onset_sc_);
   o.cancel = &interrupted_;
   const bool out = onset_bed_.o_out && onset_bed_.o_out->count() > 0;
   const std::filesystem::path dir(onset_bed_.out_dir);
   if (out) make_output_dir(dir, "--out");  // before the search: a bad folder fails at once
+  if (out) write_file_atomically(dir / "scenario.toml", to_toml(bed_scenario_used(s, m, o)));
   const SettledBed b = settled_bed_logged(m);
   const auto t0 = std::chrono::steady_clock::now();
   const BedOnsetResult r = find_bed_onset(m, b, s.amplitude_m, o);
@@ -705,21 +745,27 @@ int Commands::onset_bed(const Scenario& s) {
 
 int Commands::run_bed_series(const Scenario& s) {
   const BedModel m = run_bed_.model(s, run_sc_);
-  require_positive("--frequency", run_frequency_hz_, "Hz");
+  const double f = o_run_frequency_->count() > 0 ? run_frequency_hz_ : s.bed_run.frequency_hz;
+  require_positive(o_run_frequency_->count() > 0 ? "--frequency" : "bed_run.frequency_hz", f, "Hz");
   if (run_vtk_) {
     require_positive("--vtk-interval", run_vtk_interval_s_, "s");
     if (run_vtk_interval_s_ < m.sim.dt_s)
       parameter_fail("--vtk-interval", run_vtk_interval_s_, "s",
                      fmt::format("must be >= the time step dt = {:g} s", m.sim.dt_s));
   }
-  BedOnsetOptions o;
+  BedOnsetOptions o = s.bed_onset;
   if (run_bed_.o_ramp_periods && run_bed_.o_ramp_periods->count() > 0) {
     require_positive("--ramp-periods", run_bed_.ramp_periods, "periods");
     o.ramp_periods = run_bed_.ramp_periods;
   }
-  const ProtocolRun pr = bed_protocol_run(o, s.amplitude_m, run_frequency_hz_);
+  const double duration = s.bed_run.duration_s;
+  const ProtocolRun pr = bed_protocol_run(o, s.amplitude_m, f);
   const std::filesystem::path dir(run_out_);
   make_output_dir(dir, "--out");
+  // Everything this run uses, rereadable: `shakedem run DIR/scenario.toml --out DIR2` runs it again.
+  Scenario used = bed_scenario_used(s, m, o);
+  used.bed_run.frequency_hz = f;
+  write_file_atomically(dir / "scenario.toml", to_toml(used));
   const SettledBed b = settled_bed_logged(m);
   std::optional<VtkSeries> vtk;
   BedRunOptions ro;
@@ -730,24 +776,45 @@ int Commands::run_bed_series(const Scenario& s) {
     ro.frame_sink = [&](const Frame& f) { vtk->add(f); };
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const BedRunResult r = write_bed_series(m, b, pr.drive, s.onset.duration_s, dir / "bed.csv", ro);
+  const BedRunResult r = write_bed_series(m, b, pr.drive, duration, dir / "bed.csv", ro);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (vtk) vtk->finish();
   print_startup(r.report, m.sim.dt_s);
-  const double gamma = drive_gamma(s.amplitude_m, run_frequency_hz_, m.sim.gravity_m_s2);
+  const double gamma = drive_gamma(s.amplitude_m, f, m.sim.gravity_m_s2);
   fmt::print("bed driven at f = {:g} Hz, A = {:g} m (Gamma = {:.4f}, envelope {:g} periods), {:g} s: {} periods to "
              "{} ({} steps, {:.2f} s)\n",
-             run_frequency_hz_, s.amplitude_m, gamma, o.ramp_periods,
-             s.onset.duration_s, r.periods.size(), (dir / "bed.csv").string(), r.steps, wall);
+             f, s.amplitude_m, gamma, o.ramp_periods,
+             duration, r.periods.size(), (dir / "bed.csv").string(), r.steps, wall);
   fmt::print("top layer: {} grains; settled z_cm = {:.6g} m\n", r.top_layer_grains, r.settled_com_height_m);
   if (vtk) fmt::print("{} ParaView frames to {}\n", vtk->frames(), vtk->pvd_path().string());
+  json::Object info;
+  info.str("command", "run")
+      .str("experiment", "bed")
+      .str("version", SHAKEDEM_GIT_DESCRIBE)
+      .integer("dimension", m.bed.dimension)
+      .integer("grains", m.bed.grains)
+      .num("frequency_hz", f)
+      .num("amplitude_m", s.amplitude_m)
+      .num("gamma", gamma)
+      .num("duration_s", duration)
+      .num("dt_s", m.sim.dt_s)
+      .integer("periods", static_cast<std::int64_t>(r.periods.size()))
+      .integer("steps", r.steps)
+      .boolean("interrupted", r.interrupted)
+      .num("wall_time_s", wall)
+      .num("settled_com_height_m", r.settled_com_height_m)
+      .integer("top_layer_grains", static_cast<std::int64_t>(r.top_layer_grains))
+      .str("settled_bed", b.cache_file.string())
+      .str("scenario", "scenario.toml")
+      .str("table", "bed.csv");
+  write_file_atomically(dir / "run.json", info.str() + "\n");
   if (r.interrupted) {
     fmt::print(stderr, "shakedem: interrupted; the periods up to then are kept\n");
     return 130;
   }
   if (!run_no_figures_ && !r.periods.empty())
     draw_bed_figures_or_explain(dir, stdout, "bed.csv", false, "bed.gp", [&] {
-      return draw_bed_figures(dir, m.bed.grains, s.amplitude_m, run_frequency_hz_, gamma);
+      return draw_bed_figures(dir, m.bed.grains, s.amplitude_m, f, gamma);
     });
   return 0;
 }

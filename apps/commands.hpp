@@ -42,12 +42,14 @@ struct ScenarioOptions {
   // The scenario: defaults, then the file, then the options (validated by name).
   // column_range = false: --fmin/--fmax are not checked against the column's
   // search range (the bed checks them against its own defaults).
-  Scenario load(bool column_range = true) const;
+  // bed = true: a bed (a column file becomes a bed scenario with its material,
+  // laws and dt); the bed's dt is checked when the bed is built, not against a column.
+  Scenario load(bool column_range = true, bool bed = false) const;
 };
 
 // --scenario column|bed and the bed's own options (onset and run).
 struct BedOptions {
-  std::string scenario = "column";
+  std::string scenario;  // --scenario; empty: the file's experiment (column without a file)
   int dimension = 2, grains = 0, threads = 1;
   double radius_m = 0, radius_max_m = 0, width_m = 0;
   std::uint64_t seed = 1;
@@ -64,15 +66,16 @@ struct BedOptions {
               *o_settle_max = nullptr, *o_compaction_periods = nullptr, *o_compaction_gamma = nullptr,
               *o_compaction_amplitude = nullptr;
   void add_to(CLI::App& cmd, bool with_search);
-  bool bed() const { return scenario == "bed"; }  // after validate()
+  bool bed() const { return scenario == "bed"; }  // after resolve()
+  // --scenario, else the experiment of the scenario file, else column.
+  void resolve(const ScenarioOptions& so);
   // The --scenario keyword; bed-only options without it; and with it the
   // column-only options of `so` (and `column_only`, e.g. run's --snapshots),
   // which the bed would otherwise silently ignore.
   void validate(const ScenarioOptions& so, const CLI::Option* column_only = nullptr) const;
-  // The bed: defaults, then the scenario's grain material and contact laws
-  // (and its time step: --dt, else a scenario file's integrator.dt_s), then these options.
+  // The bed: the scenario's (its [bed], material, laws and dt), then these options.
   BedModel model(const Scenario& s, const ScenarioOptions& so) const;
-  BedOnsetOptions onset(const ScenarioOptions& so) const;
+  BedOnsetOptions onset(const Scenario& s, const ScenarioOptions& so) const;
 };
 
 class Commands {
@@ -113,6 +116,8 @@ class Commands {
   // Figures, report, ParaView.
   std::vector<double> run_snapshots_;
   CLI::Option* o_run_snapshots_ = nullptr;
+  CLI::Option* o_run_frequency_ = nullptr;
+  std::string scenario_kind_ = "column";
   bool run_vtk_ = false, run_no_figures_ = false, reproduce_no_figures_ = false;
   double run_vtk_interval_s_ = 0.005;
   std::string reproduce_experiment_, plot_dir_, plot_experiment_;

@@ -35,7 +35,7 @@ std::vector<BadInput> scenario_cases() {
       {"broken TOML", {"@"}, "scenario.toml:3:", kBroken},
       {"wrong type", {"@"}, "plate.amplitude_m = \"1 mm\": must be a number in m", kWrongType},
       {"unknown key", {"@"}, "grains.radus_m: unknown key in [grains]; valid keys: count, radius_m", kUnknownKey},
-      {"unknown section", {"@"}, "[grain]: unknown section; valid sections: grains, contact", kUnknownSection},
+      {"unknown section", {"@"}, "[grain]: unknown section; valid sections: experiment, grains, contact", kUnknownSection},
       {"dt too large in the file", {"@"}, "integrator.dt_s: dt_s = 0.0001 s", kDtTooLarge},
       {"threads negative in the file", {"@"},
        "integrator.threads = -1: must be an integer number of threads in [0, 1024]", "[integrator]\nthreads = -1\n"},

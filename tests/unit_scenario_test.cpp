@@ -175,7 +175,7 @@ TEST(Scenario, UnknownKeyListsTheValidOnes) {
 TEST(Scenario, UnknownSectionListsTheValidOnes) {
   const std::string msg = error_of_parse("[grain]\ncount = 2\n");
   EXPECT_TRUE(contains(msg, "[grain]")) << msg;
-  EXPECT_TRUE(contains(msg, "valid sections: grains, contact, integrator, gravity, tube, plate, onset, output"))
+  EXPECT_TRUE(contains(msg, "valid sections: experiment, grains, contact, integrator, gravity, tube, plate, bed, bed_onset, bed_run, onset, output"))
       << msg;
   // A top-level key is not a section either.
   const std::string msg2 = error_of_parse("count = 2\n");

@@ -28,6 +28,24 @@ Scenario default_scenario() {
   return s;
 }
 
+Scenario default_bed_scenario() {
+  Scenario s = default_scenario();
+  const BedModel m = default_bed_model();
+  s.source = "built-in default bed";
+  s.experiment = kExperimentBed;
+  s.bed = m.bed;
+  s.bed.material = s.model.column.material;
+  s.model.sim = m.sim;
+  s.dt_given = true;
+  return s;
+}
+
+Scenario default_scenario_of(std::string_view experiment) {
+  if (experiment == kExperimentColumn) return default_scenario();
+  if (experiment == kExperimentBed) return default_bed_scenario();
+  keyword_fail("experiment", std::string(experiment), "must be one of " + experiment_keywords());
+}
+
 namespace {
 
 std::string node_text(const toml::node& n) {
@@ -54,12 +72,20 @@ std::string read_text(const toml::node& n, const std::string& key) {
   throw ParameterError(fmt::format("{} = {}: must be a string (in quotes)", key, node_text(n)));
 }
 
+int read_integer(const toml::node& n, const std::string& key, long long lo, long long hi) {
+  const auto v = n.as_integer();
+  if (!v || v->get() < lo || v->get() > hi)
+    throw ParameterError(fmt::format("{} = {}: must be an integer in [{}, {}]", key, node_text(n), lo, hi));
+  return static_cast<int>(v->get());
+}
+
 std::string fmt_num(double v) { return fmt::format("{}", v); }
 std::string fmt_text(const std::string& v) { return json::quote(v); }
 
 // The schema: one row per key. read() parses a node into the scenario,
 // write() renders the current value as TOML.
 struct Key {
+  const char* only;  // the experiment the key belongs to (nullptr: every one)
   const char* section;
   const char* name;
   const char* unit;  // for messages; "" for dimensionless, words, flags
@@ -68,25 +94,44 @@ struct Key {
   const char* comment;
 };
 
-#define NUM(sec, nm, unit, field, comment)                                                                   \
+#define NUM(only, sec, nm, unit, field, comment)                                                                   \
   Key {                                                                                                      \
-    sec, nm, unit, [](Scenario& s, const toml::node& n, const std::string& k) { s.field = read_number(n, k, unit); }, \
+    only, sec, nm, unit, [](Scenario& s, const toml::node& n, const std::string& k) { s.field = read_number(n, k, unit); }, \
         [](const Scenario& s) { return fmt_num(s.field); }, comment                                          \
   }
-#define BOOL(sec, nm, field, comment)                                                                     \
+#define BOOL(only, sec, nm, field, comment)                                                                     \
   Key {                                                                                                   \
-    sec, nm, "", [](Scenario& s, const toml::node& n, const std::string& k) { s.field = read_bool(n, k); }, \
+    only, sec, nm, "", [](Scenario& s, const toml::node& n, const std::string& k) { s.field = read_bool(n, k); }, \
         [](const Scenario& s) { return std::string(s.field ? "true" : "false"); }, comment               \
   }
-#define TEXT(sec, nm, field, comment)                                                                     \
+#define TEXT(only, sec, nm, field, comment)                                                                     \
   Key {                                                                                                   \
-    sec, nm, "", [](Scenario& s, const toml::node& n, const std::string& k) { s.field = read_text(n, k); }, \
+    only, sec, nm, "", [](Scenario& s, const toml::node& n, const std::string& k) { s.field = read_text(n, k); }, \
         [](const Scenario& s) { return fmt_text(s.field); }, comment                                     \
   }
 
+#define INT(only, sec, nm, field, lo, hi, comment)                                                       \
+  Key {                                                                                                   \
+    only, sec, nm, "", [](Scenario& s, const toml::node& n, const std::string& k) {                       \
+      s.field = read_integer(n, k, lo, hi);                                                              \
+    }, [](const Scenario& s) { return fmt::format("{}", s.field); }, comment                              \
+  }
+#define ALL nullptr
+#define COL kExperimentColumn
+#define BED kExperimentBed
+
 const std::vector<Key>& schema() {
   static const std::vector<Key> keys{
-      Key{"grains", "count", "",
+      Key{ALL, "experiment", "kind", "",
+          [](Scenario& s, const toml::node& n, const std::string& k) {
+            const std::string v = read_text(n, k);
+            if (v != kExperimentColumn && v != kExperimentBed)
+              keyword_fail(k, v, "must be one of " + experiment_keywords());
+            s.experiment = v;
+          },
+          [](const Scenario& s) { return fmt_text(s.experiment); },
+          "column (the paper's) or bed (a box of grains on a vibrating floor)"},
+      Key{COL, "grains", "count", "",
           [](Scenario& s, const toml::node& n, const std::string& k) {
             const auto v = n.as_integer();
             if (!v) throw ParameterError(fmt::format("{} = {}: must be an integer >= 1", k, node_text(n)));
@@ -95,11 +140,11 @@ const std::vector<Key>& schema() {
             s.model.column.balls = static_cast<int>(v->get());
           },
           [](const Scenario& s) { return fmt::format("{}", s.model.column.balls); }, "number of grains N in the column"},
-      NUM("grains", "radius_m", "m", model.column.radius_m, "grain radius R"),
-      NUM("grains", "density_kg_m3", "kg/m^3", model.column.material.density_kg_m3, "mass = (4/3) pi R^3 density"),
-      NUM("grains", "young_pa", "Pa", model.column.material.young_pa, "Young's modulus Y"),
-      NUM("grains", "poisson", "", model.column.material.poisson, "Poisson ratio nu"),
-      Key{"grains", "inertia", "",
+      NUM(COL, "grains", "radius_m", "m", model.column.radius_m, "grain radius R"),
+      NUM(ALL, "grains", "density_kg_m3", "kg/m^3", model.column.material.density_kg_m3, "mass = (4/3) pi R^3 density"),
+      NUM(ALL, "grains", "young_pa", "Pa", model.column.material.young_pa, "Young's modulus Y"),
+      NUM(ALL, "grains", "poisson", "", model.column.material.poisson, "Poisson ratio nu"),
+      Key{COL, "grains", "inertia", "",
           [](Scenario& s, const toml::node& n, const std::string& k) {
             const std::string v = read_text(n, k);
             if (v == "sphere") s.model.column.inertia = InertiaShape::sphere;
@@ -110,26 +155,32 @@ const std::vector<Key>& schema() {
             return fmt_text(s.model.column.inertia == InertiaShape::sphere ? "sphere" : "disc");
           },
           "moment of inertia: sphere (2/5 m R^2) or disc (1/2 m R^2)"},
-      TEXT("contact", "normal", model.sim.contact.normal, "hertz_brilliantov or linear_dashpot"),
-      TEXT("contact", "tangential", model.sim.contact.tangential, "haff_werner, cundall_strack or frictionless"),
-      NUM("contact", "dissipation_s", "s", model.sim.contact.dissipation_s, "hertz_brilliantov: A_d"),
-      NUM("contact", "restitution", "", restitution,
+      TEXT(ALL, "contact", "normal", model.sim.contact.normal, "hertz_brilliantov or linear_dashpot"),
+      TEXT(ALL, "contact", "tangential", model.sim.contact.tangential, "haff_werner, cundall_strack or frictionless"),
+      NUM(ALL, "contact", "dissipation_s", "s", model.sim.contact.dissipation_s, "hertz_brilliantov: A_d"),
+      NUM(ALL, "contact", "restitution", "", restitution,
           "hertz_brilliantov: restitution at restitution_speed_m_s, converted to A_d (0 = use dissipation_s); "
           "linear_dashpot: its constant restitution"),
-      NUM("contact", "restitution_speed_m_s", "m/s", restitution_speed_m_s, "reference impact speed of restitution"),
-      BOOL("contact", "clamp_attractive", model.sim.contact.clamp_attractive, "normal force = max(F_n, 0)"),
-      NUM("contact", "stiffness_n_m", "N/m", model.sim.contact.stiffness_n_m, "linear_dashpot: k"),
-      NUM("contact", "friction", "", model.sim.contact.friction, "haff_werner, cundall_strack: Coulomb mu"),
-      NUM("contact", "tangential_damping_kg_s", "kg/s", model.sim.contact.tangential_damping_kg_s,
+      NUM(ALL, "contact", "restitution_speed_m_s", "m/s", restitution_speed_m_s, "reference impact speed of restitution"),
+      BOOL(ALL, "contact", "clamp_attractive", model.sim.contact.clamp_attractive, "normal force = max(F_n, 0)"),
+      NUM(ALL, "contact", "stiffness_n_m", "N/m", model.sim.contact.stiffness_n_m, "linear_dashpot: k"),
+      NUM(ALL, "contact", "friction", "", model.sim.contact.friction, "haff_werner, cundall_strack: Coulomb mu"),
+      NUM(ALL, "contact", "tangential_damping_kg_s", "kg/s", model.sim.contact.tangential_damping_kg_s,
           "haff_werner, cundall_strack: gamma_t"),
-      NUM("contact", "tangential_stiffness_ratio", "", model.sim.contact.tangential_stiffness_ratio,
+      NUM(ALL, "contact", "tangential_stiffness_ratio", "", model.sim.contact.tangential_stiffness_ratio,
           "cundall_strack: k_t / k_n, in (0, 2/7]"),
-      TEXT("integrator", "kind", model.sim.integrator, "gear5 or velocity_verlet"),
-      NUM("integrator", "dt_s", "s", model.sim.dt_s, "time step"),
-      NUM("integrator", "gear_c0", "", model.sim.gear_c0, "Gear corrector c0: 19/90 (default) or 19/120"),
-      NUM("integrator", "typical_speed_m_s", "m/s", model.sim.typical_speed_m_s,
+      TEXT(ALL, "integrator", "kind", model.sim.integrator, "gear5 or velocity_verlet"),
+      Key{ALL, "integrator", "dt_s", "s",
+          [](Scenario& s, const toml::node& n, const std::string& k) {
+            s.model.sim.dt_s = read_number(n, k, "s");
+            s.dt_given = true;
+          },
+          [](const Scenario& s) { return fmt_num(s.model.sim.dt_s); },
+          "time step (default: the column's 1e-6, the bed's 2e-6)"},
+      NUM(ALL, "integrator", "gear_c0", "", model.sim.gear_c0, "Gear corrector c0: 19/90 (default) or 19/120"),
+      NUM(ALL, "integrator", "typical_speed_m_s", "m/s", model.sim.typical_speed_m_s,
           "impact speed for the time-step check (dt <= contact time / 10)"),
-      Key{"integrator", "threads", "",
+      Key{ALL, "integrator", "threads", "",
           [](Scenario& s, const toml::node& n, const std::string& k) {
             const auto v = n.as_integer();
             if (!v || v->get() < 0 || v->get() > 1024)
@@ -140,7 +191,7 @@ const std::vector<Key>& schema() {
           },
           [](const Scenario& s) { return fmt::format("{}", s.model.sim.threads); },
           "OpenMP threads (used from 1000 grains on): 1 serial, 0 all cores, n that many; same results"},
-      Key{"integrator", "pair_search", "",
+      Key{ALL, "integrator", "pair_search", "",
           [](Scenario& s, const toml::node& n, const std::string& k) {
             const std::string v = read_text(n, k);
             (void)make_pair_search<2>(v, k);  // refuses another keyword, naming the key and the valid ones
@@ -148,11 +199,47 @@ const std::vector<Key>& schema() {
           },
           [](const Scenario& s) { return fmt_text(s.model.sim.pair_search); },
           "Verlet-list builder: auto (by the grain count), all_pairs or cell_list (same results)"},
-      NUM("gravity", "g_m_s2", "m/s^2", model.sim.gravity_m_s2, "gravitational acceleration"),
-      BOOL("tube", "enabled", model.column.tube, "side walls around the column"),
-      NUM("tube", "clearance_m", "m", model.column.tube_clearance_m, "gap between a centred grain and each wall"),
-      NUM("plate", "amplitude_m", "m", amplitude_m, "vibration amplitude A"),
-      Key{"onset", "protocol", "",
+      NUM(ALL, "gravity", "g_m_s2", "m/s^2", model.sim.gravity_m_s2, "gravitational acceleration"),
+      BOOL(COL, "tube", "enabled", model.column.tube, "side walls around the column"),
+      NUM(COL, "tube", "clearance_m", "m", model.column.tube_clearance_m, "gap between a centred grain and each wall"),
+      NUM(ALL, "plate", "amplitude_m", "m", amplitude_m, "vibration amplitude A (the column's plate, the bed's floor)"),
+      INT(BED, "bed", "dimension", bed.dimension, 2, 3, "2 (discs in the x-y plane, y up) or 3 (spheres, z up)"),
+      INT(BED, "bed", "grains", bed.grains, 1, 10'000'000, "number of grains N"),
+      NUM(BED, "bed", "radius_m", "m", bed.radius_m, "smallest grain radius R"),
+      NUM(BED, "bed", "radius_max_m", "m", bed.radius_max_m, "largest radius: radii uniform in [radius_m, this]"),
+      NUM(BED, "bed", "width_m", "m", bed.width_m, "box side W along x (and y in 3D)"),
+      Key{BED, "bed", "seed", "",
+          [](Scenario& s, const toml::node& n, const std::string& k) {
+            const auto v = n.as_integer();
+            if (!v || v->get() < 0)
+              throw ParameterError(fmt::format("{} = {}: must be an integer >= 0", k, node_text(n)));
+            s.bed.seed = static_cast<std::uint64_t>(v->get());
+          },
+          [](const Scenario& s) { return fmt::format("{}", s.bed.seed); }, "seed of the random fill (mt19937_64)"},
+      NUM(BED, "bed", "fill_fraction", "", bed.fill_fraction, "solid fraction of the random fill, in (0, 0.5)"),
+      NUM(BED, "bed", "settle_energy_fraction", "", bed.settle_energy_fraction,
+          "settled when the kinetic energy per grain < this x m g R"),
+      NUM(BED, "bed", "settle_check_s", "s", bed.settle_check_s, "time between checks of the settling"),
+      NUM(BED, "bed", "settle_max_time_s", "s", bed.settle_max_time_s, "give up settling after this simulated time"),
+      INT(BED, "bed", "compaction_periods", bed.compaction_periods, 0, 1'000'000,
+          "after settling, the floor wiggles this many periods, then the bed settles again (0: none)"),
+      NUM(BED, "bed", "compaction_gamma", "", bed.compaction_gamma, "the compaction's Gamma = A w^2 / g, > 1"),
+      NUM(BED, "bed", "compaction_amplitude_m", "m", bed.compaction_amplitude_m, "the compaction's amplitude"),
+      NUM(BED, "bed_onset", "fmin_hz", "Hz", bed_onset.fmin_hz, "search range, low end"),
+      NUM(BED, "bed_onset", "fmax_hz", "Hz", bed_onset.fmax_hz, "search range, high end"),
+      NUM(BED, "bed_onset", "scan_step_hz", "Hz", bed_onset.scan_step_hz, "upward scan step"),
+      NUM(BED, "bed_onset", "tolerance_hz", "Hz", bed_onset.tolerance_hz, "bisection bracket width"),
+      NUM(BED, "bed_onset", "ramp_periods", "", bed_onset.ramp_periods,
+          "envelope length of every drive of the bed (search and run) [drive periods]"),
+      NUM(BED, "bed_onset", "observe_periods", "", bed_onset.observe_periods,
+          "full-amplitude periods observed after the envelope [drive periods]"),
+      NUM(BED, "bed_onset", "airborne_threshold", "", bed_onset.airborne_threshold,
+          "fluidized when the top layer's airborne fraction of a period exceeds this, in [0, 1)"),
+      INT(BED, "bed_onset", "samples_per_period", bed_onset.samples_per_period, 1, 100'000,
+          "observables sampled this many times per drive period"),
+      NUM(BED, "bed_run", "frequency_hz", "Hz", bed_run.frequency_hz, "run: drive frequency f"),
+      NUM(BED, "bed_run", "duration_s", "s", bed_run.duration_s, "run: length, envelope included"),
+      Key{COL, "onset", "protocol", "",
           [](Scenario& s, const toml::node& n, const std::string& k) {
             const std::string v = read_text(n, k);
             try {
@@ -163,23 +250,27 @@ const std::vector<Key>& schema() {
           },
           [](const Scenario& s) { return fmt_text(std::string(keyword(s.onset.protocol))); },
           "ramp, paper, wiggle or chirp"},
-      NUM("onset", "fmin_hz", "Hz", onset.fmin_hz, "search range, low end"),
-      NUM("onset", "fmax_hz", "Hz", onset.fmax_hz, "search range, high end"),
-      NUM("onset", "tolerance_hz", "Hz", onset.tolerance_hz, "bisection tolerance"),
-      NUM("onset", "ramp_periods", "", onset.ramp_periods, "envelope length in drive periods"),
-      NUM("onset", "hold_periods", "", onset.hold_periods, "ramp: periods at full amplitude after the envelope"),
-      NUM("onset", "abrupt_periods", "", onset.abrupt_periods, "paper, wiggle: run length in drive periods"),
-      NUM("onset", "ramp_time_s", "s", onset.ramp_time_s, "> 0: envelope length in seconds instead"),
-      NUM("onset", "duration_s", "s", onset.duration_s, "> 0: run length in seconds (ramp included) instead"),
-      NUM("onset", "scan_step_hz", "Hz", onset.scan_step_hz, "paper, wiggle: upward scan step"),
-      NUM("onset", "chirp_rate_hz_s", "Hz/s", onset.chirp_rate_hz_s, "chirp: frequency rise rate"),
-      NUM("onset", "chirp_start_gamma", "", onset.chirp_start_gamma, "chirp: start where A w^2 / g is this"),
-      NUM("output", "interval_s", "s", output_interval_s, "run: time between rows of series.csv"),
+      NUM(COL, "onset", "fmin_hz", "Hz", onset.fmin_hz, "search range, low end"),
+      NUM(COL, "onset", "fmax_hz", "Hz", onset.fmax_hz, "search range, high end"),
+      NUM(COL, "onset", "tolerance_hz", "Hz", onset.tolerance_hz, "bisection tolerance"),
+      NUM(COL, "onset", "ramp_periods", "", onset.ramp_periods, "envelope length in drive periods"),
+      NUM(COL, "onset", "hold_periods", "", onset.hold_periods, "ramp: periods at full amplitude after the envelope"),
+      NUM(COL, "onset", "abrupt_periods", "", onset.abrupt_periods, "paper, wiggle: run length in drive periods"),
+      NUM(COL, "onset", "ramp_time_s", "s", onset.ramp_time_s, "> 0: envelope length in seconds instead"),
+      NUM(COL, "onset", "duration_s", "s", onset.duration_s, "> 0: run length in seconds (ramp included) instead"),
+      NUM(COL, "onset", "scan_step_hz", "Hz", onset.scan_step_hz, "paper, wiggle: upward scan step"),
+      NUM(COL, "onset", "chirp_rate_hz_s", "Hz/s", onset.chirp_rate_hz_s, "chirp: frequency rise rate"),
+      NUM(COL, "onset", "chirp_start_gamma", "", onset.chirp_start_gamma, "chirp: start where A w^2 / g is this"),
+      NUM(COL, "output", "interval_s", "s", output_interval_s, "run: time between rows of series.csv"),
   };
   return keys;
 }
 
 #undef NUM
+#undef INT
+#undef ALL
+#undef COL
+#undef BED
 #undef BOOL
 #undef TEXT
 
@@ -197,7 +288,22 @@ std::string valid_keys(std::string_view section) {
   return out;
 }
 
+// The experiment a file holds: its [experiment] kind, else bed when it has a
+// bed section, else column.
+std::string experiment_of(const toml::table& root) {
+  if (const toml::node* kind = root.at_path("experiment.kind").node()) {
+    const std::string v = read_text(*kind, "experiment.kind");
+    if (v != kExperimentColumn && v != kExperimentBed)
+      keyword_fail("experiment.kind", v, "must be one of " + experiment_keywords());
+    return v;
+  }
+  for (const char* sec : {"bed", "bed_onset", "bed_run"})
+    if (root.contains(sec)) return kExperimentBed;
+  return kExperimentColumn;
+}
+
 void apply(Scenario& s, const toml::table& root) {
+  const std::string experiment = experiment_of(root);
   for (auto&& [sec_name, sec_node] : root) {
     const std::string sec(sec_name.str());
     const std::string sections = valid_sections();
@@ -213,9 +319,15 @@ void apply(Scenario& s, const toml::table& root) {
       if (!found)
         throw ParameterError(
             fmt::format("{}.{}: unknown key in [{}]; valid keys: {}", sec, name, sec, valid_keys(sec)));
+      if (found->only && experiment != found->only)
+        throw ParameterError(fmt::format(
+            "{}.{}: only in a {} scenario; this file holds a {} ([experiment] kind = \"{}\"{})", sec, name,
+            found->only, experiment, experiment,
+            experiment == kExperimentBed ? "; the bed's grains are [bed], its search [bed_onset]" : ""));
       found->read(s, node, sec + "." + name);
     }
   }
+  s.experiment = experiment;
 }
 
 }  // namespace
@@ -225,12 +337,19 @@ Scenario parse_scenario(std::string_view text, const std::string& source_name) {
   s.source = source_name;
   try {
     const toml::table root = toml::parse(text, source_name);
+    if (experiment_of(root) == kExperimentBed) s = default_bed_scenario(), s.dt_given = false, s.source = source_name;
     apply(s, root);
+    use_experiment_defaults(s);
   } catch (const toml::parse_error& e) {
     throw ParameterError(fmt::format("{}:{}:{}: broken TOML: {}", source_name, e.source().begin.line,
                                      e.source().begin.column, e.description()));
   }
   return s;
+}
+
+void use_experiment_defaults(Scenario& s) {
+  if (s.is_bed() && !s.dt_given) s.model.sim.dt_s = default_bed_model().sim.dt_s;
+  if (!s.is_bed() && !s.dt_given) s.model.sim.dt_s = default_scenario().model.sim.dt_s;
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {
@@ -261,7 +380,8 @@ void finalize(Scenario& s) {
     if (!(s.restitution_speed_m_s > 0.0))
       parameter_fail("contact.restitution_speed_m_s", s.restitution_speed_m_s, "m/s",
                      "must be > 0 when contact.restitution is given (the speed the restitution refers to)");
-    const double r = c.radius_m;
+    // Two equal grains of the experiment (the bed's smallest): R_eff = R / 2, m_eff = m / 2.
+    const double r = s.is_bed() ? s.bed.radius_m : c.radius_m;
     const double m = 4.0 / 3.0 * std::numbers::pi * r * r * r * c.material.density_kg_m3;
     const double rho = hertz_prefactor(effective_modulus(c.material, c.material), 0.5 * r);
     sim.contact.dissipation_s =
@@ -271,6 +391,13 @@ void finalize(Scenario& s) {
   (void)make_tangential_law(sim.contact);
   (void)make_integrator(sim.integrator, sim.gear_c0);
   s.onset.validate();
+  if (s.is_bed()) {
+    s.bed.material = c.material;
+    validate(s.bed);
+    require_positive("bed_run.frequency_hz", s.bed_run.frequency_hz, "Hz");
+    require_positive("bed_run.duration_s", s.bed_run.duration_s, "s");
+    s.bed_onset.validate();
+  }
 }
 
 std::string to_toml(const Scenario& s) {
@@ -278,6 +405,8 @@ std::string to_toml(const Scenario& s) {
                                 s.source);
   const char* last = "";
   for (const Key& k : schema()) {
+    if (k.only && s.experiment != k.only) continue;
+    if (!s.is_bed() && std::string_view(k.section) == "experiment") continue;  // a column: the default
     if (std::string_view(k.section) != last) {
       out += fmt::format("\n[{}]\n", k.section);
       last = k.section;

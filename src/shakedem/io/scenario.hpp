@@ -10,11 +10,17 @@
 #include <filesystem>
 #include <string>
 
-#include "shakedem/experiment/column/scenario.hpp"
+#include "shakedem/experiment/scenario.hpp"
 
 namespace shakedem {
 
 Scenario default_scenario();
+// The default bed (experiment/bed/bed.hpp, default_bed_model) as a scenario.
+Scenario default_bed_scenario();
+// The default of an experiment by keyword (column, bed); ParameterError otherwise.
+Scenario default_scenario_of(std::string_view experiment);
+// integrator.dt_s when the file did not set it: the experiment's default.
+void use_experiment_defaults(Scenario& s);
 
 // Reads a TOML scenario on top of the defaults. Throws ParameterError for a
 // missing file, broken TOML (with line and column), a wrong type, an unknown

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "shakedem/observe/frame.hpp"
-#include "shakedem/experiment/column/scenario.hpp"
+#include "shakedem/experiment/scenario.hpp"
 
 namespace shakedem {
 
