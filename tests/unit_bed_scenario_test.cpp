@@ -15,31 +15,17 @@
 #include "shakedem/io/scenario.hpp"
 #include "shakedem/model/material.hpp"
 #include "shakedem/model/restitution_theory.hpp"
+#include "scenario_test_support.hpp"
 
 namespace {
 
 using shakedem::ParameterError;
 using shakedem::Scenario;
 
-std::string error_of(const std::string& text) {
-  try {
-    Scenario s = shakedem::parse_scenario(text, "bed.toml");
-    shakedem::finalize(s);
-  } catch (const ParameterError& e) {
-    return e.what();
-  }
-  return "(no ParameterError)";
-}
+using scenario_test::body;
+using scenario_test::contains;
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
-std::string body(const std::string& toml) {
-  std::istringstream in(toml);
-  std::string line, out;
-  while (std::getline(in, line))
-    if (line.rfind("# source:", 0) != 0) out += line + "\n";
-  return out;
-}
+std::string error_of(const std::string& text) { return scenario_test::error_of_parse(text, "bed.toml"); }
 
 TEST(BedScenario, DefaultIsTheBedsDefaultAndRoundTrips) {
   Scenario d = shakedem::default_bed_scenario();

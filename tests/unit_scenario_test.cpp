@@ -17,32 +17,16 @@
 #include "shakedem/model/material.hpp"
 #include "shakedem/model/restitution_theory.hpp"
 #include "shakedem/io/scenario.hpp"
+#include "scenario_test_support.hpp"
 
 namespace {
 
 using shakedem::ParameterError;
 using shakedem::Scenario;
 
-std::string error_of_parse(const std::string& text, const std::string& name = "test.toml") {
-  try {
-    Scenario s = shakedem::parse_scenario(text, name);
-    shakedem::finalize(s);
-  } catch (const ParameterError& e) {
-    return e.what();
-  }
-  return "(no ParameterError)";
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
-// to_toml without its "# source:" line (which names where the scenario came from).
-std::string body(const std::string& toml) {
-  std::istringstream in(toml);
-  std::string line, out;
-  while (std::getline(in, line))
-    if (line.rfind("# source:", 0) != 0) out += line + "\n";
-  return out;
-}
+using scenario_test::body;
+using scenario_test::contains;
+using scenario_test::error_of_parse;
 
 TEST(Scenario, DefaultIsThePapersTableOne) {
   const Scenario s = shakedem::default_scenario();
