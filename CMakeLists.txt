@@ -84,7 +84,8 @@ add_library(shakedem_experiment STATIC
   ${SD}/experiment/collision/collision.cpp
   ${SD}/experiment/column/onset.cpp
   ${SD}/experiment/column/time_series.cpp
-  ${SD}/experiment/bed/bed.cpp)
+  ${SD}/experiment/bed/bed.cpp
+  ${SD}/experiment/bed/settle.cpp)
 target_link_libraries(shakedem_experiment PUBLIC shakedem_observe PRIVATE shakedem_warnings)
 
 # io: scenario files, tables, sweeps, figures, ParaView, reports' data.
@@ -105,7 +106,7 @@ target_link_libraries(shakedem_io PUBLIC shakedem_experiment PRIVATE tomlplusplu
 add_library(shakedem INTERFACE)
 target_link_libraries(shakedem INTERFACE shakedem_io)
 
-add_executable(shakedem_cli apps/shakedem.cpp apps/commands.cpp apps/report.cpp)
+add_executable(shakedem_cli apps/shakedem.cpp apps/commands.cpp apps/commands_bed.cpp apps/report.cpp)
 set_target_properties(shakedem_cli PROPERTIES OUTPUT_NAME shakedem)
 target_link_libraries(shakedem_cli PRIVATE shakedem CLI11::CLI11 shakedem_warnings)
 

@@ -78,6 +78,9 @@ struct BedOptions {
   BedOnsetOptions onset(const Scenario& s, const ScenarioOptions& so) const;
 };
 
+// The engine's start-up report on stderr (time step, contact time, restitution).
+void print_startup(const StartupReport& r, double dt);
+
 class Commands {
  public:
   Commands(CLI::App& app, const std::atomic<bool>& interrupted);

@@ -91,3 +91,15 @@ TEST(Layers, TheCheckSeesAnUpwardInclude) {
   EXPECT_EQ(incs[1].line, 3);
   EXPECT_GT(layer_ranks().at(incs[1].layer), layer_ranks().at("model"));
 }
+TEST(Layers, NoSourceFileIsMuchOverSixHundredLines) {
+  const fs::path root = SHAKEDEM_SOURCE_DIR;
+  std::vector<fs::path> files = sources(root / "src" / "shakedem");
+  const std::vector<fs::path> apps = sources(root / "apps");
+  files.insert(files.end(), apps.begin(), apps.end());
+  for (const fs::path& f : files) {
+    std::ifstream in(f);
+    int lines = 0;
+    for (std::string l; std::getline(in, l);) ++lines;
+    EXPECT_LE(lines, 650) << f << " has " << lines << " lines (keep source files within about 600)";
+  }
+}

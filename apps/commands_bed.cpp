@@ -1,0 +1,352 @@
+// The bed's commands: --scenario bed and the bed's options, onset and run of
+// a bed scenario (Commands::onset_bed, run_bed_series).
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "shakedem/base/atomic_file.hpp"
+#include "shakedem/geometry/drive.hpp"
+#include "shakedem/io/gnuplot.hpp"
+#include "shakedem/io/json.hpp"
+#include "shakedem/io/plot.hpp"
+#include "shakedem/io/vtk.hpp"
+
+namespace shakedem::cli {
+
+void BedOptions::add_to(CLI::App& cmd, bool with_search) {
+  cmd.add_option("--scenario", scenario, "column (the paper's) or bed (a box of grains on a vibrating floor)")
+      ->capture_default_str();
+  o_dimension = cmd.add_option("--dimension", dimension, "bed: 2 (discs) or 3 (spheres) (default 2)");
+  o_grains = cmd.add_option("--grains", grains, "bed: number of grains N (default 100)");
+  o_radius = cmd.add_option("--radius", radius_m, "bed: grain radius R [m] (default 0.005)");
+  o_radius_max = cmd.add_option("--radius-max", radius_max_m,
+                                "bed: largest radius [m], radii uniform in [R, this] (default R: monodisperse)");
+  o_width = cmd.add_option("--width", width_m, "bed: box width W along x (and y in 3D) [m] (default 0.1)");
+  o_seed = cmd.add_option("--seed", seed, "bed: seed of the random fill (default 1)");
+  cmd.add_option("--cache-dir", cache_dir, "bed: folder of the settled beds")->capture_default_str();
+  o_threads = cmd.add_option("--threads", threads, "bed: OpenMP threads (0 all cores; results do not depend on it)");
+  o_settle_energy = cmd.add_option("--settle-energy", settle_energy,
+                                   "bed: settled when the translational kinetic energy per grain < this x m g R (default 1e-9)");
+  o_settle_max = cmd.add_option("--settle-max-time", settle_max_time_s,
+                                "bed: give up settling after this simulated time [s] (default 10)");
+  o_compaction_periods = cmd.add_option(
+      "--compaction-periods", compaction_periods,
+      "bed: after settling, the floor wiggles this many periods, then the bed settles again (default 20; 0: none)");
+  o_compaction_gamma = cmd.add_option("--compaction-gamma", compaction_gamma,
+                                      "bed: the compaction's Gamma = A w^2 / g (default 2)");
+  o_compaction_amplitude = cmd.add_option("--compaction-amplitude", compaction_amplitude_m,
+                                          "bed: the compaction's amplitude A [m] (default 0.001)");
+  o_ramp_periods = cmd.add_option("--ramp-periods", ramp_periods, "bed: envelope length [drive periods] (default 3)");
+  if (with_search) {
+    o_scan = cmd.add_option("--scan-step", scan_step_hz, "bed: upward scan step [Hz] (default 2)");
+    o_airborne = cmd.add_option("--airborne-threshold", airborne_threshold,
+                                "bed: fluidized when the top layer's airborne fraction of a period exceeds this "
+                                "(default 0.05)");
+    o_observe = cmd.add_option("--observe-periods", observe_periods,
+                               "bed: full-amplitude periods observed after the envelope (default 5)");
+    o_out = cmd.add_option("--out", out_dir,
+                           "bed: also write DIR/bed_onset.csv (the runs), DIR/rigid_bed.csv and the figure "
+                           "DIR/bed_onset.png");
+  }
+}
+
+void BedOptions::resolve(const ScenarioOptions& so) {
+  if (scenario.empty()) scenario = so.file.empty() ? kExperimentColumn : load_scenario(so.file).experiment;
+}
+
+void BedOptions::validate(const ScenarioOptions& so, const CLI::Option* column_only) const {
+  if (scenario != "column" && scenario != "bed") keyword_fail("--scenario", scenario, "must be one of column, bed");
+  if (bed()) {
+    const std::pair<const CLI::Option*, const char*> column_options[] = {
+        {so.o_balls, "the bed's size is --grains"},
+        {so.o_protocol, "the bed is always ramped up, then observed"},
+        {so.o_chirp, "the bed is not chirped"},
+        {so.o_ramp, "the bed's envelope is --ramp-periods"},
+        {column_only, "the bed writes bed.csv, its figure bed_periods.png and, with --vtk, ParaView frames"}};
+    for (const auto& [o, hint] : column_options)
+      if (o && o->count() > 0)
+        throw ParameterError(fmt::format("{}: only with --scenario column ({})", o->get_name(), hint));
+    return;
+  }
+  for (const CLI::Option* o : {o_dimension, o_grains, o_radius, o_radius_max, o_width, o_seed, o_threads, o_scan,
+                               o_airborne, o_ramp_periods, o_observe, o_settle_energy, o_settle_max,
+                               o_compaction_periods, o_compaction_gamma, o_compaction_amplitude, o_out})
+    if (o && o->count() > 0)
+      throw ParameterError(fmt::format("{}: only with --scenario bed", o->get_name()));
+}
+
+BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& /*so*/) const {
+  auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
+  BedModel m = default_bed_model();
+  m.bed = s.bed;
+  m.bed.material = s.model.column.material;
+  m.sim = s.model.sim;
+  if (given(o_dimension)) m.bed.dimension = dimension;
+  if (given(o_grains)) m.bed.grains = grains;
+  if (given(o_grains) && grains < 1) parameter_fail("--grains", grains, "", "must be an integer >= 1");
+  if (given(o_radius)) require_positive("--radius", radius_m, "m"), m.bed.radius_m = radius_m;
+  if (given(o_radius_max)) m.bed.radius_max_m = radius_max_m;
+  else if (given(o_radius)) m.bed.radius_max_m = m.bed.radius_m;  // --radius alone: monodisperse
+  if (m.bed.radius_max_m < m.bed.radius_m)
+    parameter_fail("--radius-max", m.bed.radius_max_m, "m",
+                   fmt::format("must be >= --radius = {:g} m", m.bed.radius_m));
+  if (given(o_width)) m.bed.width_m = width_m;
+  if (given(o_width) && !(width_m > 2.0 * m.bed.radius_max_m))
+    parameter_fail("--width", width_m, "m",
+                   fmt::format("must be > one grain diameter {:g} m", 2.0 * m.bed.radius_max_m));
+  if (given(o_seed)) m.bed.seed = seed;
+  if (given(o_settle_energy)) require_positive("--settle-energy", settle_energy, ""), m.bed.settle_energy_fraction = settle_energy;
+  if (given(o_settle_max)) require_positive("--settle-max-time", settle_max_time_s, "s"), m.bed.settle_max_time_s = settle_max_time_s;
+  if (given(o_compaction_periods)) {
+    if (compaction_periods < 0)
+      parameter_fail("--compaction-periods", compaction_periods, "", "must be an integer >= 0 (0: no compaction)");
+    m.bed.compaction_periods = compaction_periods;
+  }
+  if (given(o_compaction_gamma))
+    require_positive("--compaction-gamma", compaction_gamma, ""), m.bed.compaction_gamma = compaction_gamma;
+  if (given(o_compaction_amplitude))
+    require_positive("--compaction-amplitude", compaction_amplitude_m, "m"),
+        m.bed.compaction_amplitude_m = compaction_amplitude_m;
+  if (given(o_threads)) {
+    if (threads < 0) parameter_fail("--threads", threads, "", "must be an integer >= 0 (0: all cores)");
+    m.sim.threads = threads;
+  }
+  m.cache_dir = cache_dir;
+  try {
+    shakedem::validate(m.bed);
+  } catch (const ParameterError& e) {
+    throw ParameterError(std::string("--scenario bed: ") + e.what());
+  }
+  return m;
+}
+
+BedOnsetOptions BedOptions::onset(const Scenario& s, const ScenarioOptions& so) const {
+  auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
+  BedOnsetOptions o = s.bed_onset;
+  if (given(so.o_fmin)) o.fmin_hz = so.fmin_hz;
+  if (given(so.o_fmax)) o.fmax_hz = so.fmax_hz;
+  if (given(so.o_tol)) o.tolerance_hz = so.tolerance_hz;
+  if (given(o_scan)) o.scan_step_hz = scan_step_hz;
+  if (given(o_airborne)) o.airborne_threshold = airborne_threshold;
+  if (given(o_ramp_periods)) require_positive("--ramp-periods", ramp_periods, "periods"), o.ramp_periods = ramp_periods;
+  if (given(o_observe)) require_positive("--observe-periods", observe_periods, "periods"), o.observe_periods = observe_periods;
+  o.validate();
+  return o;
+}
+
+namespace {
+
+// Settles the bed or loads it, saying which (stderr).
+SettledBed settled_bed_logged(const BedModel& m) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SettledBed b = settle_bed(m);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double r = m.bed.radius_m;
+  const double mgr = 4.0 / 3.0 * std::numbers::pi * r * r * r * m.bed.material.density_kg_m3 * m.sim.gravity_m_s2 * r;
+  fmt::print(stderr,
+             "bed: {}D, {} grains, R = {:g}-{:g} m, W = {:g} m: {} {} (settled in {:.4g} s simulated, kinetic energy "
+             "per grain {:.3g} m g R; {:.2f} s wall); z_cm = {:.6g} m, packing fraction {:.4f}\n",
+             m.bed.dimension, m.bed.grains, m.bed.radius_m, m.bed.radius_max_m, m.bed.width_m,
+             b.from_cache ? "loaded" : "settled and saved", b.cache_file.string(), b.settle_time_s,
+             b.kinetic_energy_per_grain_j / mgr, wall, centre_of_mass_height(b), packing_fraction(b, m.bed.width_m));
+  return b;
+}
+
+// The figures `draw()` returns, each printed to `out`; a missing or failing
+// gnuplot (exit 4) says that `tables` (one file, or several) in DIR are kept
+// and which script of DIR/plots/ draws them.
+template <class Draw>
+void draw_bed_figures_or_explain(const std::filesystem::path& dir, std::FILE* out, const std::string& tables,
+                                 bool several, const std::string& script, Draw&& draw) {
+  try {
+    for (const Figure& f : draw())
+      fmt::print(out, "figure {}.png, {}.svg: {}\n", (dir / f.name).string(), (dir / f.name).string(), f.title);
+  } catch (const ToolError& e) {
+    throw ToolError(fmt::format("{}\n{} in {} {} saved; draw {} with gnuplot -c plots/{} there", e.what(), tables,
+                                dir.string(), several ? "are" : "is", several ? "them" : "it", script));
+  }
+}
+
+// onset --scenario bed --out DIR: the runs, the rigid body's curve over their
+// Gamma and the figure; a missing gnuplot keeps the tables (exit 4).
+void write_bed_onset_folder(const std::filesystem::path& dir, const BedModel& m, const BedOnsetResult& r,
+                            const BedOnsetOptions& o) {
+  const double g = m.sim.gravity_m_s2;
+  write_file_atomically(dir / "bed_onset.csv", bed_onset_csv(r, g));
+  if (r.runs.empty()) return;
+  double lo = 3.0, hi = 0.0;
+  for (const BedOnsetRun& run : r.runs) {
+    const double gamma = std::clamp(drive_gamma(r.amplitude_m, run.frequency_hz, g), 0.0, 3.0);
+    lo = std::min(lo, gamma), hi = std::max(hi, gamma);
+  }
+  if (hi - lo < 1e-3) lo = std::max(0.0, lo - 0.05), hi = std::min(3.0, hi + 0.05);
+  write_file_atomically(dir / "rigid_bed.csv", rigid_bed_csv(lo, hi, 400));
+  fmt::print(stderr, "wrote {} and {}\n", (dir / "bed_onset.csv").string(), (dir / "rigid_bed.csv").string());
+  draw_bed_figures_or_explain(dir, stderr, "bed_onset.csv and rigid_bed.csv", true, "bed_onset.gp", [&] {
+    return draw_bed_onset_figures(dir, m.bed.grains, m.bed.dimension, r.amplitude_m, o.airborne_threshold,
+                                  r.found ? r.gamma : kNaN,
+                                  r.found ? drive_gamma(r.amplitude_m, r.bracket_low_hz, g) : kNaN);
+  });
+}
+}  // namespace
+
+// The scenario a bed command used: the file's, with the command line's overrides.
+static Scenario bed_scenario_used(const Scenario& s, const BedModel& m, const BedOnsetOptions& o) {
+  Scenario used = s;
+  used.experiment = kExperimentBed;
+  used.bed = m.bed;
+  used.model.column.material = m.bed.material;
+  used.model.sim = m.sim;
+  used.dt_given = true;
+  used.bed_onset = o;
+  used.bed_onset.cancel = nullptr;
+  used.restitution = 0.0;  // already converted into contact.dissipation_s
+  return used;
+}
+
+int Commands::onset_bed(const Scenario& s) {
+  const BedModel m = onset_bed_.model(s, onset_sc_);
+  BedOnsetOptions o = onset_bed_.onset(s, onset_sc_);
+  o.cancel = &interrupted_;
+  const bool out = onset_bed_.o_out && onset_bed_.o_out->count() > 0;
+  const std::filesystem::path dir(onset_bed_.out_dir);
+  if (out) make_output_dir(dir, "--out");  // before the search: a bad folder fails at once
+  if (out) write_file_atomically(dir / "scenario.toml", to_toml(bed_scenario_used(s, m, o)));
+  const SettledBed b = settled_bed_logged(m);
+  const auto t0 = std::chrono::steady_clock::now();
+  const BedOnsetResult r = find_bed_onset(m, b, s.amplitude_m, o);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (onset_json_) {
+    std::vector<std::string> runs;
+    for (const BedOnsetRun& run : r.runs) {
+      json::Object jr;
+      jr.num("frequency_hz", run.frequency_hz)
+          .boolean("fluidized", run.fluidized)
+          .num("max_airborne_fraction", run.max_airborne_fraction)
+          .num("max_expansion_m", run.max_expansion_m)
+          .num("max_granular_temperature_m2_s2", run.max_temperature_m2_s2);
+      runs.push_back(jr.str());
+    }
+    json::Object j;
+    j.str("scenario", "bed")
+        .integer("dimension", m.bed.dimension)
+        .integer("grains", m.bed.grains)
+        .num("amplitude_m", r.amplitude_m)
+        .boolean("found", r.found)
+        .num("critical_frequency_hz", r.critical_frequency_hz)
+        .num("bracket_low_hz", r.bracket_low_hz)
+        .num("gamma", r.gamma)
+        .num("airborne_threshold", o.airborne_threshold)
+        .integer("steps", r.steps)
+        .num("wall_time_s", wall)
+        .str("note", r.note)
+        .raw("runs", json::array(runs));
+    fmt::print("{}\n", j.str());
+    if (out) write_bed_onset_folder(dir, m, r, o);  // after the answer: a missing gnuplot cannot hide it
+    return 0;
+  }
+  fmt::print("bed of N = {} grains ({}D), A = {:g} m, range {:g}-{:g} Hz: surface-fluidization onset\n", m.bed.grains,
+             m.bed.dimension, r.amplitude_m, o.fmin_hz, o.fmax_hz);
+  for (const BedOnsetRun& run : r.runs)
+    fmt::print("  f = {:8.4f} Hz  Gamma = {:.4f}  {}  airborne fraction max {:.3f}, expansion max {:.3g} m, T max "
+               "{:.3g} m^2/s^2\n",
+               run.frequency_hz, drive_gamma(s.amplitude_m, run.frequency_hz, m.sim.gravity_m_s2),
+               run.fluidized ? "fluidized" : "at rest   ", run.max_airborne_fraction, run.max_expansion_m,
+               run.max_temperature_m2_s2);
+  if (r.found) {
+    if (std::isnan(r.bracket_low_hz)) fmt::print("  onset frequency        <= {:.4f} Hz\n", r.critical_frequency_hz);
+    else
+      fmt::print("  onset frequency        {:.4f} Hz (not fluidized at {:.4f} Hz)\n", r.critical_frequency_hz,
+                 r.bracket_low_hz);
+    fmt::print("  Gamma = A w^2 / g      {:.5f}\n", r.gamma);
+  } else {
+    fmt::print("  no onset found in range\n");
+  }
+  if (!r.note.empty()) fmt::print("  note: {}\n", r.note);
+  fmt::print("  {} runs, {} steps, {:.2f} s\n", r.runs.size(), r.steps, wall);
+  if (out) write_bed_onset_folder(dir, m, r, o);
+  return 0;
+}
+
+int Commands::run_bed_series(const Scenario& s) {
+  const BedModel m = run_bed_.model(s, run_sc_);
+  const double f = o_run_frequency_->count() > 0 ? run_frequency_hz_ : s.bed_run.frequency_hz;
+  require_positive(o_run_frequency_->count() > 0 ? "--frequency" : "bed_run.frequency_hz", f, "Hz");
+  if (run_vtk_) {
+    require_positive("--vtk-interval", run_vtk_interval_s_, "s");
+    if (run_vtk_interval_s_ < m.sim.dt_s)
+      parameter_fail("--vtk-interval", run_vtk_interval_s_, "s",
+                     fmt::format("must be >= the time step dt = {:g} s", m.sim.dt_s));
+  }
+  BedOnsetOptions o = s.bed_onset;
+  if (run_bed_.o_ramp_periods && run_bed_.o_ramp_periods->count() > 0) {
+    require_positive("--ramp-periods", run_bed_.ramp_periods, "periods");
+    o.ramp_periods = run_bed_.ramp_periods;
+  }
+  const double duration = s.bed_run.duration_s;
+  const ProtocolRun pr = bed_protocol_run(o, s.amplitude_m, f);
+  const std::filesystem::path dir(run_out_);
+  make_output_dir(dir, "--out");
+  // Everything this run uses, rereadable: `shakedem run DIR/scenario.toml --out DIR2` runs it again.
+  Scenario used = bed_scenario_used(s, m, o);
+  used.bed_run.frequency_hz = f;
+  write_file_atomically(dir / "scenario.toml", to_toml(used));
+  const SettledBed b = settled_bed_logged(m);
+  std::optional<VtkSeries> vtk;
+  BedRunOptions ro;
+  ro.cancel = &interrupted_;
+  if (run_vtk_) {
+    vtk.emplace(dir, "bed");
+    ro.frame_every_s = run_vtk_interval_s_;
+    ro.frame_sink = [&](const Frame& f) { vtk->add(f); };
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const BedRunResult r = write_bed_series(m, b, pr.drive, duration, dir / "bed.csv", ro);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (vtk) vtk->finish();
+  print_startup(r.report, m.sim.dt_s);
+  const double gamma = drive_gamma(s.amplitude_m, f, m.sim.gravity_m_s2);
+  fmt::print("bed driven at f = {:g} Hz, A = {:g} m (Gamma = {:.4f}, envelope {:g} periods), {:g} s: {} periods to "
+             "{} ({} steps, {:.2f} s)\n",
+             f, s.amplitude_m, gamma, o.ramp_periods,
+             duration, r.periods.size(), (dir / "bed.csv").string(), r.steps, wall);
+  fmt::print("top layer: {} grains; settled z_cm = {:.6g} m\n", r.top_layer_grains, r.settled_com_height_m);
+  if (vtk) fmt::print("{} ParaView frames to {}\n", vtk->frames(), vtk->pvd_path().string());
+  json::Object info;
+  info.str("command", "run")
+      .str("experiment", "bed")
+      .str("version", SHAKEDEM_GIT_DESCRIBE)
+      .integer("dimension", m.bed.dimension)
+      .integer("grains", m.bed.grains)
+      .num("frequency_hz", f)
+      .num("amplitude_m", s.amplitude_m)
+      .num("gamma", gamma)
+      .num("duration_s", duration)
+      .num("dt_s", m.sim.dt_s)
+      .integer("periods", static_cast<std::int64_t>(r.periods.size()))
+      .integer("steps", r.steps)
+      .boolean("interrupted", r.interrupted)
+      .num("wall_time_s", wall)
+      .num("settled_com_height_m", r.settled_com_height_m)
+      .integer("top_layer_grains", static_cast<std::int64_t>(r.top_layer_grains))
+      .str("settled_bed", b.cache_file.string())
+      .str("scenario", "scenario.toml")
+      .str("table", "bed.csv");
+  write_file_atomically(dir / "run.json", info.str() + "\n");
+  if (r.interrupted) {
+    fmt::print(stderr, "shakedem: interrupted; the periods up to then are kept\n");
+    return 130;
+  }
+  if (!run_no_figures_ && !r.periods.empty())
+    draw_bed_figures_or_explain(dir, stdout, "bed.csv", false, "bed.gp", [&] {
+      return draw_bed_figures(dir, m.bed.grains, s.amplitude_m, f, gamma);
+    });
+  return 0;
+}
+
+}  // namespace shakedem::cli

@@ -1,0 +1,360 @@
+// The bed's fill, its settling (pour, compaction, settle again) and the
+// cache of settled beds (docs/model.md, section 16.1).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <numbers>
+#include <numeric>
+#include <random>
+#include <sstream>
+
+#include "shakedem/base/atomic_file.hpp"
+#include "shakedem/engine/neighbor/spatial_order.hpp"
+#include "shakedem/experiment/bed/bed.hpp"
+#include "shakedem/experiment/bed/box.hpp"
+#include "shakedem/geometry/drive.hpp"
+
+namespace shakedem {
+
+namespace {
+
+// Uniform in [0, 1) from the top 53 bits: the same on every standard library
+// (std::uniform_real_distribution is not specified bit for bit).
+double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1p-53; }
+
+// The bed's grains are numbered in spatial order (engine/neighbor/spatial_order.hpp,
+// cells of one largest diameter): the threads' blocks are then slabs of the
+// bed, and neighbours are near each other in memory. Applied to the fill,
+// at every hand-over between settling phases and to the settled bed.
+std::vector<std::size_t> bed_order(int dim, const std::vector<double>& pos, const BedSpec& b) {
+  return spatial_order(dim, pos, 2.0 * b.radius_max_m);
+}
+
+// a[d * n + order[k]] -> a[d * n + k] for every component d.
+std::vector<double> permuted(const std::vector<double>& a, const std::vector<std::size_t>& order) {
+  const std::size_t n = order.size();
+  std::vector<double> out(a.size());
+  for (std::size_t base = 0; base < a.size(); base += n)
+    for (std::size_t k = 0; k < n; ++k) out[base + k] = a[base + order[k]];
+  return out;
+}
+
+// The grains of `s` (positions and radii) renumbered in bed_order.
+void order_spatially(SettledBed& s, const BedSpec& b) {
+  const std::vector<std::size_t> order = bed_order(s.dimension, s.pos, b);
+  s.pos = permuted(s.pos, order);
+  s.radius = permuted(s.radius, order);
+}
+
+double grain_mass(double r, double density) { return 4.0 / 3.0 * std::numbers::pi * r * r * r * density; }
+
+// Solid measure of a grain: area pi R^2 in 2D, volume (4/3) pi R^3 in 3D.
+double solid_measure(int dim, double r) {
+  return dim == 2 ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
+
+}  // namespace
+
+// --- fill --------------------------------------------------------------------
+
+SettledBed random_fill(const BedSpec& b) {
+  validate(b);
+  const int dim = b.dimension;
+  const std::size_t n = static_cast<std::size_t>(b.grains);
+  std::mt19937_64 rng(b.seed);
+  SettledBed s;
+  s.dimension = dim;
+  s.radius.resize(n);
+  double solid = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    s.radius[i] = b.radius_m + (b.radius_max_m - b.radius_m) * uniform01(rng);
+    solid += solid_measure(dim, s.radius[i]);
+  }
+  // The centres keep R_max from the side walls: the fill fraction refers to
+  // the region the grains can reach, (W - 2 R_max)^(D-1) x (H - 2 R_max).
+  const double side = b.width_m - 2.0 * b.radius_max_m;
+  const double footprint = dim == 2 ? side : side * side;
+  const double height = solid / (b.fill_fraction * footprint) + 2.0 * b.radius_max_m;
+  s.pos.assign(static_cast<std::size_t>(dim) * n, 0.0);
+  // Random sequential placement with rejection (O(n^2) per grain: fine for the
+  // beds this is for; the fill fraction 0.3 is far below jamming).
+  const std::int64_t max_tries = 100000;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = s.radius[i];
+    bool placed = false;
+    for (std::int64_t t = 0; t < max_tries && !placed; ++t) {
+      double p[3];
+      for (int d = 0; d < dim - 1; ++d) p[d] = r + (b.width_m - 2.0 * r) * uniform01(rng);
+      p[dim - 1] = r + (height - 2.0 * r) * uniform01(rng);
+      placed = true;
+      for (std::size_t j = 0; j < i && placed; ++j) {
+        double d2 = 0;
+        for (int d = 0; d < dim; ++d) {
+          const double dx = p[d] - s.pos[static_cast<std::size_t>(d) * n + j];
+          d2 += dx * dx;
+        }
+        const double rr = r + s.radius[j];
+        if (d2 <= rr * rr) placed = false;
+      }
+      if (placed)
+        for (int d = 0; d < dim; ++d) s.pos[static_cast<std::size_t>(d) * n + i] = p[d];
+    }
+    if (!placed)
+      throw ParameterError(fmt::format("bed.fill_fraction = {:g}: grain {} found no free place in {} tries",
+                                       b.fill_fraction, i, max_tries));
+  }
+  order_spatially(s, b);
+  return s;
+}
+
+// --- cache -------------------------------------------------------------------
+
+std::string bed_cache_key(const BedModel& m) {
+  const BedSpec& b = m.bed;
+  const ContactSpec& c = m.sim.contact;
+  // Hex floats: the exact bits, no rounding in the text.
+  const std::string text = fmt::format(
+      "format={} dim={} grains={} r={:a} rmax={:a} w={:a} young={:a} poisson={:a} density={:a} seed={} fill={:a} "
+      "ke={:a} check={:a} max={:a} normal={} tangential={} ad={:a} clamp={} k={:a} e={:a} gt={:a} mu={:a} dt={:a} "
+      "g={:a} integrator={} c0={:a} skin={:a}",
+      kBedCacheFormat, b.dimension, b.grains, b.radius_m, b.radius_max_m, b.width_m, b.material.young_pa,
+      b.material.poisson, b.material.density_kg_m3, b.seed, b.fill_fraction, b.settle_energy_fraction,
+      b.settle_check_s, b.settle_max_time_s, c.normal, c.tangential, c.dissipation_s, c.clamp_attractive,
+      c.stiffness_n_m, c.restitution, c.tangential_damping_kg_s, c.friction, m.sim.dt_s, m.sim.gravity_m_s2,
+      m.sim.integrator, m.sim.gear_c0, m.sim.skin_fraction);
+  // Keys added later are appended only where they matter, so older caches keep their names.
+  std::string extra =
+      c.tangential == CundallStrack::keyword ? fmt::format(" kt={:a}", c.tangential_stiffness_ratio) : "";
+  if (b.compaction_periods > 0)
+    extra += fmt::format(" compaction={} gc={:a} ac={:a}", b.compaction_periods, b.compaction_gamma,
+                         b.compaction_amplitude_m);
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64
+  for (unsigned char ch : text + extra) {
+    h ^= ch;
+    h *= 0x100000001b3ULL;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+std::filesystem::path bed_cache_path(const BedModel& m) {
+  return m.cache_dir / fmt::format("bed_{}d_{}_{}.txt", m.bed.dimension, m.bed.grains, bed_cache_key(m));
+}
+
+namespace {
+
+std::string cache_text(const SettledBed& s, const std::string& key) {
+  const std::size_t n = s.size();
+  std::string out = fmt::format(
+      "# shakedem settled bed (positions [m] and radius [m] per grain, hex floats: exact bits)\n"
+      "format {}\nkey {}\ndimension {}\ngrains {}\nsettle_time_s {:a}\nkinetic_energy_per_grain_j {:a}\n"
+      "max_speed_m_s {:a}\n",
+      kBedCacheFormat, key, s.dimension, n, s.settle_time_s, s.kinetic_energy_per_grain_j, s.max_speed_m_s);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < s.dimension; ++d)
+      fmt::format_to(std::back_inserter(out), "{:a} ", s.pos[static_cast<std::size_t>(d) * n + i]);
+    fmt::format_to(std::back_inserter(out), "{:a}\n", s.radius[i]);
+  }
+  return out;
+}
+
+// Reads a cache file; false if it is missing, from another format or key, or broken.
+bool read_cache(const std::filesystem::path& path, const BedModel& m, const std::string& key, SettledBed& s) {
+  std::ifstream in(path);
+  if (!in) return false;
+  std::string line, word;
+  std::getline(in, line);  // comment
+  auto field = [&](const char* name) -> std::string {
+    if (!std::getline(in, line)) return {};
+    std::istringstream ls(line);
+    std::string k, v;
+    ls >> k >> v;
+    return k == name ? v : std::string{};
+  };
+  if (field("format") != std::to_string(kBedCacheFormat)) return false;
+  if (field("key") != key) return false;
+  if (field("dimension") != std::to_string(m.bed.dimension)) return false;
+  if (field("grains") != std::to_string(m.bed.grains)) return false;
+  const std::string ts = field("settle_time_s"), ke = field("kinetic_energy_per_grain_j");
+  const std::string vmax = field("max_speed_m_s");
+  if (ts.empty() || ke.empty() || vmax.empty()) return false;
+  const int dim = m.bed.dimension;
+  const std::size_t n = static_cast<std::size_t>(m.bed.grains);
+  SettledBed out;
+  out.dimension = dim;
+  out.settle_time_s = std::strtod(ts.c_str(), nullptr);
+  out.kinetic_energy_per_grain_j = std::strtod(ke.c_str(), nullptr);
+  out.max_speed_m_s = std::strtod(vmax.c_str(), nullptr);
+  out.pos.assign(static_cast<std::size_t>(dim) * n, 0.0);
+  out.radius.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d <= dim; ++d) {
+      if (!(in >> word)) return false;
+      char* end = nullptr;
+      const double v = std::strtod(word.c_str(), &end);  // parses hex floats
+      if (end == word.c_str() || !std::isfinite(v)) return false;
+      if (d < dim) out.pos[static_cast<std::size_t>(d) * n + i] = v;
+      else out.radius[i] = v;
+    }
+  }
+  s = std::move(out);
+  return true;
+}
+
+
+// Translation only: a sphere spinning about its contact normal (a "drilling"
+// spin, e.g. about z on the floor) has no contact-point velocity, so no law
+// of the engine damps it (there is no torsional friction), and it does not
+// move the grain. Rotation does not count for "at rest".
+template <int D>
+double translational_kinetic_energy(const Simulation<D>& sim) {
+  double e = 0;
+  for (std::size_t i = 0; i < sim.size(); ++i) {
+    const Vec<D> v = sim.state().velocity(i);
+    e += 0.5 * sim.state().mass[i] * dot(v, v);
+  }
+  return e;
+}
+
+// f_c = sqrt(Gamma_c g / A_c) / (2 pi) [Hz]: the compaction's frequency.
+double compaction_frequency_hz(const BedSpec& b, double g) {
+  return std::sqrt(b.compaction_gamma * g / b.compaction_amplitude_m) / (2.0 * std::numbers::pi);
+}
+
+// The compaction must be resolved by the time step and end in reasonable time
+// (checked before anything is settled).
+void check_compaction(const BedModel& m) {
+  const BedSpec& b = m.bed;
+  if (b.compaction_periods <= 0) return;
+  const double f = compaction_frequency_hz(b, m.sim.gravity_m_s2);
+  const double period_s = 1.0 / f;
+  if (!(period_s >= 50.0 * m.sim.dt_s))
+    parameter_fail("bed.compaction_amplitude_m", b.compaction_amplitude_m, "m",
+                   fmt::format("gives a compaction period of {:.3g} s at Gamma = {:g}, below 50 time steps of {:g} s: "
+                               "raise the amplitude (--compaction-amplitude) or lower --compaction-gamma",
+                               period_s, b.compaction_gamma, m.sim.dt_s));
+  if (!(b.compaction_periods * period_s <= b.settle_max_time_s))
+    parameter_fail("bed.compaction_periods", b.compaction_periods, "",
+                   fmt::format("take {:.3g} s at {:.3g} Hz, beyond settle_max_time_s = {:g} s (--settle-max-time)",
+                               b.compaction_periods * period_s, f, b.settle_max_time_s));
+}
+
+// Runs `sim` until the translational kinetic energy per grain is below
+// `threshold` [J] (checked every b.settle_check_s) and t >= min_time_s [s]
+// of this simulation's time; false if b.settle_max_time_s passes first.
+// `ke` gets the last value checked [J].
+template <int D>
+bool run_until_at_rest(Simulation<D>& sim, const BedSpec& b, double threshold, double min_time_s, double& ke) {
+  const double n = static_cast<double>(sim.size());
+  const std::int64_t every = std::max<std::int64_t>(1, sim.steps_for(b.settle_check_s));
+  const std::int64_t max_steps = sim.steps_for(b.settle_max_time_s);
+  ke = INFINITY;
+  bool settled = false;
+  sim.run_every(max_steps, every, [&](const Simulation<D>& s) {
+    if (s.step_count() % every != 0) return true;  // the last step
+    ke = translational_kinetic_energy(s) / n;
+    settled = s.time() >= min_time_s && ke < threshold;
+    return !settled;
+  });
+  return settled;
+}
+
+template <int D>
+[[noreturn]] void not_settled(const Simulation<D>& sim, const BedSpec& b, double threshold, double ke,
+                              const char* phase) {
+  std::size_t fastest = 0;
+  double vmax = 0;
+  for (std::size_t i = 0; i < sim.size(); ++i)
+    if (const double v = norm(sim.state().velocity(i)); v > vmax) vmax = v, fastest = i;
+  throw SimulationError(fmt::format(
+      "bed: not settled ({}) within settle_max_time_s = {:g} s (--settle-max-time, per phase): kinetic energy per grain {:.3g} J = "
+      "{:.3g} m g R, threshold {:g} m g R (--settle-energy); fastest grain {} at height {:.4g} m, {:.3g} m/s "
+      "(slow impacts are nearly elastic with Hertz-Brilliantov, and rolling spheres lose little energy)",
+      phase, b.settle_max_time_s, ke, ke / (threshold / b.settle_energy_fraction), b.settle_energy_fraction, fastest,
+      sim.state().position(fastest)[D - 1], vmax));
+}
+
+// A new simulation of the box with floor drive `floor`, continuing from the
+// grains of `from` (positions, velocities, angular velocities), initialized.
+template <int D>
+std::unique_ptr<Simulation<D>> continue_in(const Simulation<D>& from, const BedModel& m, const SimulationOptions& so,
+                                           const Drive& floor) {
+  auto to = std::make_unique<Simulation<D>>(so, std::vector<Material>{m.bed.material});
+  add_box<D>(*to, m.bed.width_m, floor);
+  const State<D>& s = from.state();
+  for (const std::size_t i : bed_order(D, s.pos, m.bed))
+    to->add_particle(s.position(i), s.radius[i], 0, s.velocity(i), s.angular_velocity(i), InertiaShape::sphere);
+  to->initialize();
+  return to;
+}
+
+template <int D>
+SettledBed settle_in(const BedModel& m, SettledBed fill) {
+  const BedSpec& b = m.bed;
+  SimulationOptions so = m.sim;
+  so.report_restitution = false;
+  const double g = m.sim.gravity_m_s2;
+  const double threshold = b.settle_energy_fraction * grain_mass(b.radius_m, b.material.density_kg_m3) * g * b.radius_m;
+  double top = 0;
+  for (std::size_t i = 0; i < fill.size(); ++i) top = std::max(top, fill.z(i) + fill.radius[i]);
+  const double t_fall = std::sqrt(2.0 * top / g);
+  // 1. The fill falls and comes to rest.
+  auto sim = std::make_unique<Simulation<D>>(so, std::vector<Material>{b.material});
+  add_box<D>(*sim, b.width_m, Drive{});
+  add_grains<D>(*sim, fill);
+  sim->initialize();
+  double ke = INFINITY;
+  if (!run_until_at_rest(*sim, b, threshold, t_fall, ke)) not_settled(*sim, b, threshold, ke, "the poured fill");
+  double settle_time = sim->time();
+  // 2. Compaction: the floor wiggles, s = A_c (1 - cos w_c t) (from rest to
+  // rest in each period), for compaction_periods at Gamma_c = A_c w_c^2 / g,
+  // then a fixed floor again until the grains are at rest.
+  if (b.compaction_periods > 0) {
+    DriveSpec ds;
+    ds.kind = "wiggle";
+    ds.amplitude_m = b.compaction_amplitude_m;
+    ds.frequency_hz = compaction_frequency_hz(b, g);
+    sim = continue_in(*sim, m, so, Drive(ds));
+    sim->run(sim->steps_for(b.compaction_periods / ds.frequency_hz));
+    settle_time += sim->time();
+    sim = continue_in(*sim, m, so, Drive{});
+    if (!run_until_at_rest(*sim, b, threshold, 0.0, ke)) not_settled(*sim, b, threshold, ke, "after the compaction");
+    settle_time += sim->time();
+  }
+  SettledBed out;
+  out.dimension = D;
+  out.pos = sim->state().pos;
+  out.radius = sim->state().radius;
+  order_spatially(out, b);
+  out.settle_time_s = settle_time;
+  out.kinetic_energy_per_grain_j = ke;
+  for (std::size_t i = 0; i < sim->size(); ++i)
+    out.max_speed_m_s = std::max(out.max_speed_m_s, norm(sim->state().velocity(i)));
+  return out;
+}
+
+}  // namespace
+
+SettledBed settle_bed(const BedModel& m) {
+  validate(m.bed);
+  check_compaction(m);
+  const std::string key = bed_cache_key(m);
+  const std::filesystem::path path = bed_cache_path(m);
+  SettledBed s;
+  if (read_cache(path, m, key, s)) {
+    s.from_cache = true;
+    s.cache_file = path;
+    return s;
+  }
+  SettledBed fill = random_fill(m.bed);
+  s = m.bed.dimension == 3 ? settle_in<3>(m, std::move(fill)) : settle_in<2>(m, std::move(fill));
+  make_output_dir(m.cache_dir, "--cache-dir");
+  write_file_atomically(path, cache_text(s, key));
+  s.cache_file = path;
+  s.from_cache = false;
+  return s;
+}
+
+}  // namespace shakedem
