@@ -144,7 +144,18 @@ namespace {
 // Settles the bed or loads it, saying which (stderr).
 SettledBed settled_bed_logged(const BedModel& m) {
   const auto t0 = std::chrono::steady_clock::now();
-  SettledBed b = settle_bed(m);
+  SettleReporter progress;
+  progress.report = [](const SettleProgress& p) {
+    if (std::isnan(p.kinetic_energy_mgr))
+      fmt::print(stderr, "bed: settling, {}: {:.0f} s wall, {:.4g} of {:.4g} s simulated\n", p.phase, p.wall_s,
+                 p.simulated_s, p.phase_max_s);
+    else
+      fmt::print(stderr,
+                 "bed: settling, {}: {:.0f} s wall, {:.4g} of at most {:.4g} s simulated, kinetic energy per grain "
+                 "{:.3g} m g R (at rest below {:g})\n",
+                 p.phase, p.wall_s, p.simulated_s, p.phase_max_s, p.kinetic_energy_mgr, p.threshold_mgr);
+  };
+  SettledBed b = settle_bed(m, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double r = m.bed.radius_m;
   const double mgr = 4.0 / 3.0 * std::numbers::pi * r * r * r * m.bed.material.density_kg_m3 * m.sim.gravity_m_s2 * r;

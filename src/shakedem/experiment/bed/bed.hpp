@@ -90,10 +90,25 @@ struct SettledBed {
 std::string bed_cache_key(const BedModel& m);
 std::filesystem::path bed_cache_path(const BedModel& m);
 
+// Where a settling is, for a progress line: handed out about every
+// `every_s` seconds of wall time while a phase lasts.
+struct SettleProgress {
+  const char* phase = "";          // "the poured fill", "the compaction", "after the compaction"
+  double wall_s = 0;               // wall time since the settling began [s]
+  double simulated_s = 0;          // simulated time of this phase so far [s]
+  double phase_max_s = 0;          // its bound (settle_max_time_s, or the compaction's length) [s]
+  double kinetic_energy_mgr = 0;   // translational kinetic energy per grain / (m g R) [-] (NaN: not measured)
+  double threshold_mgr = 0;        // the settled criterion, settle_energy_fraction [-]
+};
+struct SettleReporter {
+  std::function<void(const SettleProgress&)> report;  // empty: silent
+  double every_s = 2.0;                                // [s] of wall time
+};
+
 // The settled bed of `m`: loaded from the cache if the file is there, else
 // filled, settled and saved (temporary file + rename). Throws ParameterError
 // for a bad spec or dt, SimulationError when it does not settle in time.
-SettledBed settle_bed(const BedModel& m);
+SettledBed settle_bed(const BedModel& m, const SettleReporter& progress = {});
 
 // Random, non-overlapping initial placement (zero velocity): the same numbers
 // on every platform (own mapping of the mt19937_64 bits to [0, 1)). The

@@ -1,6 +1,7 @@
 // The bed's fill, its settling (pour, compaction, settle again) and the
 // cache of settled beds (docs/model.md, section 16.1).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -245,8 +246,28 @@ void check_compaction(const BedModel& m) {
 // `threshold` [J] (checked every b.settle_check_s) and t >= min_time_s [s]
 // of this simulation's time; false if b.settle_max_time_s passes first.
 // `ke` gets the last value checked [J].
+// The progress line of one settling: reports at most every `every_s` of wall time.
+class Progress {
+ public:
+  Progress(const SettleReporter& r, double mgr, double fraction) : r_(r), mgr_(mgr), fraction_(fraction) {}
+  void at(const char* phase, double simulated_s, double phase_max_s, double ke_per_grain) {
+    if (!r_.report) return;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    if (wall < next_) return;
+    next_ = wall + r_.every_s;
+    r_.report({phase, wall, simulated_s, phase_max_s, ke_per_grain / mgr_, fraction_});
+  }
+
+ private:
+  const SettleReporter& r_;
+  double mgr_, fraction_;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  double next_ = 0;  // the first report after every_s, not at once
+};
+
 template <int D>
-bool run_until_at_rest(Simulation<D>& sim, const BedSpec& b, double threshold, double min_time_s, double& ke) {
+bool run_until_at_rest(Simulation<D>& sim, const BedSpec& b, double threshold, double min_time_s, double& ke,
+                       Progress& progress, const char* phase) {
   const double n = static_cast<double>(sim.size());
   const std::int64_t every = std::max<std::int64_t>(1, sim.steps_for(b.settle_check_s));
   const std::int64_t max_steps = sim.steps_for(b.settle_max_time_s);
@@ -256,6 +277,7 @@ bool run_until_at_rest(Simulation<D>& sim, const BedSpec& b, double threshold, d
     if (s.step_count() % every != 0) return true;  // the last step
     ke = translational_kinetic_energy(s) / n;
     settled = s.time() >= min_time_s && ke < threshold;
+    progress.at(phase, s.time(), b.settle_max_time_s, ke);
     return !settled;
   });
   return settled;
@@ -291,12 +313,14 @@ std::unique_ptr<Simulation<D>> continue_in(const Simulation<D>& from, const BedM
 }
 
 template <int D>
-SettledBed settle_in(const BedModel& m, SettledBed fill) {
+SettledBed settle_in(const BedModel& m, SettledBed fill, const SettleReporter& reporter) {
   const BedSpec& b = m.bed;
   SimulationOptions so = m.sim;
   so.report_restitution = false;
   const double g = m.sim.gravity_m_s2;
-  const double threshold = b.settle_energy_fraction * grain_mass(b.radius_m, b.material.density_kg_m3) * g * b.radius_m;
+  const double mgr = grain_mass(b.radius_m, b.material.density_kg_m3) * g * b.radius_m;
+  const double threshold = b.settle_energy_fraction * mgr;
+  Progress progress(reporter, mgr, b.settle_energy_fraction);
   double top = 0;
   for (std::size_t i = 0; i < fill.size(); ++i) top = std::max(top, fill.z(i) + fill.radius[i]);
   const double t_fall = std::sqrt(2.0 * top / g);
@@ -306,7 +330,8 @@ SettledBed settle_in(const BedModel& m, SettledBed fill) {
   add_grains<D>(*sim, fill);
   sim->initialize();
   double ke = INFINITY;
-  if (!run_until_at_rest(*sim, b, threshold, t_fall, ke)) not_settled(*sim, b, threshold, ke, "the poured fill");
+  if (!run_until_at_rest(*sim, b, threshold, t_fall, ke, progress, "the poured fill"))
+    not_settled(*sim, b, threshold, ke, "the poured fill");
   double settle_time = sim->time();
   // 2. Compaction: the floor wiggles, s = A_c (1 - cos w_c t) (from rest to
   // rest in each period), for compaction_periods at Gamma_c = A_c w_c^2 / g,
@@ -317,10 +342,16 @@ SettledBed settle_in(const BedModel& m, SettledBed fill) {
     ds.amplitude_m = b.compaction_amplitude_m;
     ds.frequency_hz = compaction_frequency_hz(b, g);
     sim = continue_in(*sim, m, so, Drive(ds));
-    sim->run(sim->steps_for(b.compaction_periods / ds.frequency_hz));
+    const double length = b.compaction_periods / ds.frequency_hz;
+    const std::int64_t check = std::max<std::int64_t>(1, sim->steps_for(b.settle_check_s));
+    sim->run_every(sim->steps_for(length), check, [&](const Simulation<D>& s) {
+      progress.at("the compaction", s.time(), length, NAN);
+      return true;
+    });
     settle_time += sim->time();
     sim = continue_in(*sim, m, so, Drive{});
-    if (!run_until_at_rest(*sim, b, threshold, 0.0, ke)) not_settled(*sim, b, threshold, ke, "after the compaction");
+    if (!run_until_at_rest(*sim, b, threshold, 0.0, ke, progress, "after the compaction"))
+      not_settled(*sim, b, threshold, ke, "after the compaction");
     settle_time += sim->time();
   }
   SettledBed out;
@@ -337,7 +368,7 @@ SettledBed settle_in(const BedModel& m, SettledBed fill) {
 
 }  // namespace
 
-SettledBed settle_bed(const BedModel& m) {
+SettledBed settle_bed(const BedModel& m, const SettleReporter& progress) {
   validate(m.bed);
   check_compaction(m);
   const std::string key = bed_cache_key(m);
@@ -349,7 +380,7 @@ SettledBed settle_bed(const BedModel& m) {
     return s;
   }
   SettledBed fill = random_fill(m.bed);
-  s = m.bed.dimension == 3 ? settle_in<3>(m, std::move(fill)) : settle_in<2>(m, std::move(fill));
+  s = m.bed.dimension == 3 ? settle_in<3>(m, std::move(fill), progress) : settle_in<2>(m, std::move(fill), progress);
   make_output_dir(m.cache_dir, "--cache-dir");
   write_file_atomically(path, cache_text(s, key));
   s.cache_file = path;
