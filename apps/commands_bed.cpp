@@ -142,18 +142,17 @@ BedOnsetOptions BedOptions::onset(const Scenario& s, const ScenarioOptions& so) 
 namespace {
 
 // Settles the bed or loads it, saying which (stderr).
-SettledBed settled_bed_logged(const BedModel& m) {
+SettledBed settled_bed_logged(const BedModel& m, const std::atomic<bool>* cancel) {
   const auto t0 = std::chrono::steady_clock::now();
   SettleReporter progress;
+  progress.cancel = cancel;
   progress.report = [](const SettleProgress& p) {
-    if (std::isnan(p.kinetic_energy_mgr))
-      fmt::print(stderr, "bed: settling, {}: {:.0f} s wall, {:.4g} of {:.4g} s simulated\n", p.phase, p.wall_s,
-                 p.simulated_s, p.phase_max_s);
-    else
-      fmt::print(stderr,
-                 "bed: settling, {}: {:.0f} s wall, {:.4g} of at most {:.4g} s simulated, kinetic energy per grain "
-                 "{:.3g} m g R (at rest below {:g})\n",
-                 p.phase, p.wall_s, p.simulated_s, p.phase_max_s, p.kinetic_energy_mgr, p.threshold_mgr);
+    fmt::print(stderr,
+               "bed: settling, {} ({}/{}): {:.0f} s wall, {:.4g} of {} {:.4g} s simulated, kinetic energy per grain "
+               "{:.3g} m g R (at rest below {:g}), fastest grain {:.3g} m/s\n",
+               p.phase, p.phase_index, p.phases, p.wall_s, p.simulated_s,
+               std::string_view(p.phase) == "compaction" ? "its" : "at most", p.phase_max_s, p.kinetic_energy_mgr,
+               p.threshold_mgr, p.max_speed_m_s);
   };
   SettledBed b = settle_bed(m, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -216,6 +215,7 @@ static Scenario bed_scenario_used(const Scenario& s, const BedModel& m, const Be
   used.dt_given = true;
   used.bed_onset = o;
   used.bed_onset.cancel = nullptr;
+  used.bed_onset.on_run = nullptr;
   used.restitution = 0.0;  // already converted into contact.dissipation_s
   return used;
 }
@@ -224,11 +224,19 @@ int Commands::onset_bed(const Scenario& s) {
   const BedModel m = onset_bed_.model(s, onset_sc_);
   BedOnsetOptions o = onset_bed_.onset(s, onset_sc_);
   o.cancel = &interrupted_;
+  const double g = m.sim.gravity_m_s2;
+  const auto t_search = std::chrono::steady_clock::now();
+  o.on_run = [&](const BedOnsetRun& run) {  // each run as it ends (the search takes minutes on big beds)
+    fmt::print(stderr, "bed: onset search, f = {:.4f} Hz, Gamma = {:.4f}: {} (airborne fraction max {:.3f}); {:.0f} s wall\n",
+               run.frequency_hz, drive_gamma(s.amplitude_m, run.frequency_hz, g), run.fluidized ? "fluidized" : "at rest",
+               run.max_airborne_fraction,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t_search).count());
+  };
   const bool out = onset_bed_.o_out && onset_bed_.o_out->count() > 0;
   const std::filesystem::path dir(onset_bed_.out_dir);
   if (out) make_output_dir(dir, "--out");  // before the search: a bad folder fails at once
   if (out) write_file_atomically(dir / "scenario.toml", to_toml(bed_scenario_used(s, m, o)));
-  const SettledBed b = settled_bed_logged(m);
+  const SettledBed b = settled_bed_logged(m, &interrupted_);
   const auto t0 = std::chrono::steady_clock::now();
   const BedOnsetResult r = find_bed_onset(m, b, s.amplitude_m, o);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -307,10 +315,22 @@ int Commands::run_bed_series(const Scenario& s) {
   Scenario used = bed_scenario_used(s, m, o);
   used.bed_run.frequency_hz = f;
   write_file_atomically(dir / "scenario.toml", to_toml(used));
-  const SettledBed b = settled_bed_logged(m);
+  const SettledBed b = settled_bed_logged(m, &interrupted_);
   std::optional<VtkSeries> vtk;
   BedRunOptions ro;
   ro.cancel = &interrupted_;
+  const auto t_run = std::chrono::steady_clock::now();
+  auto last_line = t_run;
+  ro.on_period = [&](const BedPeriod& p) {  // a progress line every 5 s of wall time
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_line).count() < 5.0) return;
+    last_line = now;
+    fmt::print(stderr,
+               "bed: running, period {}: {:.0f} s wall, {:.4g} of {:.4g} s simulated, expansion {:.3g} m, granular "
+               "temperature {:.3g} m^2/s^2, top layer airborne {:.2f} of the period\n",
+               p.period, std::chrono::duration<double>(now - t_run).count(), p.t_end_s, duration, p.expansion_m,
+               p.temperature_m2_s2, p.airborne_fraction);
+  };
   if (run_vtk_) {
     vtk.emplace(dir, "bed");
     ro.frame_every_s = run_vtk_interval_s_;

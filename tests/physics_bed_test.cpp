@@ -107,8 +107,9 @@ TEST(Bed, EqualDiscsPackBetweenRandomLooseAndHexagonal) {
 }
 
 // Compaction does something: the compacted default bed sits lower than the
-// same fill poured (vibration packs it; measured 0.12-0.66 mm lower for three
-// round-offs), and its settling took the 20 compaction periods more.
+// same fill poured (vibration packs it; measured 0.11 mm lower with the pouring
+// protocol, 0.12-0.66 mm with earlier settlings and round-offs), and its
+// settling took at least the 20 compaction periods and the check.
 TEST(Bed, CompactionLowersTheBed) {
   const SettledBed& compacted = default_settled();
   BedModel m = shakedem::default_bed_model();
@@ -122,7 +123,9 @@ TEST(Bed, CompactionLowersTheBed) {
   EXPECT_LT(zc, zp);
   const BedModel d = shakedem::default_bed_model();
   const double fc = std::sqrt(d.bed.compaction_gamma * d.sim.gravity_m_s2 / d.bed.compaction_amplitude_m) / (2 * M_PI);
-  EXPECT_GE(compacted.settle_time_s, poured.settle_time_s + d.bed.compaction_periods / fc - 1e-9);
+  // Each bed relaxes and is checked on its own (docs/model.md 16.1): the
+  // compacted one spent at least the compaction and the check.
+  EXPECT_GE(compacted.settle_time_s, d.bed.compaction_periods / fc + d.bed.check_time_s - 1e-9);
 }
 
 // A size distribution (radii uniform in [R, 1.4 R], the usual ratio that

@@ -68,6 +68,14 @@ struct SimulationOptions {
   // cell_list from it on), all_pairs, cell_list. Same pairs, same order, same
   // results; only the cost of a rebuild differs.
   std::string pair_search = "auto";
+  // Background viscous damping c [1/s] from time drag_from_s [s] on: every
+  // grain also feels F = -m c v and T = -I c w (0: none, the default and the
+  // physics of every run). For preparing packings only (a bed's pour and
+  // relaxation, docs/model.md 16.1), as LAMMPS' fix viscous or the "global
+  // damping" of DEM codes: it changes no static equilibrium (it vanishes at
+  // rest), only how fast one is reached. Requires c dt <= max_dt_fraction.
+  double drag_per_s = 0.0;
+  double drag_from_s = 0.0;
 };
 
 // What initialize() reports (and what a user should read before a long run).

@@ -57,6 +57,11 @@ class Simulation {
     require_open_range("max_dt_fraction", opt_.max_dt_fraction, "", 0.0, 1.0);
     require_open_range("max_overlap_fraction", opt_.max_overlap_fraction, "", 0.0, 1.0);
     require_positive("skin_fraction", opt_.skin_fraction, "");
+    require_non_negative("drag_per_s", opt_.drag_per_s, "1/s");
+    if (!(opt_.drag_per_s * opt_.dt_s <= opt_.max_dt_fraction))
+      parameter_fail("drag_per_s", opt_.drag_per_s, "1/s",
+                     fmt::format("times dt_s = {:g} s must be <= {:g}", opt_.dt_s, opt_.max_dt_fraction));
+    require_finite("drag_from_s", opt_.drag_from_s, "s");
     if (opt_.threads < 0)
       parameter_fail("threads", opt_.threads, "", "must be an integer >= 0 (0: all cores, 1: serial, n: n threads)");
     if (opt_.rebalance_every < 0)
@@ -130,7 +135,7 @@ class Simulation {
           "the explicit step would be unstable); dt / damping time = {:.3g}",
           opt_.dt_s, opt_.max_dt_fraction, report_.damping_time_s, report_.dt_over_damping_time));
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_kin_[w] = walls_[w].drive.at(time_);
-    axial_ = opt_.axial_fast_path && detect_axial();
+    axial_ = opt_.axial_fast_path && opt_.drag_per_s == 0.0 && detect_axial();  // the 1D kernels have no drag
     rebuild_pairs();
     chain_ = axial_ && opt_.chain_fast_path && detect_chain();
     if (chain_) setup_chain();
@@ -262,6 +267,7 @@ class Simulation {
   template <class AfterBlock>
   void compute_forces(double t, AfterBlock&& after_block) {
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_kin_[w] = walls_[w].drive.at(t);
+    drag_ = t >= opt_.drag_from_s ? opt_.drag_per_s : 0.0;
     if (chain_) {
       std::visit([this](const auto& nl) { chain_contact_loop(nl); }, normal_);
       check_sanity(t);
@@ -534,6 +540,7 @@ class Simulation {
 
   bool initialized_ = false;
   bool axial_ = false;
+  double drag_ = 0.0;  // drag_per_s once t >= drag_from_s, else 0 [1/s]
   bool chain_ = false;
   std::vector<double> chain_rho_, chain_m_eff_, chain_inv_rmin_;  // chain mode: pair (k, k+1)
   std::vector<double> chain_fn_, weight_;

@@ -153,6 +153,12 @@ template <class NL, class TL>
     for (std::size_t i = a; i < e; ++i) s_.force[d * n + i] = s_.mass[i] * gravity_[d];
   for (int d = 0; d < kR; ++d)
     for (std::size_t i = a; i < e; ++i) s_.torque[d * n + i] = 0.0;
+  if (const double c = drag_; c > 0.0) {  // background damping (SimulationOptions::drag_per_s)
+    for (int d = 0; d < D; ++d)
+      for (std::size_t i = a; i < e; ++i) s_.force[d * n + i] -= c * s_.mass[i] * s_.vel[d * n + i];
+    for (int d = 0; d < kR; ++d)
+      for (std::size_t i = a; i < e; ++i) s_.torque[d * n + i] = -c * s_.inertia[i] * s_.angvel[d * n + i];
+  }
   if (block != kSerial) add_incoming(block);
   const std::size_t k0 = pair_row_[a], k1 = pair_row_[e];
   std::uint32_t* const hit = touching_.data() + k0;

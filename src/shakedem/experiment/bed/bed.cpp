@@ -51,6 +51,9 @@ void validate(const BedSpec& b) {
   require_positive("bed.settle_energy_fraction", b.settle_energy_fraction, "");
   require_positive("bed.settle_check_s", b.settle_check_s, "s");
   require_positive("bed.settle_max_time_s", b.settle_max_time_s, "s");
+  require_non_negative("bed.pour_drag_per_s", b.pour_drag_per_s, "1/s");
+  require_non_negative("bed.relax_drag_per_s", b.relax_drag_per_s, "1/s");
+  require_non_negative("bed.check_time_s", b.check_time_s, "s");
   if (b.compaction_periods < 0)
     parameter_fail("bed.compaction_periods", b.compaction_periods, "", "must be an integer >= 0 (0: no compaction)");
   if (b.compaction_periods > 0) {
@@ -378,6 +381,7 @@ BedOnsetResult find_bed_onset(const BedModel& m, const SettledBed& settled, doub
     BedOnsetRun r = observe_bed(m, settled, amplitude_m, f, opt);
     res.runs.push_back(r);
     res.steps += r.steps;
+    if (opt.on_run) opt.on_run(r);
     return r;
   };
   double lo = kNaN, hi = kNaN;

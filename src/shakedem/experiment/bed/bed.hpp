@@ -25,9 +25,9 @@
 namespace shakedem {
 
 // Bump when the fill, the settling or the cache layout changes: old cache
-// files then no longer match and are settled anew. (5: grains numbered in
-// spatial order.)
-inline constexpr int kBedCacheFormat = 5;
+// files then no longer match and are settled anew. (6: the pouring protocol,
+// pour / compaction / relax / check.)
+inline constexpr int kBedCacheFormat = 6;
 
 struct BedSpec {
   int dimension = 2;               // 2: discs in the x-y plane (y up); 3: spheres (z up)
@@ -55,6 +55,17 @@ struct BedSpec {
   int compaction_periods = 20;
   double compaction_gamma = 2.0;          // Gamma_c [-], > 1
   double compaction_amplitude_m = 1e-3;   // A_c [m]
+  // The pouring protocol (docs/model.md 16.1). Pour: cundall_strack (static
+  // friction, with the scenario's mu, gamma_t and kappa) and background
+  // damping pour_drag_per_s from the fill's free-fall time on, until at rest.
+  // Relax (after the compaction, if any): the scenario's law with damping
+  // relax_drag_per_s until at rest; a law without static friction
+  // (haff_werner, frictionless) relaxes as frictionless, which has the same
+  // equilibria (its tangential force vanishes at rest). Check: the scenario's
+  // own law, no damping, at rest for at least check_time_s.
+  double pour_drag_per_s = 10.0;   // [1/s]: a terminal speed g / c of about 1 m/s
+  double relax_drag_per_s = 30.0;  // [1/s]: about critical for the gravity modes, 2 sqrt(g / d) = 31 1/s at d = 1 cm
+  double check_time_s = 0.1;       // [s]
 };
 
 // Refuses a bad spec naming the key (ParameterError, exit 2).
@@ -93,16 +104,19 @@ std::filesystem::path bed_cache_path(const BedModel& m);
 // Where a settling is, for a progress line: handed out about every
 // `every_s` seconds of wall time while a phase lasts.
 struct SettleProgress {
-  const char* phase = "";          // "the poured fill", "the compaction", "after the compaction"
+  const char* phase = "";          // "pour", "compaction", "relax", "check"
+  int phase_index = 0, phases = 0; // this phase's number (from 1) and how many there are
   double wall_s = 0;               // wall time since the settling began [s]
   double simulated_s = 0;          // simulated time of this phase so far [s]
   double phase_max_s = 0;          // its bound (settle_max_time_s, or the compaction's length) [s]
   double kinetic_energy_mgr = 0;   // translational kinetic energy per grain / (m g R) [-] (NaN: not measured)
   double threshold_mgr = 0;        // the settled criterion, settle_energy_fraction [-]
+  double max_speed_m_s = 0;        // the fastest grain [m/s]
 };
 struct SettleReporter {
   std::function<void(const SettleProgress&)> report;  // empty: silent
   double every_s = 2.0;                                // [s] of wall time
+  const std::atomic<bool>* cancel = nullptr;           // set -> Cancelled at the next check
 };
 
 // The settled bed of `m`: loaded from the cache if the file is there, else
@@ -195,6 +209,15 @@ BedRunResult write_bed_series(const BedModel& m, const SettledBed& settled, cons
 
 // --- onset of surface fluidization ------------------------------------------
 
+struct BedOnsetRun {
+  double frequency_hz = 0;
+  bool fluidized = false;
+  double max_airborne_fraction = 0;  // over the observed periods
+  double max_expansion_m = 0;        // over the observed periods [m]
+  double max_temperature_m2_s2 = 0;  // [m^2/s^2]
+  std::int64_t steps = 0;
+};
+
 struct BedOnsetOptions {
   double fmin_hz = 10.0, fmax_hz = 30.0;  // search range [Hz]
   double scan_step_hz = 2.0;              // upward scan step [Hz]
@@ -208,17 +231,10 @@ struct BedOnsetOptions {
   double airborne_threshold = 0.05;
   int samples_per_period = 200;
   const std::atomic<bool>* cancel = nullptr;  // set -> Cancelled
+  std::function<void(const BedOnsetRun&)> on_run;  // each search run when it ends (progress)
   void validate() const;
 };
 
-struct BedOnsetRun {
-  double frequency_hz = 0;
-  bool fluidized = false;
-  double max_airborne_fraction = 0;  // over the observed periods
-  double max_expansion_m = 0;        // over the observed periods [m]
-  double max_temperature_m2_s2 = 0;  // [m^2/s^2]
-  std::int64_t steps = 0;
-};
 
 struct BedOnsetResult {
   double amplitude_m = 0;

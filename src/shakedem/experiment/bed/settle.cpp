@@ -126,12 +126,12 @@ std::string bed_cache_key(const BedModel& m) {
       b.settle_check_s, b.settle_max_time_s, c.normal, c.tangential, c.dissipation_s, c.clamp_attractive,
       c.stiffness_n_m, c.restitution, c.tangential_damping_kg_s, c.friction, m.sim.dt_s, m.sim.gravity_m_s2,
       m.sim.integrator, m.sim.gear_c0, m.sim.skin_fraction);
-  // Keys added later are appended only where they matter, so older caches keep their names.
-  std::string extra =
-      c.tangential == CundallStrack::keyword ? fmt::format(" kt={:a}", c.tangential_stiffness_ratio) : "";
+  // kt always: the pour uses cundall_strack whatever the scenario's law.
+  std::string extra = fmt::format(" kt={:a}", c.tangential_stiffness_ratio);
   if (b.compaction_periods > 0)
     extra += fmt::format(" compaction={} gc={:a} ac={:a}", b.compaction_periods, b.compaction_gamma,
                          b.compaction_amplitude_m);
+  extra += fmt::format(" pdrag={:a} rdrag={:a} hold={:a}", b.pour_drag_per_s, b.relax_drag_per_s, b.check_time_s);
   std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64
   for (unsigned char ch : text + extra) {
     h ^= ch;
@@ -249,25 +249,43 @@ void check_compaction(const BedModel& m) {
 // The progress line of one settling: reports at most every `every_s` of wall time.
 class Progress {
  public:
-  Progress(const SettleReporter& r, double mgr, double fraction) : r_(r), mgr_(mgr), fraction_(fraction) {}
-  void at(const char* phase, double simulated_s, double phase_max_s, double ke_per_grain) {
+  Progress(const SettleReporter& r, double mgr, double fraction, int phases) : r_(r), mgr_(mgr) {
+    p_.threshold_mgr = fraction;
+    p_.phases = phases;
+  }
+  void begin(const char* phase) {
+    p_.phase = phase;
+    ++p_.phase_index;
+  }
+  // At a check of the settling (every settle_check_s simulated): Ctrl-C, then
+  // a report if every_s of wall time passed since the last.
+  template <int D>
+  void at(const Simulation<D>& s, double phase_max_s, double ke_per_grain) {
+    if (r_.cancel && r_.cancel->load(std::memory_order_relaxed)) throw Cancelled{};
     if (!r_.report) return;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
     if (wall < next_) return;
     next_ = wall + r_.every_s;
-    r_.report({phase, wall, simulated_s, phase_max_s, ke_per_grain / mgr_, fraction_});
+    p_.wall_s = wall;
+    p_.simulated_s = s.time();
+    p_.phase_max_s = phase_max_s;
+    p_.kinetic_energy_mgr = ke_per_grain / mgr_;
+    p_.max_speed_m_s = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) p_.max_speed_m_s = std::max(p_.max_speed_m_s, norm(s.state().velocity(i)));
+    r_.report(p_);
   }
 
  private:
   const SettleReporter& r_;
-  double mgr_, fraction_;
+  double mgr_;
+  SettleProgress p_;
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   double next_ = 0;  // the first report after every_s, not at once
 };
 
 template <int D>
 bool run_until_at_rest(Simulation<D>& sim, const BedSpec& b, double threshold, double min_time_s, double& ke,
-                       Progress& progress, const char* phase) {
+                       Progress& progress) {
   const double n = static_cast<double>(sim.size());
   const std::int64_t every = std::max<std::int64_t>(1, sim.steps_for(b.settle_check_s));
   const std::int64_t max_steps = sim.steps_for(b.settle_max_time_s);
@@ -277,7 +295,7 @@ bool run_until_at_rest(Simulation<D>& sim, const BedSpec& b, double threshold, d
     if (s.step_count() % every != 0) return true;  // the last step
     ke = translational_kinetic_energy(s) / n;
     settled = s.time() >= min_time_s && ke < threshold;
-    progress.at(phase, s.time(), b.settle_max_time_s, ke);
+    progress.at(s, b.settle_max_time_s, ke);
     return !settled;
   });
   return settled;
@@ -293,7 +311,8 @@ template <int D>
   throw SimulationError(fmt::format(
       "bed: not settled ({}) within settle_max_time_s = {:g} s (--settle-max-time, per phase): kinetic energy per grain {:.3g} J = "
       "{:.3g} m g R, threshold {:g} m g R (--settle-energy); fastest grain {} at height {:.4g} m, {:.3g} m/s "
-      "(slow impacts are nearly elastic with Hertz-Brilliantov, and rolling spheres lose little energy)",
+      "(slow impacts are nearly elastic with Hertz-Brilliantov, rolling spheres lose little energy, and grains "
+      "without static friction creep; raise --settle-max-time or --settle-energy)",
       phase, b.settle_max_time_s, ke, ke / (threshold / b.settle_energy_fraction), b.settle_energy_fraction, fastest,
       sim.state().position(fastest)[D - 1], vmax));
 }
@@ -315,28 +334,42 @@ std::unique_ptr<Simulation<D>> continue_in(const Simulation<D>& from, const BedM
 template <int D>
 SettledBed settle_in(const BedModel& m, SettledBed fill, const SettleReporter& reporter) {
   const BedSpec& b = m.bed;
-  SimulationOptions so = m.sim;
+  SimulationOptions so = m.sim;  // the scenario's law: the compaction and the check
   so.report_restitution = false;
   const double g = m.sim.gravity_m_s2;
   const double mgr = grain_mass(b.radius_m, b.material.density_kg_m3) * g * b.radius_m;
   const double threshold = b.settle_energy_fraction * mgr;
-  Progress progress(reporter, mgr, b.settle_energy_fraction);
   double top = 0;
   for (std::size_t i = 0; i < fill.size(); ++i) top = std::max(top, fill.z(i) + fill.radius[i]);
   const double t_fall = std::sqrt(2.0 * top / g);
-  // 1. The fill falls and comes to rest.
-  auto sim = std::make_unique<Simulation<D>>(so, std::vector<Material>{b.material});
+  // Pour: static friction (a pile that sticks) and background damping once
+  // the top of the fill could have landed (the fill falls freely; rattlers
+  // rolling on the floor and slow, nearly elastic bounces die out in ~1 / c).
+  SimulationOptions pour = so;
+  pour.contact.tangential = CundallStrack::keyword;
+  pour.drag_per_s = b.pour_drag_per_s;
+  pour.drag_from_s = t_fall;
+  // Relax: the scenario's equilibria, damped. Without static friction these
+  // are the frictionless ones (Haff-Werner's force vanishes at rest), which
+  // the frictionless law reaches faster (no viscous force on the slip).
+  SimulationOptions relax = so;
+  if (so.contact.tangential != CundallStrack::keyword) relax.contact.tangential = Frictionless::keyword;
+  relax.drag_per_s = b.relax_drag_per_s;
+  Progress progress(reporter, mgr, b.settle_energy_fraction, b.compaction_periods > 0 ? 4 : 3);
+  double ke = INFINITY, settle_time = 0;
+  // 1. Pour: the fill falls and comes to rest.
+  progress.begin("pour");
+  auto sim = std::make_unique<Simulation<D>>(pour, std::vector<Material>{b.material});
   add_box<D>(*sim, b.width_m, Drive{});
   add_grains<D>(*sim, fill);
   sim->initialize();
-  double ke = INFINITY;
-  if (!run_until_at_rest(*sim, b, threshold, t_fall, ke, progress, "the poured fill"))
-    not_settled(*sim, b, threshold, ke, "the poured fill");
-  double settle_time = sim->time();
-  // 2. Compaction: the floor wiggles, s = A_c (1 - cos w_c t) (from rest to
-  // rest in each period), for compaction_periods at Gamma_c = A_c w_c^2 / g,
-  // then a fixed floor again until the grains are at rest.
+  if (!run_until_at_rest(*sim, b, threshold, t_fall, ke, progress)) not_settled(*sim, b, threshold, ke, "the pour");
+  settle_time += sim->time();
+  // 2. Compaction, with the scenario's law: the floor wiggles,
+  // s = A_c (1 - cos w_c t) (from rest to rest in each period), for
+  // compaction_periods at Gamma_c = A_c w_c^2 / g.
   if (b.compaction_periods > 0) {
+    progress.begin("compaction");
     DriveSpec ds;
     ds.kind = "wiggle";
     ds.amplitude_m = b.compaction_amplitude_m;
@@ -344,16 +377,25 @@ SettledBed settle_in(const BedModel& m, SettledBed fill, const SettleReporter& r
     sim = continue_in(*sim, m, so, Drive(ds));
     const double length = b.compaction_periods / ds.frequency_hz;
     const std::int64_t check = std::max<std::int64_t>(1, sim->steps_for(b.settle_check_s));
+    const double n = static_cast<double>(sim->size());
     sim->run_every(sim->steps_for(length), check, [&](const Simulation<D>& s) {
-      progress.at("the compaction", s.time(), length, NAN);
+      progress.at(s, length, translational_kinetic_energy(s) / n);
       return true;
     });
     settle_time += sim->time();
-    sim = continue_in(*sim, m, so, Drive{});
-    if (!run_until_at_rest(*sim, b, threshold, 0.0, ke, progress, "after the compaction"))
-      not_settled(*sim, b, threshold, ke, "after the compaction");
-    settle_time += sim->time();
   }
+  // 3. Relax: damped, to the scenario's equilibrium.
+  progress.begin("relax");
+  sim = continue_in(*sim, m, relax, Drive{});
+  if (!run_until_at_rest(*sim, b, threshold, 0.0, ke, progress))
+    not_settled(*sim, b, threshold, ke, b.compaction_periods > 0 ? "relaxing after the compaction" : "relaxing");
+  settle_time += sim->time();
+  // 4. Check: the scenario's own law, undamped, keeps the bed at rest.
+  progress.begin("check");
+  sim = continue_in(*sim, m, so, Drive{});
+  if (!run_until_at_rest(*sim, b, threshold, b.check_time_s, ke, progress))
+    not_settled(*sim, b, threshold, ke, "the check without damping");
+  settle_time += sim->time();
   SettledBed out;
   out.dimension = D;
   out.pos = sim->state().pos;
