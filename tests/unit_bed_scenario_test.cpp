@@ -1,4 +1,5 @@
-// The bed as a scenario file: [experiment] kind = "bed" (or a [bed],
+// The bed as a scenario file, and the contact laws' schemas in scenario files.
+// [experiment] kind = "bed" (or a [bed],
 // [bed_onset] or [bed_run] section) makes a file a bed scenario with the
 // bed's own defaults (dt = 2e-6 s when the file does not set it); its keys
 // round-trip through to_toml; keys of the column are refused in a bed file and
@@ -116,6 +117,48 @@ TEST(BedScenario, RestitutionIsConvertedWithTheBedsGrains) {
   EXPECT_NEAR(r.restitution, 0.8, 1e-3);
   c.contact.dissipation_s = a_d_for(12.5e-3);
   EXPECT_GT(std::abs(shakedem::simulate_collision(c).restitution - 0.8), 0.01);
+}
+
+}  // namespace
+
+namespace {
+
+// The laws' schemas: a [contact] key that no law in use reads is refused
+// (unless it holds its default, as files of older versions wrote every law's
+// keys), and to_toml writes only the keys of the laws in use.
+TEST(LawSchemas, KeysOfLawsNotInUseAreRefused) {
+  const std::string a = error_of("[contact]\nstiffness_n_m = -1\n");
+  EXPECT_TRUE(contains(a, "contact.stiffness_n_m: not a parameter of the laws in use")) << a;
+  EXPECT_TRUE(contains(a, "dissipation_s")) << a;
+  const std::string b = error_of("[contact]\ntangential_stiffness_ratio = 0.1\n");
+  EXPECT_TRUE(contains(b, "contact.tangential_stiffness_ratio")) << b;
+  const std::string c = error_of("[contact]\nnormal = \"linear_dashpot\"\ndissipation_s = 1e-5\n");
+  EXPECT_TRUE(contains(c, "contact.dissipation_s: not a parameter")) << c;
+  // In use, or at the default: read.
+  EXPECT_EQ(error_of("[contact]\nnormal = \"linear_dashpot\"\nstiffness_n_m = 2e6\n"), "(no ParameterError)");
+  EXPECT_EQ(error_of("[contact]\ntangential = \"cundall_strack\"\ntangential_stiffness_ratio = 0.1\n"),
+            "(no ParameterError)");
+  EXPECT_EQ(error_of("[contact]\nstiffness_n_m = 10000000\n"), "(no ParameterError)");
+  const std::string hertz = shakedem::to_toml(shakedem::default_scenario());
+  EXPECT_FALSE(contains(hertz, "stiffness_n_m"));
+  EXPECT_TRUE(contains(hertz, "\ndissipation_s = 3e-06 "));
+  Scenario l = shakedem::parse_scenario("[contact]\nnormal = \"linear_dashpot\"\ntangential = \"cundall_strack\"\n",
+                                        "l.toml");
+  const std::string lt = shakedem::to_toml(l);
+  EXPECT_TRUE(contains(lt, "\nstiffness_n_m = 10000000 "));
+  EXPECT_TRUE(contains(lt, "\ntangential_stiffness_ratio = "));
+  EXPECT_FALSE(contains(lt, "\ndissipation_s ="));
+  EXPECT_EQ(body(shakedem::to_toml(shakedem::parse_scenario(lt, "again.toml"))), body(lt));
+}
+
+// The shipped examples are the defaults written out: they read, and give the defaults back.
+TEST(LawSchemas, ExamplesReadAsTheDefaults) {
+  for (const char* name : {"paper.toml", "bed.toml"}) {
+    Scenario s = shakedem::load_scenario(std::string(SHAKEDEM_SOURCE_DIR) + "/examples/" + name);
+    shakedem::finalize(s);
+    const Scenario d = std::string(name) == "bed.toml" ? shakedem::default_bed_scenario() : shakedem::default_scenario();
+    EXPECT_EQ(body(shakedem::to_toml(s)), body(shakedem::to_toml(d))) << name;
+  }
 }
 
 }  // namespace

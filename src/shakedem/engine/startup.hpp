@@ -112,56 +112,23 @@ inline StartupReport Simulation<D>::startup_report() const {
   r.damping_time_s = best_damping;
   r.dt_over_contact_time = opt_.dt_s / best;
   r.dt_over_damping_time = opt_.dt_s / best_damping;
-  std::visit(
-      [&](const auto& law) {
-        using L = std::decay_t<decltype(law)>;
-        if constexpr (std::is_same_v<L, HertzBrilliantov>) {
-          if (opt_.report_restitution)
-            r.restitution =
-                hertz_brilliantov_collision(best_pc.rho, best_pc.m_eff, law.dissipation_s, v, law.clamp_attractive)
-                    .restitution;
-        } else {
-          r.restitution = law.restitution;  // exact unclamped; the clamp raises it slightly
-        }
-      },
-      normal_);
+  // The restitution of the shortest contact at the typical speed, by the
+  // law's own theory (a numerical integration for Hertz: off in searches).
+  if (opt_.report_restitution)
+    r.restitution = std::visit([&](const auto& law) { return law.restitution_of(best_pc, v); }, normal_);
   return r;
 }
 
-// Time scale of the dashpot, m_eff / c with c the damping coefficient at
-// the largest overlap of an elastic impact at speed v (Hertz: c = rho A_d
-// sqrt(xi_max), xi_max = (5/4)^(2/5) x0; linear: c = eta). An explicit step
-// much longer than it is unstable, whatever the contact time.
+// The shortest time scales of the normal law at impact speed v: its traits
+// (model/laws/*.hpp).
 template <int D>
 inline double Simulation<D>::damping_time_estimate(const PairCoefficients& pc, double v) const {
-  return std::visit(
-      [&](const auto& law) {
-        using L = std::decay_t<decltype(law)>;
-        if constexpr (std::is_same_v<L, HertzBrilliantov>) {
-          const double xi_max = elastic_max_overlap_scaled() * hertz_scales(pc.rho, pc.m_eff, v).length_m;
-          const double c = pc.rho * law.dissipation_s * std::sqrt(xi_max);
-          return c > 0.0 ? pc.m_eff / c : INFINITY;
-        } else {
-          const double eta = 2.0 * law.zeta * std::sqrt(pc.m_eff * law.stiffness_n_m);
-          return eta > 0.0 ? pc.m_eff / eta : INFINITY;
-        }
-      },
-      normal_);
+  return std::visit([&](const auto& law) { return law.damping_time(pc, v); }, normal_);
 }
 
 template <int D>
 inline double Simulation<D>::contact_time_estimate(const PairCoefficients& pc, double v) const {
-  return std::visit(
-      [&](const auto& law) {
-        using L = std::decay_t<decltype(law)>;
-        if constexpr (std::is_same_v<L, HertzBrilliantov>) {
-          return elastic_contact_time_scaled() * hertz_scales(pc.rho, pc.m_eff, v).time_s;
-        } else {
-          const double w0 = std::sqrt(law.stiffness_n_m / pc.m_eff);
-          return std::numbers::pi / (w0 * std::sqrt(1.0 - law.zeta * law.zeta));
-        }
-      },
-      normal_);
+  return std::visit([&](const auto& law) { return law.contact_time(pc, v); }, normal_);
 }
 
 }  // namespace shakedem

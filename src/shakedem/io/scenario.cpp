@@ -92,6 +92,7 @@ struct Key {
   void (*read)(Scenario&, const toml::node&, const std::string& key);
   std::string (*write)(const Scenario&);
   const char* comment;
+  const LawParam* law = nullptr;  // a [contact] key that laws read (model/laws/*.hpp): read and written through it
 };
 
 #define NUM(only, sec, nm, unit, field, comment)                                                                   \
@@ -120,8 +121,34 @@ struct Key {
 #define COL kExperimentColumn
 #define BED kExperimentBed
 
+std::vector<Key> hand_written_keys();
+
+// The [contact] rows of the laws' parameters that ContactSpec holds.
+std::vector<Key> law_keys() {
+  std::vector<Key> out;
+  for (const LawParam& p : all_law_params()) {
+    if (!p.number && !p.flag) continue;  // a scenario-level key (restitution): a row of its own
+    Key k{ALL, "contact", p.key, p.unit, nullptr, nullptr, p.help, &p};
+    out.push_back(k);
+  }
+  return out;
+}
+
 const std::vector<Key>& schema() {
-  static const std::vector<Key> keys{
+  static const std::vector<Key> keys = [] {
+    std::vector<Key> all = hand_written_keys();
+    std::vector<Key> laws = law_keys();
+    auto at = all.begin();
+    while (at != all.end() && !(std::string_view(at->section) == "contact" && std::string_view(at->name) == "tangential"))
+      ++at;
+    all.insert(at + 1, laws.begin(), laws.end());
+    return all;
+  }();
+  return keys;
+}
+
+std::vector<Key> hand_written_keys() {
+  return std::vector<Key>{
       Key{ALL, "experiment", "kind", "",
           [](Scenario& s, const toml::node& n, const std::string& k) {
             const std::string v = read_text(n, k);
@@ -157,18 +184,13 @@ const std::vector<Key>& schema() {
           "moment of inertia: sphere (2/5 m R^2) or disc (1/2 m R^2)"},
       TEXT(ALL, "contact", "normal", model.sim.contact.normal, "hertz_brilliantov or linear_dashpot"),
       TEXT(ALL, "contact", "tangential", model.sim.contact.tangential, "haff_werner, cundall_strack or frictionless"),
-      NUM(ALL, "contact", "dissipation_s", "s", model.sim.contact.dissipation_s, "hertz_brilliantov: A_d"),
+      // The contact laws' own parameters: their rows come from the laws'
+      // schemas (LawParam, model/laws/*.hpp), inserted here by schema().
       NUM(ALL, "contact", "restitution", "", restitution,
           "hertz_brilliantov: restitution at restitution_speed_m_s, converted to A_d (0 = use dissipation_s); "
           "linear_dashpot: its constant restitution"),
-      NUM(ALL, "contact", "restitution_speed_m_s", "m/s", restitution_speed_m_s, "reference impact speed of restitution"),
-      BOOL(ALL, "contact", "clamp_attractive", model.sim.contact.clamp_attractive, "normal force = max(F_n, 0)"),
-      NUM(ALL, "contact", "stiffness_n_m", "N/m", model.sim.contact.stiffness_n_m, "linear_dashpot: k"),
-      NUM(ALL, "contact", "friction", "", model.sim.contact.friction, "haff_werner, cundall_strack: Coulomb mu"),
-      NUM(ALL, "contact", "tangential_damping_kg_s", "kg/s", model.sim.contact.tangential_damping_kg_s,
-          "haff_werner, cundall_strack: gamma_t"),
-      NUM(ALL, "contact", "tangential_stiffness_ratio", "", model.sim.contact.tangential_stiffness_ratio,
-          "cundall_strack: k_t / k_n, in (0, 2/7]"),
+      NUM(ALL, "contact", "restitution_speed_m_s", "m/s", restitution_speed_m_s,
+          "hertz_brilliantov: reference impact speed of restitution"),
       TEXT(ALL, "integrator", "kind", model.sim.integrator, "gear5 or velocity_verlet"),
       Key{ALL, "integrator", "dt_s", "s",
           [](Scenario& s, const toml::node& n, const std::string& k) {
@@ -268,7 +290,6 @@ const std::vector<Key>& schema() {
       NUM(COL, "onset", "chirp_start_gamma", "", onset.chirp_start_gamma, "chirp: start where A w^2 / g is this"),
       NUM(COL, "output", "interval_s", "s", output_interval_s, "run: time between rows of series.csv"),
   };
-  return keys;
 }
 
 #undef NUM
@@ -307,8 +328,50 @@ std::string experiment_of(const toml::table& root) {
   return kExperimentColumn;
 }
 
+void read_law_param(Scenario& s, const LawParam& p, const toml::node& n, const std::string& key) {
+  if (p.number) s.model.sim.contact.*p.number = read_number(n, key, p.unit);
+  else s.model.sim.contact.*p.flag = read_bool(n, key);
+}
+std::string write_law_param(const Scenario& s, const LawParam& p) {
+  if (p.number) return fmt_num(s.model.sim.contact.*p.number);
+  return s.model.sim.contact.*p.flag ? "true" : "false";
+}
+
+// Whether the laws of s read [contact] `name` (normal and tangential always).
+bool contact_key_in_use(const Scenario& s, std::string_view name) {
+  if (name == "normal" || name == "tangential") return true;
+  for (const LawParam& p : law_params(s.model.sim.contact))
+    if (name == p.key) return true;
+  return false;
+}
+
+// A [contact] key that neither law in use reads is refused (it would be
+// ignored), unless it holds its default.
+void check_contact_keys(const Scenario& s, const std::vector<std::string>& given) {
+  const ContactSpec& c = s.model.sim.contact;
+  (void)make_normal_law(c), (void)make_tangential_law(c);  // unknown keywords first, naming their key
+  const ContactSpec defaults{};
+  for (const std::string& name : given) {
+    if (contact_key_in_use(s, name)) continue;
+    // Files written before the laws' schemas hold every law's keys at their
+    // defaults (a sweep folder's scenario.toml, say): those still read.
+    bool is_default = false;
+    for (const LawParam& p : all_law_params())
+      if (name == p.key)
+        is_default = p.number ? c.*p.number == defaults.*p.number : p.flag && c.*p.flag == defaults.*p.flag;
+    if (is_default) continue;
+    std::string keys;
+    for (const LawParam& p : law_params(c)) keys += (keys.empty() ? "" : ", ") + std::string(p.key);
+    throw ParameterError(fmt::format(
+        "contact.{}: not a parameter of the laws in use (normal = \"{}\", tangential = \"{}\"), which read "
+        "normal, tangential, {}",
+        name, c.normal, c.tangential, keys));
+  }
+}
+
 void apply(Scenario& s, const toml::table& root) {
   const std::string experiment = experiment_of(root);
+  std::vector<std::string> contact_keys;
   for (auto&& [sec_name, sec_node] : root) {
     const std::string sec(sec_name.str());
     const std::string sections = valid_sections();
@@ -329,10 +392,13 @@ void apply(Scenario& s, const toml::table& root) {
             "{}.{}: only in a {} scenario; this file holds a {} ([experiment] kind = \"{}\"{})", sec, name,
             found->only, experiment, experiment,
             experiment == kExperimentBed ? "; the bed's grains are [bed], its search [bed_onset]" : ""));
-      found->read(s, node, sec + "." + name);
+      if (found->law) read_law_param(s, *found->law, node, sec + "." + name);
+      else found->read(s, node, sec + "." + name);
+      if (sec == "contact") contact_keys.push_back(name);
     }
   }
   s.experiment = experiment;
+  check_contact_keys(s, contact_keys);
 }
 
 }  // namespace
@@ -416,7 +482,8 @@ std::string to_toml(const Scenario& s) {
       out += fmt::format("\n[{}]\n", k.section);
       last = k.section;
     }
-    out += fmt::format("{} = {}  # {}\n", k.name, k.write(s), k.comment);
+    if (std::string_view(k.section) == "contact" && !contact_key_in_use(s, k.name)) continue;  // another law's
+    out += fmt::format("{} = {}  # {}\n", k.name, k.law ? write_law_param(s, *k.law) : k.write(s), k.comment);
   }
   return out;
 }

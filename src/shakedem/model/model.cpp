@@ -1,6 +1,8 @@
 #include "shakedem/model/model.hpp"
 
 #include <array>
+#include <span>
+#include <string>
 
 namespace shakedem {
 namespace {
@@ -10,6 +12,7 @@ struct Row {
   std::string_view keyword;
   std::string_view description;
   Law (*make)(const ContactSpec&);
+  std::span<const LawParam> params;
 };
 
 const std::array<Row<NormalLaw>, 2> kNormalLaws{{
@@ -18,7 +21,8 @@ const std::array<Row<NormalLaw>, 2> kNormalLaws{{
        HertzBrilliantov law{s.dissipation_s, s.clamp_attractive};
        law.validate();
        return law;
-     }},
+     },
+     HertzBrilliantov::kParams},
     {LinearDashpot::keyword, "linear spring-dashpot, constant restitution",
      [](const ContactSpec& s) -> NormalLaw {
        LinearDashpot law;
@@ -27,7 +31,8 @@ const std::array<Row<NormalLaw>, 2> kNormalLaws{{
        law.clamp_attractive = s.clamp_attractive;
        law.validate();
        return law;
-     }},
+     },
+     LinearDashpot::kParams},
 }};
 
 const std::array<Row<TangentialLaw>, 3> kTangentialLaws{{
@@ -36,15 +41,17 @@ const std::array<Row<TangentialLaw>, 3> kTangentialLaws{{
        HaffWerner law{s.tangential_damping_kg_s, s.friction};
        law.validate();
        return law;
-     }},
+     },
+     HaffWerner::kParams},
     {CundallStrack::keyword, "tangential spring and dashpot capped by Coulomb (static friction), Cundall & Strack 1979",
      [](const ContactSpec& s) -> TangentialLaw {
        CundallStrack law{s.tangential_stiffness_ratio, s.tangential_damping_kg_s, s.friction};
        law.validate();
        return law;
-     }},
+     },
+     CundallStrack::kParams},
     {Frictionless::keyword, "no tangential force",
-     [](const ContactSpec&) -> TangentialLaw { return Frictionless{}; }},
+     [](const ContactSpec&) -> TangentialLaw { return Frictionless{}; }, Frictionless::kParams},
 }};
 
 template <class Table>
@@ -72,6 +79,36 @@ NormalLaw make_normal_law(const ContactSpec& spec) {
 TangentialLaw make_tangential_law(const ContactSpec& spec) {
   return make_from(kTangentialLaws, "contact.tangential", spec.tangential, spec);
 }
+namespace {
+template <class Table>
+void add_params(const Table& table, std::string_view keyword, std::vector<LawParam>& out) {
+  for (const auto& row : table)
+    if (keyword.empty() || row.keyword == keyword)
+      for (const LawParam& p : row.params) {
+        bool seen = *p.key == '\0';
+        for (const LawParam& q : out) seen = seen || std::string_view(q.key) == p.key;
+        if (!seen) out.push_back(p);
+      }
+}
+}  // namespace
+
+std::vector<LawParam> law_params(const ContactSpec& spec) {
+  std::vector<LawParam> out;
+  add_params(kNormalLaws, spec.normal, out);
+  add_params(kTangentialLaws, spec.tangential, out);
+  return out;
+}
+
+const std::vector<LawParam>& all_law_params() {
+  static const std::vector<LawParam> all = [] {
+    std::vector<LawParam> out;
+    add_params(kNormalLaws, "", out);
+    add_params(kTangentialLaws, "", out);
+    return out;
+  }();
+  return all;
+}
+
 std::string normal_law_keywords() { return keywords(kNormalLaws); }
 std::string tangential_law_keywords() { return keywords(kTangentialLaws); }
 

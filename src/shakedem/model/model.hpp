@@ -9,7 +9,9 @@
 #include <string>
 #include <string_view>
 #include <variant>
+#include <vector>
 
+#include "shakedem/model/contact_spec.hpp"
 #include "shakedem/model/normal_force.hpp"
 #include "shakedem/model/tangential_force.hpp"
 
@@ -18,23 +20,15 @@ namespace shakedem {
 using NormalLaw = std::variant<HertzBrilliantov, LinearDashpot>;
 using TangentialLaw = std::variant<HaffWerner, CundallStrack, Frictionless>;
 
-// Plain description of a contact model, as read from a scenario or options.
-// Each law reads only the fields it needs.
-struct ContactSpec {
-  std::string normal = "hertz_brilliantov";
-  std::string tangential = "haff_werner";
-  double dissipation_s = 3e-6;      // hertz_brilliantov: A_d [s]
-  bool clamp_attractive = true;     // both normal laws: F_n = max(F_n, 0)
-  double stiffness_n_m = 1e7;       // linear_dashpot: k [N/m]
-  double restitution = 0.9;         // linear_dashpot: e [-]
-  double tangential_damping_kg_s = 0.3;  // haff_werner, cundall_strack: gamma_t [kg/s]
-  double friction = 0.5;            // haff_werner, cundall_strack: mu [-]
-  double tangential_stiffness_ratio = 2.0 / 7.0;  // cundall_strack: kappa = k_t / k_n [-]
-};
 
 // Validated construction; unknown keywords list the valid ones.
 NormalLaw make_normal_law(const ContactSpec& spec);
 TangentialLaw make_tangential_law(const ContactSpec& spec);
+
+// The parameters the laws of `spec` read (normal law first), and the union
+// of every registered law's, each key once, in registry order.
+std::vector<LawParam> law_params(const ContactSpec& spec);
+const std::vector<LawParam>& all_law_params();
 
 // "hertz_brilliantov, linear_dashpot" etc., for help texts and messages.
 std::string normal_law_keywords();
