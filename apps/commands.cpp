@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "report.hpp"
+#include "report_bed.hpp"
 #include "shakedem/model/restitution_theory.hpp"
 #include "shakedem/experiment/collision/collision.hpp"
 #include "shakedem/io/sweep.hpp"
@@ -607,6 +608,16 @@ int Commands::reproduce() {
 }
 
 int Commands::plot() {
+  if (is_bed_folder(plot_dir_)) {
+    if (!plot_experiment_.empty())
+      throw ParameterError(fmt::format("--experiment = {}: measured onsets overlay the column's figures; {} holds a bed",
+                                       plot_experiment_, plot_dir_));
+    for (const Figure& f : plot_bed_folder(plot_dir_))
+      fmt::print("figure {}.png, {}.svg: {}\n", (std::filesystem::path(plot_dir_) / f.name).string(),
+                 (std::filesystem::path(plot_dir_) / f.name).string(), f.title);
+    fmt::print("report {}\n", (std::filesystem::path(plot_dir_) / "index.html").string());
+    return 0;
+  }
   std::optional<std::filesystem::path> experiment;
   if (!plot_experiment_.empty()) experiment = plot_experiment_;
   print_figures(draw_folder(plot_dir_, experiment, true));

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "report_bed.hpp"
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/geometry/drive.hpp"
 #include "shakedem/io/gnuplot.hpp"
@@ -182,6 +183,19 @@ void draw_bed_figures_or_explain(const std::filesystem::path& dir, std::FILE* ou
   }
 }
 
+// The onset search's result, as keys of a JSON object (--json and DIR/run.json).
+json::Object& add_bed_onset_facts(json::Object& j, const BedModel& m, const BedOnsetResult& r,
+                                  const BedOnsetOptions& o) {
+  return j.integer("dimension", m.bed.dimension)
+      .integer("grains", m.bed.grains)
+      .num("amplitude_m", r.amplitude_m)
+      .boolean("found", r.found)
+      .num("critical_frequency_hz", r.critical_frequency_hz)
+      .num("bracket_low_hz", r.bracket_low_hz)
+      .num("gamma", r.gamma)
+      .num("airborne_threshold", o.airborne_threshold);
+}
+
 // onset --scenario bed --out DIR: the runs, the rigid body's curve over their
 // Gamma and the figure; a missing gnuplot keeps the tables (exit 4).
 void write_bed_onset_folder(const std::filesystem::path& dir, const BedModel& m, const BedOnsetResult& r,
@@ -197,10 +211,24 @@ void write_bed_onset_folder(const std::filesystem::path& dir, const BedModel& m,
   if (hi - lo < 1e-3) lo = std::max(0.0, lo - 0.05), hi = std::min(3.0, hi + 0.05);
   write_file_atomically(dir / "rigid_bed.csv", rigid_bed_csv(lo, hi, 400));
   fmt::print(stderr, "wrote {} and {}\n", (dir / "bed_onset.csv").string(), (dir / "rigid_bed.csv").string());
+  json::Object info;
+  info.str("command", "onset").str("experiment", "bed").str("version", SHAKEDEM_GIT_DESCRIBE);
+  add_bed_onset_facts(info, m, r, o)
+      .integer("runs", static_cast<std::int64_t>(r.runs.size()))
+      .integer("steps", r.steps)
+      .str("note", r.note)
+      .str("scenario", "scenario.toml")
+      .str("table", "bed_onset.csv");
+  write_file_atomically(dir / "run.json", info.str() + "\n");
+  const std::string title = fmt::format("Onset of surface fluidization: {} grains ({}D), A = {:g} m", m.bed.grains,
+                                        m.bed.dimension, r.amplitude_m);
+  write_bed_index(dir, title, {});
   draw_bed_figures_or_explain(dir, stderr, "bed_onset.csv and rigid_bed.csv", true, "bed_onset.gp", [&] {
-    return draw_bed_onset_figures(dir, m.bed.grains, m.bed.dimension, r.amplitude_m, o.airborne_threshold,
-                                  r.found ? r.gamma : kNaN,
-                                  r.found ? drive_gamma(r.amplitude_m, r.bracket_low_hz, g) : kNaN);
+    auto figures = draw_bed_onset_figures(dir, m.bed.grains, m.bed.dimension, r.amplitude_m, o.airborne_threshold,
+                                          r.found ? r.gamma : kNaN,
+                                          r.found ? drive_gamma(r.amplitude_m, r.bracket_low_hz, g) : kNaN);
+    write_bed_index(dir, title, figures);
+    return figures;
   });
 }
 }  // namespace
@@ -252,15 +280,8 @@ int Commands::onset_bed(const Scenario& s) {
       runs.push_back(jr.str());
     }
     json::Object j;
-    j.str("scenario", "bed")
-        .integer("dimension", m.bed.dimension)
-        .integer("grains", m.bed.grains)
-        .num("amplitude_m", r.amplitude_m)
-        .boolean("found", r.found)
-        .num("critical_frequency_hz", r.critical_frequency_hz)
-        .num("bracket_low_hz", r.bracket_low_hz)
-        .num("gamma", r.gamma)
-        .num("airborne_threshold", o.airborne_threshold)
+    j.str("scenario", "bed");
+    add_bed_onset_facts(j, m, r, o)
         .integer("steps", r.steps)
         .num("wall_time_s", wall)
         .str("note", r.note)
@@ -369,13 +390,18 @@ int Commands::run_bed_series(const Scenario& s) {
       .str("scenario", "scenario.toml")
       .str("table", "bed.csv");
   write_file_atomically(dir / "run.json", info.str() + "\n");
+  const std::string title =
+      fmt::format("A driven bed: {} grains ({}D), f = {:g} Hz, A = {:g} m", m.bed.grains, m.bed.dimension, f, s.amplitude_m);
+  write_bed_index(dir, title, {});
   if (r.interrupted) {
     fmt::print(stderr, "shakedem: interrupted; the periods up to then are kept\n");
     return 130;
   }
   if (!run_no_figures_ && !r.periods.empty())
     draw_bed_figures_or_explain(dir, stdout, "bed.csv", false, "bed.gp", [&] {
-      return draw_bed_figures(dir, m.bed.grains, s.amplitude_m, f, gamma);
+      auto figures = draw_bed_figures(dir, m.bed.grains, s.amplitude_m, f, gamma);
+      write_bed_index(dir, title, figures);
+      return figures;
     });
   return 0;
 }

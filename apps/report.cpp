@@ -182,9 +182,7 @@ std::string reproduce_readme(const Scenario& s, const SweepOutcome& out) {
 
 // ---- the HTML report ----------------------------------------------------
 
-namespace {
-
-std::string esc(std::string_view s) {
+std::string html_escape(std::string_view s) {
   std::string out;
   for (char c : s) {
     switch (c) {
@@ -197,6 +195,9 @@ std::string esc(std::string_view s) {
   }
   return out;
 }
+
+namespace {
+
 
 // The unit of a scenario key, from its suffix (every key carries its unit in its name).
 std::string unit_of(const std::string& key) {
@@ -251,8 +252,8 @@ std::vector<Param> parse_parameters(const std::string& toml) {
 std::string parameter_table(const std::vector<Param>& params) {
   std::string h = "<table class=\"params\">\n<tr><th>key</th><th>value</th><th>unit</th><th>meaning</th></tr>\n";
   for (const Param& p : params)
-    h += fmt::format("<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td></tr>\n", esc(p.key), esc(p.value),
-                     esc(p.unit), esc(p.comment));
+    h += fmt::format("<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td></tr>\n", html_escape(p.key), html_escape(p.value),
+                     html_escape(p.unit), html_escape(p.comment));
   return h + "</table>\n";
 }
 
@@ -268,12 +269,12 @@ std::string onset_table_html(const std::vector<OnsetRow>& rows) {
           "<tr><td>{}</td><td>{:g}</td><td>{}</td><td class=\"num\">{:.3f}</td><td class=\"num\">{:.3f}</td>"
           "<td class=\"num\">{:.4f}</td><td class=\"num\">{:.4f}</td><td class=\"num\">{}</td><td>{}</td></tr>\n",
           r.balls, r.amplitude_m * 1e3, keyword(r.protocol), r.critical_frequency_hz, r.critical_acceleration_m_s2,
-          r.gamma, r.at_onset.time_s, r.runs, esc(r.note));
+          r.gamma, r.at_onset.time_s, r.runs, html_escape(r.note));
     else
       h += fmt::format(
           "<tr><td>{}</td><td>{:g}</td><td>{}</td><td colspan=\"4\">no onset in range</td><td class=\"num\">{}</td>"
           "<td>{}</td></tr>\n",
-          r.balls, r.amplitude_m * 1e3, keyword(r.protocol), r.runs, esc(r.note));
+          r.balls, r.amplitude_m * 1e3, keyword(r.protocol), r.runs, html_escape(r.note));
   }
   return h + "</table>\n";
 }
@@ -285,7 +286,7 @@ std::string figure_html(const Figure& f, const std::string& prefix, int number, 
       "<figure id=\"{0}\">\n<a href=\"{1}.svg\"><img src=\"{1}.png\" alt=\"{2}\"></a>\n"
       "<figcaption><b>Figure {3}.</b> {2}. <a href=\"{1}.svg\">SVG</a> &middot; <a href=\"{1}.png\">PNG</a> &middot; "
       "drawn by <a href=\"{4}plots/{5}\">plots/{5}</a> from <a href=\"{4}{6}\">{6}</a></figcaption>\n</figure>\n",
-      esc(f.name), esc(base), esc(f.title), number, esc(prefix), esc(script), esc(data));
+      html_escape(f.name), html_escape(base), html_escape(f.title), number, html_escape(prefix), html_escape(script), html_escape(data));
 }
 
 std::string script_of(const std::string& figure) {
@@ -301,7 +302,7 @@ std::string data_of(const std::string& figure) {
 
 std::string bullets(const std::vector<std::string>& items) {
   std::string h = "<ul>\n";
-  for (const std::string& s : items) h += "<li>" + esc(s) + "</li>\n";
+  for (const std::string& s : items) h += "<li>" + html_escape(s) + "</li>\n";
   return h + "</ul>\n";
 }
 
@@ -447,10 +448,10 @@ FolderReport draw_folder(const fs::path& dir, const std::optional<fs::path>& exp
   const std::string version = info ? info->version : (!runs.empty() ? runs.front().summary.version : "");
   const std::string date = info ? info->date_utc : (!runs.empty() ? runs.front().summary.date_utc : "");
   h += "<p class=\"meta\">";
-  h += fmt::format("Software: shakedem {} (git {}).", esc(SHAKEDEM_VERSION), esc(SHAKEDEM_GIT_DESCRIBE));
+  h += fmt::format("Software: shakedem {} (git {}).", html_escape(SHAKEDEM_VERSION), html_escape(SHAKEDEM_GIT_DESCRIBE));
   if (!version.empty() && version != SHAKEDEM_GIT_DESCRIBE)
-    h += fmt::format(" The results were computed by version {}.", esc(version));
-  if (!date.empty()) h += fmt::format(" Computed {}", esc(date));
+    h += fmt::format(" The results were computed by version {}.", html_escape(version));
+  if (!date.empty()) h += fmt::format(" Computed {}", html_escape(date));
   if (info)
     h += fmt::format(", run time {} for {} onset points ({} computed, {} reused from an earlier run{}).",
                      seconds(info->wall_time_s), info->points, info->computed, info->reused,
@@ -459,7 +460,7 @@ FolderReport draw_folder(const fs::path& dir, const std::optional<fs::path>& exp
     h += fmt::format(", run time {}.", seconds(runs.front().summary.wall_time_s));
   else if (!date.empty())
     h += ".";
-  h += fmt::format(" This page was written {}.</p>\n", esc(utc_now()));
+  h += fmt::format(" This page was written {}.</p>\n", html_escape(utc_now()));
   h += "<p>The source paper (J. Goharian, H. Ekhteraee Toosi, \"Investigation of the fluidization phenomenon in a "
        "vibrated column of particles\") simulates a column of steel balls on a plate vibrating as y = A cos(&omega; "
        "t) and records the frequency at which the top ball first loses contact with the ball below (the overlap of "
@@ -488,7 +489,7 @@ FolderReport draw_folder(const fs::path& dir, const std::optional<fs::path>& exp
     if (!r.summary.vtk_pvd.empty() && fs::exists(dir / r.prefix / r.summary.vtk_pvd))
       h += fmt::format("<p>ParaView: open <a href=\"{0}\">{0}</a> ({1} frames; apply Glyph with a sphere scaled by "
                        "<code>radius</code> to part 0).</p>\n",
-                       esc(r.prefix + r.summary.vtk_pvd), r.summary.vtk_frames);
+                       html_escape(r.prefix + r.summary.vtk_pvd), r.summary.vtk_frames);
   }
 
   h += "<h2>Parameters</h2>\n";
@@ -522,13 +523,13 @@ FolderReport draw_folder(const fs::path& dir, const std::optional<fs::path>& exp
     params.push_back({"run.protocol", s.protocol, "-", "how the drive is switched on"});
     h += fmt::format("<h3>The run (<a href=\"{0}scenario.toml\">{0}scenario.toml</a>, <a href=\"{0}run.json\">"
                      "{0}run.json</a>)</h3>\n",
-                     esc(r.prefix)) +
+                     html_escape(r.prefix)) +
          parameter_table(params);
   }
 
   h += "<h2>Files</h2>\n<ul>\n";
   auto link = [&](const std::string& rel, const std::string& what) {
-    if (fs::exists(dir / rel)) h += fmt::format("<li><a href=\"{0}\">{0}</a>: {1}</li>\n", esc(rel), esc(what));
+    if (fs::exists(dir / rel)) h += fmt::format("<li><a href=\"{0}\">{0}</a>: {1}</li>\n", html_escape(rel), html_escape(what));
   };
   link("onset.csv", "the onset table, one row per point, SI units in the column names");
   link("onset.json", "the same as JSON");

@@ -22,6 +22,9 @@ std::string reproduce_readme(const Scenario& s, const SweepOutcome& out);
 // start differs, and how the measured points compare (if any).
 std::vector<std::string> onset_reading(const std::vector<OnsetRow>& rows, double g, const ExperimentData* experiment);
 
+// Text made safe for HTML (& < > ").
+std::string html_escape(std::string_view s);
+
 struct FolderReport {
   bool onset = false;               // DIR/onset.csv was found
   std::vector<std::string> runs;    // run folders found ("." and/or "run")

@@ -2,7 +2,8 @@
 // prints the bed's default; `run FILE.toml` runs the bed the file holds (the
 // same numbers as the equivalent command-line flags); the folder holds
 // scenario.toml, run.json and bed.csv, and `run DIR/scenario.toml` reproduces
-// bed.csv byte for byte.
+// bed.csv byte for byte; the folder's index.html shows it and `plot DIR`
+// redraws it.
 #include <string>
 #include <vector>
 
@@ -81,6 +82,29 @@ TEST(CliBedScenario, ARunIsReproducedFromItsFolder) {
                                  d.path());
   ASSERT_EQ(e.code, 0) << e.err;
   EXPECT_NE(read_file(d / "e" / "scenario.toml").find("frequency_hz = 25 "), std::string::npos);
+}
+
+// A bed folder is a report: index.html with its figure, facts and scenario;
+// `plot DIR` draws the figure again from bed.csv and scenario.toml.
+TEST(CliBedScenario, PlotRedrawsABedFolder) {
+  ScratchDir d;
+  const std::string file = small_bed_file(d);
+  const cli_test::Result a =
+      run({"run", file, "--out", (d / "a").string(), "--cache-dir", (d / "cache").string()}, d.path());
+  ASSERT_EQ(a.code, 0) << a.err;
+  const std::string index = read_file(d / "a" / "index.html");
+  EXPECT_NE(index.find("bed_periods.png"), std::string::npos) << index;
+  EXPECT_NE(index.find("[bed_run]"), std::string::npos) << "the scenario is shown";
+  EXPECT_NE(index.find("frequency_hz"), std::string::npos);
+  std::filesystem::remove(d / "a" / "bed_periods.png");
+  std::filesystem::remove(d / "a" / "index.html");
+  const cli_test::Result p = run({"plot", (d / "a").string()}, d.path());
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_GT(std::filesystem::file_size(d / "a" / "bed_periods.png"), 1000u);
+  EXPECT_TRUE(std::filesystem::exists(d / "a" / "index.html"));
+  const cli_test::Result e = run({"plot", (d / "a").string(), "--experiment", file}, d.path());
+  EXPECT_EQ(e.code, 2);
+  EXPECT_NE(e.err.find("--experiment"), std::string::npos) << e.err;
 }
 
 TEST(CliBedScenario, AColumnRunStillNeedsItsFrequencyAndDuration) {

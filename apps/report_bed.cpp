@@ -1,0 +1,118 @@
+// A bed's folder as a report: DIR/index.html (the figures, the run's facts,
+// the scenario used) and `shakedem plot DIR` for a bed folder (its figures
+// again from bed.csv or bed_onset.csv and scenario.toml, without simulating).
+#include "report_bed.hpp"
+
+#include "report.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "shakedem/base/atomic_file.hpp"
+#include "shakedem/base/error.hpp"
+#include "shakedem/geometry/drive.hpp"
+#include "shakedem/io/plot.hpp"
+#include "shakedem/io/run_summary.hpp"
+#include "shakedem/io/scenario.hpp"
+
+namespace shakedem::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+
+std::string text_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The onset Gamma_c (lowest Gamma fluidized) and the highest Gamma at rest
+// below it, from bed_onset.csv (ascending frequency; NaN where none).
+std::pair<double, double> onset_from_table(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("frequency_hz,gamma,fluidized", 0) != 0)
+    throw ParameterError(fmt::format("{}: not a bed onset table (header frequency_hz,gamma,fluidized,...)",
+                                     csv.string()));
+  double gamma_c = NAN, low = NAN;
+  for (int row = 2; std::getline(in, line); ++row) {
+    std::istringstream fields(line);
+    std::string f, g, fl;
+    if (!std::getline(fields, f, ',') || !std::getline(fields, g, ',') || !std::getline(fields, fl, ','))
+      throw ParameterError(fmt::format("{}:{}: a row needs frequency_hz, gamma, fluidized", csv.string(), row));
+    double gamma = 0;
+    try {
+      gamma = std::stod(g);
+    } catch (const std::exception&) {
+      throw ParameterError(fmt::format("{}:{}: gamma = {}: not a number", csv.string(), row, g));
+    }
+    if (fl == "1" || fl == "true") {
+      if (std::isnan(gamma_c)) gamma_c = gamma;
+    } else if (std::isnan(gamma_c)) {
+      low = gamma;
+    }
+  }
+  return {gamma_c, low};
+}
+
+}  // namespace
+
+void write_bed_index(const fs::path& dir, const std::string& title, const std::vector<Figure>& figures) {
+  std::string facts;
+  if (fs::exists(dir / "run.json"))
+    for (const auto& [k, v] : parse_flat_json(text_of(dir / "run.json"), (dir / "run.json").string()))
+      facts += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", html_escape(k), html_escape(v));
+  std::string figs;
+  for (const Figure& f : figures)
+    figs += fmt::format("<figure><img src=\"{0}.png\" alt=\"{1}\"><figcaption>{1} (<a href=\"{0}.svg\">SVG</a>)"
+                        "</figcaption></figure>\n",
+                        html_escape(f.name), html_escape(f.title));
+  const std::string scenario = fs::exists(dir / "scenario.toml") ? text_of(dir / "scenario.toml") : "";
+  const std::string page = fmt::format(
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{0}</title>\n"
+      "<style>body{{font-family:sans-serif;max-width:60em;margin:2em auto}}img{{max-width:100%}}"
+      "td{{padding:0 1em 0 0}}pre{{background:#f4f4f4;padding:1em;overflow:auto}}</style></head><body>\n"
+      "<h1>{0}</h1>\n{1}<h2>The run</h2>\n<table>\n{2}</table>\n"
+      "<h2>The scenario (scenario.toml: <code>shakedem run scenario.toml --out DIR</code> runs it again)</h2>\n"
+      "<pre>{3}</pre>\n<p>Tables: {4}. Redraw with <code>shakedem plot {5}</code>.</p>\n</body></html>\n",
+      html_escape(title), figs, facts, html_escape(scenario), fs::exists(dir / "bed.csv") ? "bed.csv" : "bed_onset.csv, rigid_bed.csv",
+      html_escape(dir.string()));
+  write_file_atomically(dir / "index.html", page);
+}
+
+bool is_bed_folder(const fs::path& dir) {
+  return fs::exists(dir / "scenario.toml") && (fs::exists(dir / "bed.csv") || fs::exists(dir / "bed_onset.csv")) &&
+         !fs::exists(dir / "onset.csv") && !fs::exists(dir / "series.csv");
+}
+
+std::vector<Figure> plot_bed_folder(const fs::path& dir) {
+  Scenario s = load_scenario(dir / "scenario.toml");
+  finalize(s);
+  if (!s.is_bed())
+    throw ParameterError(fmt::format("DIR = {}: its scenario.toml holds a {}, not a bed", dir.string(), s.experiment));
+  const double g = s.model.sim.gravity_m_s2;
+  std::vector<Figure> figures;
+  std::string title;
+  if (fs::exists(dir / "bed.csv")) {
+    const double f = s.bed_run.frequency_hz;
+    figures = draw_bed_figures(dir, s.bed.grains, s.amplitude_m, f, drive_gamma(s.amplitude_m, f, g));
+    title = fmt::format("A driven bed: {} grains ({}D), f = {:g} Hz, A = {:g} m", s.bed.grains, s.bed.dimension, f,
+                        s.amplitude_m);
+  } else {
+    const auto [gamma_c, low] = onset_from_table(dir / "bed_onset.csv");
+    figures = draw_bed_onset_figures(dir, s.bed.grains, s.bed.dimension, s.amplitude_m,
+                                     s.bed_onset.airborne_threshold, gamma_c, low);
+    title = fmt::format("Onset of surface fluidization: {} grains ({}D), A = {:g} m", s.bed.grains, s.bed.dimension,
+                        s.amplitude_m);
+  }
+  write_bed_index(dir, title, figures);
+  return figures;
+}
+
+}  // namespace shakedem::cli

@@ -1,0 +1,22 @@
+// A bed's folder as a report (apps/report_bed.cpp).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "shakedem/io/plot.hpp"
+
+namespace shakedem::cli {
+
+// DIR/index.html: `title`, the figures, DIR/run.json's facts and DIR/scenario.toml.
+void write_bed_index(const std::filesystem::path& dir, const std::string& title, const std::vector<Figure>& figures);
+
+// Whether DIR is a bed's folder: scenario.toml with bed.csv or bed_onset.csv (and no column tables).
+bool is_bed_folder(const std::filesystem::path& dir);
+
+// `plot DIR` for a bed folder: the figures again from its tables and
+// scenario.toml, and index.html. ParameterError for a folder that is not one.
+std::vector<Figure> plot_bed_folder(const std::filesystem::path& dir);
+
+}  // namespace shakedem::cli
