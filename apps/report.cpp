@@ -75,12 +75,6 @@ double simulated_acceleration(const std::vector<OnsetRow>& rows, int balls, Prot
   return kNaN;
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 }  // namespace
 
@@ -181,6 +175,13 @@ std::string reproduce_readme(const Scenario& s, const SweepOutcome& out) {
 }
 
 // ---- the HTML report ----------------------------------------------------
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 std::string html_escape(std::string_view s) {
   std::string out;

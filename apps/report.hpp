@@ -22,6 +22,8 @@ std::string reproduce_readme(const Scenario& s, const SweepOutcome& out);
 // start differs, and how the measured points compare (if any).
 std::vector<std::string> onset_reading(const std::vector<OnsetRow>& rows, double g, const ExperimentData* experiment);
 
+// A whole file as text ("" if it cannot be read).
+std::string read_text(const std::filesystem::path& p);
 // Text made safe for HTML (& < > ").
 std::string html_escape(std::string_view s);
 

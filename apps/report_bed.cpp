@@ -25,12 +25,6 @@ namespace fs = std::filesystem;
 namespace {
 
 
-std::string text_of(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // The onset Gamma_c (lowest Gamma fluidized) and the highest Gamma at rest
 // below it, from bed_onset.csv (ascending frequency; NaN where none).
@@ -66,14 +60,14 @@ std::pair<double, double> onset_from_table(const fs::path& csv) {
 void write_bed_index(const fs::path& dir, const std::string& title, const std::vector<Figure>& figures) {
   std::string facts;
   if (fs::exists(dir / "run.json"))
-    for (const auto& [k, v] : parse_flat_json(text_of(dir / "run.json"), (dir / "run.json").string()))
+    for (const auto& [k, v] : parse_flat_json(read_text(dir / "run.json"), (dir / "run.json").string()))
       facts += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", html_escape(k), html_escape(v));
   std::string figs;
   for (const Figure& f : figures)
     figs += fmt::format("<figure><img src=\"{0}.png\" alt=\"{1}\"><figcaption>{1} (<a href=\"{0}.svg\">SVG</a>)"
                         "</figcaption></figure>\n",
                         html_escape(f.name), html_escape(f.title));
-  const std::string scenario = fs::exists(dir / "scenario.toml") ? text_of(dir / "scenario.toml") : "";
+  const std::string scenario = fs::exists(dir / "scenario.toml") ? read_text(dir / "scenario.toml") : "";
   const std::string page = fmt::format(
       "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{0}</title>\n"
       "<style>body{{font-family:sans-serif;max-width:60em;margin:2em auto}}img{{max-width:100%}}"

@@ -369,8 +369,7 @@ void check_contact_keys(const Scenario& s, const std::vector<std::string>& given
   }
 }
 
-void apply(Scenario& s, const toml::table& root) {
-  const std::string experiment = experiment_of(root);
+void apply(Scenario& s, const toml::table& root, const std::string& experiment) {
   std::vector<std::string> contact_keys;
   for (auto&& [sec_name, sec_node] : root) {
     const std::string sec(sec_name.str());
@@ -408,9 +407,9 @@ Scenario parse_scenario(std::string_view text, const std::string& source_name) {
   s.source = source_name;
   try {
     const toml::table root = toml::parse(text, source_name);
-    if (experiment_of(root) == kExperimentBed) s = default_bed_scenario(), s.dt_given = false, s.source = source_name;
-    apply(s, root);
-    use_experiment_defaults(s);
+    const std::string experiment = experiment_of(root);
+    if (experiment == kExperimentBed) s = default_bed_scenario(), s.dt_given = false, s.source = source_name;
+    apply(s, root, experiment);
   } catch (const toml::parse_error& e) {
     throw ParameterError(fmt::format("{}:{}:{}: broken TOML: {}", source_name, e.source().begin.line,
                                      e.source().begin.column, e.description()));
@@ -420,7 +419,6 @@ Scenario parse_scenario(std::string_view text, const std::string& source_name) {
 
 void use_experiment_defaults(Scenario& s) {
   if (s.is_bed() && !s.dt_given) s.model.sim.dt_s = default_bed_model().sim.dt_s;
-  if (!s.is_bed() && !s.dt_given) s.model.sim.dt_s = default_scenario().model.sim.dt_s;
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {

@@ -19,7 +19,8 @@ Scenario default_scenario();
 Scenario default_bed_scenario();
 // The default of an experiment by keyword (column, bed); ParameterError otherwise.
 Scenario default_scenario_of(std::string_view experiment);
-// integrator.dt_s when the file did not set it: the experiment's default.
+// A column scenario turned into a bed (--scenario bed): integrator.dt_s, when
+// the file did not set it, becomes the bed's default.
 void use_experiment_defaults(Scenario& s);
 
 // Reads a TOML scenario on top of the defaults. Throws ParameterError for a

@@ -85,7 +85,7 @@ void add_params(const Table& table, std::string_view keyword, std::vector<LawPar
   for (const auto& row : table)
     if (keyword.empty() || row.keyword == keyword)
       for (const LawParam& p : row.params) {
-        bool seen = *p.key == '\0';
+        bool seen = false;
         for (const LawParam& q : out) seen = seen || std::string_view(q.key) == p.key;
         if (!seen) out.push_back(p);
       }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "shakedem/base/error.hpp"
@@ -15,7 +16,7 @@ namespace shakedem {
 struct Frictionless {
   static constexpr const char* keyword = "frictionless";
   static constexpr bool kHistory = false;
-  static constexpr LawParam kParams[] = {{"", "", nullptr, nullptr, ""}};  // none (an empty key is skipped)
+  static constexpr std::array<LawParam, 0> kParams{};  // none
   void validate() const {}
   template <int D>
   Vec<D> force(const Vec<D>&, double) const {
