@@ -123,7 +123,7 @@ TEST(Spheres3D, ElasticFrictionlessGasConservesEnergy) {
         const bool touching = s.wall_overlap(i, w) > 0.0;
         if (touching && !in_wall[i * nw + w]) {
           ++wall_collisions;
-          const double vn = std::abs(dot(s.state().velocity(i), s.walls()[w].normal));
+          const double vn = std::abs(dot(s.state().velocity(i), s.walls()[w].plane()->normal));
           const double tc = hertz_contact_time(rho_wall, m, std::max(vn, 1e-3));
           budget += std::pow(opt.dt_s / tc, 2.5) * grain_energy(s, i) / e0;
         }

@@ -74,10 +74,7 @@ struct Descent {
 Descent descend(const std::string& tangential, double theta, double mu, double gamma_t) {
   const Incline in = incline(theta);
   Simulation<3> sim(options(tangential, mu, gamma_t));
-  shakedem::Wall<3> plane;
-  plane.name = "incline";
-  plane.normal = in.normal;
-  sim.add_wall(plane);
+  sim.add_wall(shakedem::plane_wall<3>("incline", in.normal, 0.0));
   const double xi0 = resting_overlap(kMass * kG * std::cos(theta));
   sim.add_particle(in.normal * (kRadius - xi0), kRadius);
   sim.initialize();
@@ -202,11 +199,9 @@ std::vector<double> pile(double skin_fraction, std::int64_t steps, std::size_t& 
   sim.add_wall(shakedem::horizontal_plate<3>("floor", 0.0, shakedem::Drive(drive)));
   for (int d = 0; d < 2; ++d)
     for (double side : {1.0, -1.0}) {
-      shakedem::Wall<3> w;
-      w.name = "side";
-      w.normal[d] = side;
-      w.offset_m = -2.2 * kRadius;  // the walls at x, y = -2.2 R and +2.2 R
-      sim.add_wall(w);
+      shakedem::Vec<3> n{};
+      n[d] = side;
+      sim.add_wall(shakedem::plane_wall<3>("side", n, -2.2 * kRadius));  // the walls at x, y = -2.2 R and +2.2 R
     }
   int k = 0;
   for (int z = 0; z < 2; ++z)

@@ -51,11 +51,7 @@ TEST(Energy, ElasticFrictionlessGasConservesEnergy) {
   Simulation<2> sim(opt);
 
   sim.add_wall(shakedem::horizontal_plate<2>("floor", 0.0));
-  shakedem::Wall<2> ceiling;
-  ceiling.name = "ceiling";
-  ceiling.normal[1] = -1.0;
-  ceiling.offset_m = -kBox;
-  sim.add_wall(ceiling);
+  sim.add_wall(shakedem::plane_wall<2>("ceiling", shakedem::Vec<2>{{0.0, -1.0}}, -kBox));
   sim.add_wall(shakedem::side_wall<2>("left", 0, 0.0, +1.0));
   sim.add_wall(shakedem::side_wall<2>("right", 0, kBox, -1.0));
 
@@ -114,7 +110,7 @@ TEST(Energy, ElasticFrictionlessGasConservesEnergy) {
         const bool touching = s.wall_overlap(i, w) > 0.0;
         if (touching && !in_wall[i * 4 + w]) {
           ++wall_collisions;
-          const double vn = std::abs(dot(s.state().velocity(i), s.walls()[w].normal));
+          const double vn = std::abs(dot(s.state().velocity(i), s.walls()[w].plane()->normal));
           const double tc = hertz_contact_time(rho_wall, m, std::max(vn, 1e-3));
           budget += std::pow(opt.dt_s / tc, 2.5) * grain_energy(s, i) / e0;
         }

@@ -56,10 +56,7 @@ TEST(Axial, ChainTakenOnlyWhenNumberedBottomToTop) {
   spec.balls = 5;
   Simulation<2> sim(opt, {spec.material});
   for (int k = 4; k >= 0; --k) sim.add_particle(Vec<2>{{0.0, spec.radius_m * (1 + 2 * k)}}, spec.radius_m);
-  Wall<2> floor;
-  floor.name = "floor";
-  floor.normal = Vec<2>{{0.0, 1.0}};
-  sim.add_wall(floor);
+  sim.add_wall(plane_wall<2>("floor", Vec<2>{{0.0, 1.0}}, 0.0));
   sim.initialize();
   EXPECT_TRUE(sim.axial());
   EXPECT_FALSE(sim.chain());

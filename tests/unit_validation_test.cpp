@@ -169,7 +169,7 @@ TEST(Validation, WallsAndDrives) {
       [] {
         Simulation<2> sim{SimulationOptions{}};
         shakedem::Wall<2> w = shakedem::horizontal_plate<2>("floor", 0.0);
-        w.normal[1] = 2.0;
+        std::get<shakedem::Plane<2>>(w.shape).normal[1] = 2.0;
         sim.add_wall(w);
       },
       "wall.floor.normal", "2", "non-unit normal");

@@ -87,7 +87,7 @@ TEST(Vtk, GrainsDocumentHasOnePointPerGrainAndTheArrays) {
 
 TEST(Vtk, WallsAreSegmentsWhereTheWallsAre) {
   const Frame f = capture_frame(resting_column(2));
-  const Box2 box = frame_box(f, 0.01, 0.05);
+  const Bounds box = frame_box(f, 0.01, 0.05);
   const std::string doc = vtp_walls(f, box);
   EXPECT_EQ(figure_test::xml_problem(doc), "");
   EXPECT_EQ(attribute(doc, "NumberOfLines"), "3");
@@ -96,14 +96,14 @@ TEST(Vtk, WallsAreSegmentsWhereTheWallsAre) {
   // The plate: horizontal at y = 0 across the box.
   EXPECT_NEAR(p[1], 0.0, 1e-15);
   EXPECT_NEAR(p[4], 0.0, 1e-15);
-  EXPECT_NEAR(std::min(p[0], p[3]), box.x0, 1e-12);
-  EXPECT_NEAR(std::max(p[0], p[3]), box.x1, 1e-12);
+  EXPECT_NEAR(std::min(p[0], p[3]), box.lo[0], 1e-12);
+  EXPECT_NEAR(std::max(p[0], p[3]), box.hi[0], 1e-12);
   // The tube: vertical at x = -+(R + clearance), up to the top of the box.
   const double half = 12.5e-3 + 0.1e-3;
   EXPECT_NEAR(p[6], -half, 1e-12);
   EXPECT_NEAR(p[9], -half, 1e-12);
   EXPECT_NEAR(p[12], half, 1e-12);
-  EXPECT_NEAR(std::max(p[7], p[10]), box.y1, 1e-12);
+  EXPECT_NEAR(std::max(p[7], p[10]), box.hi[1], 1e-12);
   EXPECT_EQ(data_array(doc, "wall_id"), (std::vector<double>{0, 1, 2}));
 }
 

@@ -111,11 +111,15 @@ inline void Simulation<D>::rebuild_pairs() {
   const std::size_t n = s_.n;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     wall_cand_begin_[w] = wall_cand_.size();
-    const double level = walls_[w].offset_m + wall_kin_[w].position_m;
     wall_level_at_build_[w] = wall_kin_[w].position_m;
-    for (std::size_t i = 0; i < n; ++i)
-      if (dot(walls_[w].normal, s_.position(i)) - level < s_.radius[i] + skin_)
-        wall_cand_.push_back(static_cast<std::uint32_t>(i));
+    std::visit(
+        [&](const auto& sh) {
+          const auto placed = sh.placed(wall_kin_[w].position_m);
+          for (std::size_t i = 0; i < n; ++i)
+            if (placed.distance(s_.position(i)) < s_.radius[i] + skin_)
+              wall_cand_.push_back(static_cast<std::uint32_t>(i));
+        },
+        walls_[w].shape);
   }
   wall_cand_begin_[walls_.size()] = wall_cand_.size();
   if (history_) carry_history();

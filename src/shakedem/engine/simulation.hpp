@@ -305,8 +305,19 @@ class Simulation {
   std::size_t contact_count() const { return contacts_; }
   double max_overlap_fraction_seen() const { return max_rel_overlap_; }
 
-  // Height of wall w's surface along its normal: offset + s(t) [m].
-  double wall_level(std::size_t w, double t) const { return walls_[w].offset_m + walls_[w].drive.at(t).position_m; }
+  // Wall w's drive displacement s(t) along its motion axis [m].
+  double wall_displacement(std::size_t w, double t) const { return walls_[w].drive.at(t).position_m; }
+  // A plane wall's level n . x = offset + s(t) [m]; for another shape its
+  // displacement s(t).
+  double wall_level(std::size_t w, double t) const {
+    const Plane<D>* p = walls_[w].plane();
+    return (p ? p->offset_m : 0.0) + wall_displacement(w, t);
+  }
+  // Distance of grain i's centre from wall w now, on the grains' side [m].
+  double wall_distance(std::size_t i, std::size_t w) const {
+    return std::visit([&](const auto& sh) { return sh.placed(wall_displacement(w, time_)).distance(s_.position(i)); },
+                      walls_[w].shape);
+  }
 
   // Geometric overlap of grains i and j now: R_i + R_j - |x_i - x_j| [m] (negative: a gap).
   // (Axial mode: |dy|, which is what the norm gives bit for bit, sqrt(dy^2) = |dy|.)
@@ -318,9 +329,7 @@ class Simulation {
     return s_.radius[i] + s_.radius[j] - norm(s_.position(j) - s_.position(i));
   }
   // Overlap of grain i with wall w now [m].
-  double wall_overlap(std::size_t i, std::size_t w) const {
-    return s_.radius[i] - (dot(walls_[w].normal, s_.position(i)) - wall_level(w, time_));
-  }
+  double wall_overlap(std::size_t i, std::size_t w) const { return s_.radius[i] - wall_distance(i, w); }
   // Normal force [N] between grains i and j now, by the active law (0 without overlap).
   double normal_force(std::size_t i, std::size_t j) const { return normal_force(i, j, pair_coefficients(i, j)); }
   // The same with the pair's coefficients known (observers that watch one pair every step).
@@ -346,9 +355,15 @@ class Simulation {
 
   // Normal force [N] between grain i and wall w now, by the active law.
   double wall_normal_force(std::size_t i, std::size_t w) const {
-    const double xi = wall_overlap(i, w);
+    V inward;
+    const double xi = s_.radius[i] - std::visit(
+                                         [&](const auto& sh) {
+                                           return sh.placed(wall_displacement(w, time_)).probe(s_.position(i), inward);
+                                         },
+                                         walls_[w].shape);
     if (xi <= 0.0) return 0.0;
-    const double rate = -(dot(walls_[w].normal, s_.velocity(i)) - walls_[w].drive.at(time_).velocity_m_s);
+    const V wall_vel = walls_[w].motion_axis() * walls_[w].drive.at(time_).velocity_m_s;
+    const double rate = -(dot(inward, s_.velocity(i)) - dot(inward, wall_vel));
     const PairCoefficients pc = wall_coefficients(i, w);
     return std::visit([&](const auto& law) { return law.force(pc, xi, rate); }, normal_);
   }
@@ -443,9 +458,9 @@ class Simulation {
   template <class NL, class TL>
   [[gnu::always_inline]] void pair_force(std::size_t k, std::size_t i, std::size_t j, const NL& nl, const TL& tl,
                                          V& fi, A& ti, A& tj, double& rel);
-  template <class NL, class TL>
+  template <class NL, class TL, class Placed>
   [[gnu::always_inline]] bool wall_contact(std::size_t w, std::size_t c, std::size_t i, const NL& nl, const TL& tl,
-                                           double level, const V& wall_vel, V& f, A& t, double& rel);
+                                           const Placed& shape, const V& wall_vel, V& f, A& t, double& rel);
   template <class NL, class TL>
   void contact_loop(const NL& nl, const TL& tl);
   static constexpr std::size_t kSerial = static_cast<std::size_t>(-1);  // block_forces: the whole serial loop

@@ -50,7 +50,7 @@ void scalars(std::string& out, const char* type, const char* name, const std::ve
   out += "\n        </DataArray>\n";
 }
 
-// Cells of `count` single points (verts) or point pairs (lines): connectivity and offsets.
+// Cells of `count` single points (verts): connectivity and offsets.
 void cells(std::string& out, const char* tag, std::size_t count, std::size_t per_cell) {
   fmt::format_to(std::back_inserter(out), "      <{}>\n", tag);
   out += "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n         ";
@@ -58,25 +58,6 @@ void cells(std::string& out, const char* tag, std::size_t count, std::size_t per
   out += "\n        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n         ";
   for (std::size_t k = 1; k <= count; ++k) fmt::format_to(std::back_inserter(out), " {}", k * per_cell);
   fmt::format_to(std::back_inserter(out), "\n        </DataArray>\n      </{}>\n", tag);
-}
-
-// The part of the line n . x = level inside the box (2D), or false if it misses it.
-bool clip_line(const FrameWall& w, const Box2& b, Vec3& p, Vec3& q) {
-  const double nx = w.normal[0], ny = w.normal[1];
-  const double cx = nx * w.level_m, cy = ny * w.level_m;  // the point of the line nearest the origin
-  const double tx = -ny, ty = nx;                         // along the line
-  double s0 = -INFINITY, s1 = INFINITY;
-  auto slab = [&](double c, double t, double lo, double hi) {
-    if (std::abs(t) < 1e-15) return c >= lo && c <= hi;
-    double a = (lo - c) / t, z = (hi - c) / t;
-    if (a > z) std::swap(a, z);
-    s0 = std::max(s0, a), s1 = std::min(s1, z);
-    return s0 <= s1;
-  };
-  if (!slab(cx, tx, b.x0, b.x1) || !slab(cy, ty, b.y0, b.y1)) return false;
-  p = {cx + s0 * tx, cy + s0 * ty, 0.0};
-  q = {cx + s1 * tx, cy + s1 * ty, 0.0};
-  return true;
 }
 
 }  // namespace
@@ -108,43 +89,59 @@ std::string vtp_grains(const Frame& f) {
   return out;
 }
 
-Box2 frame_box(const Frame& f, double margin, double headroom) {
-  Box2 b{INFINITY, -INFINITY, INFINITY, -INFINITY};
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    b.x0 = std::min(b.x0, f.position[i][0] - f.radius[i]), b.x1 = std::max(b.x1, f.position[i][0] + f.radius[i]);
-    b.y0 = std::min(b.y0, f.position[i][1] - f.radius[i]), b.y1 = std::max(b.y1, f.position[i][1] + f.radius[i]);
+Bounds frame_box(const Frame& f, double margin, double headroom) {
+  const std::size_t dim = f.dimension == 3 ? 3 : 2;
+  Bounds b;
+  for (std::size_t d = 0; d < 3; ++d) b.lo[d] = INFINITY, b.hi[d] = -INFINITY;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    for (std::size_t d = 0; d < dim; ++d) {
+      b.lo[d] = std::min(b.lo[d], f.position[i][d] - f.radius[i]);
+      b.hi[d] = std::max(b.hi[d], f.position[i][d] + f.radius[i]);
+    }
+  for (const FrameWall& w : f.walls)  // bounded walls widen the box to hold them
+    std::visit([&](const auto& sh) { sh.widen(w.displacement_m, b); }, w.shape);
+  if (!(b.lo[0] <= b.hi[0])) b = Bounds{};
+  for (std::size_t d = 0; d < 3; ++d) {
+    if (d >= dim) {
+      b.lo[d] = b.hi[d] = 0.0;
+      continue;
+    }
+    b.lo[d] -= margin;
+    b.hi[d] += margin + (d == dim - 1 ? headroom : 0.0);
   }
-  for (const FrameWall& w : f.walls) {  // axis-aligned walls widen the box to include them
-    if (std::abs(w.normal[0]) == 1.0) b.x0 = std::min(b.x0, w.normal[0] * w.level_m), b.x1 = std::max(b.x1, w.normal[0] * w.level_m);
-    if (std::abs(w.normal[1]) == 1.0) b.y0 = std::min(b.y0, w.normal[1] * w.level_m), b.y1 = std::max(b.y1, w.normal[1] * w.level_m);
-  }
-  if (!(b.x0 <= b.x1)) b = {0, 0, 0, 0};
-  return {b.x0 - margin, b.x1 + margin, b.y0 - margin, b.y1 + margin + headroom};
+  return b;
 }
 
-std::string vtp_walls(const Frame& f, const Box2& box) {
-  std::vector<Vec3> points;
+std::string vtp_walls(const Frame& f, const Bounds& box) {
+  WallMesh mesh;
   std::vector<std::int32_t> ids;
-  if (f.dimension == 2)
-    for (std::size_t w = 0; w < f.walls.size(); ++w) {
-      Vec3 p, q;
-      if (!clip_line(f.walls[w], box, p, q)) continue;
-      points.push_back(p), points.push_back(q);
-      ids.push_back(static_cast<std::int32_t>(w));
-    }
+  for (std::size_t w = 0; w < f.walls.size(); ++w) {
+    const std::size_t before = mesh.cells.size();
+    std::visit([&](const auto& sh) { sh.surface(f.walls[w].displacement_m, box, f.dimension, mesh); },
+               f.walls[w].shape);
+    ids.insert(ids.end(), mesh.cells.size() - before, static_cast<std::int32_t>(w));
+  }
+  const bool lines = f.dimension != 3;
   std::string out;
   header(out);
   time_field(out, f.time_s);
   fmt::format_to(std::back_inserter(out),
                  "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" "
-                 "NumberOfPolys=\"0\">\n",
-                 points.size(), ids.size());
+                 "NumberOfPolys=\"{}\">\n",
+                 mesh.points.size(), lines ? ids.size() : 0, lines ? 0 : ids.size());
   out += "      <CellData Scalars=\"wall_id\">\n";
   scalars(out, "Int32", "wall_id", ids);
   out += "      </CellData>\n      <Points>\n";
-  vectors(out, "position", points);
+  vectors(out, "position", mesh.points);
   out += "      </Points>\n";
-  cells(out, "Lines", ids.size(), 2);
+  fmt::format_to(std::back_inserter(out), "      <{}>\n", lines ? "Lines" : "Polys");
+  out += "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n         ";
+  for (const auto& c : mesh.cells)
+    for (int k : c) fmt::format_to(std::back_inserter(out), " {}", k);
+  out += "\n        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n         ";
+  std::size_t end = 0;
+  for (const auto& c : mesh.cells) fmt::format_to(std::back_inserter(out), " {}", end += c.size());
+  fmt::format_to(std::back_inserter(out), "\n        </DataArray>\n      </{}>\n", lines ? "Lines" : "Polys");
   out += "    </Piece>\n";
   footer(out);
   return out;

@@ -7,9 +7,10 @@
 //     arrays radius [m], velocity [m/s], angular_velocity [rad/s], id,
 //     contact_force [N] (sum of contact forces, gravity excluded) and
 //     contacts (grains and walls touched; 0 = in flight);
-//   part 1, walls_NNNNNN.vtp: each wall of a 2D simulation as a line segment
-//     (the plate moves, so its line is written every frame), cell array
-//     wall_id, clipped to a box fixed at the first frame.
+//   part 1, walls_NNNNNN.vtp: each wall's surface (a line segment in 2D,
+//     quadrilaterals in 3D: a plane's rectangle, a cylinder's 48 faces),
+//     written every frame (the plate moves), cell array wall_id, clipped to
+//     a box fixed at the first frame.
 // Every file carries the time as field data TimeValue [s]. In ParaView: open
 // the .pvd, apply Glyph (Sphere, scale by radius, scale factor 2) to part 0.
 #pragma once
@@ -23,17 +24,15 @@
 
 namespace shakedem {
 
-struct Box2 {
-  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
-};
-
 // The grains of one frame as a .vtp document.
 std::string vtp_grains(const Frame& f);
-// The walls of one 2D frame as line segments clipped to `box`, as a .vtp document.
-std::string vtp_walls(const Frame& f, const Box2& box);
-// A box around the grains of `f` and the walls' positions, with a margin of
-// `margin` [m] and room above the column of `headroom` [m].
-Box2 frame_box(const Frame& f, double margin, double headroom);
+// The walls of one frame clipped to `box`, each its shape's surface
+// (geometry/walls/): line segments in 2D, quadrilaterals in 3D, as a .vtp document.
+std::string vtp_walls(const Frame& f, const Bounds& box);
+// A box around the grains of `f` and the bounded walls, with a margin of
+// `margin` [m] and room above the grains of `headroom` [m] (along the
+// vertical axis; 2D: z = 0).
+Bounds frame_box(const Frame& f, double margin, double headroom);
 
 struct PvdEntry {
   double time_s;
@@ -57,7 +56,7 @@ class VtkSeries {
   std::string name_;
   int frames_ = 0;
   bool have_box_ = false;
-  Box2 box_{};
+  Bounds box_{};
   std::vector<PvdEntry> entries_;
 };
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "shakedem/engine/simulation.hpp"
+#include "shakedem/geometry/wall.hpp"
 
 namespace shakedem {
 
@@ -17,8 +18,9 @@ using Vec3 = std::array<double, 3>;
 
 struct FrameWall {
   std::string name;
-  Vec3 normal{};       // unit normal into the grains' side
-  double level_m = 0;  // n . x of the surface now [m]
+  WallShape<3> shape{};       // the wall's shape in 3D space (2D: in the x-y plane)
+  double displacement_m = 0;  // its drive's displacement now [m]
+  double level_m = 0;         // a plane's n . x now, another shape's displacement [m]
 };
 
 struct Frame {
@@ -70,7 +72,8 @@ Frame capture_frame(const Simulation<D>& sim) {
     const Wall<D>& wall = sim.walls()[w];
     FrameWall fw;
     fw.name = wall.name;
-    for (int d = 0; d < D; ++d) fw.normal[d] = wall.normal[d];
+    fw.shape = std::visit([](const auto& sh) -> WallShape<3> { return sh.to3(); }, wall.shape);
+    fw.displacement_m = sim.wall_displacement(w, sim.time());
     fw.level_m = sim.wall_level(w, sim.time());
     f.walls.push_back(fw);
     for (std::size_t i = 0; i < n; ++i)

@@ -17,13 +17,13 @@ inline bool Simulation<D>::detect_axial() const {
   for (double w : s_.angvel)
     if (w != 0.0) return false;
   for (const Wall<D>& w : walls_) {
-    bool vertical_normal = true, horizontal_normal = w.normal[D - 1] == 0.0;
-    for (int d = 0; d < D - 1; ++d) vertical_normal = vertical_normal && w.normal[d] == 0.0;
-    if (vertical_normal) continue;  // a floor or plate: met along the axis
-    if (!horizontal_normal || w.drive.kind() != DriveKind::none) return false;
+    const Plane<D>* p = w.plane();
+    if (!p) return false;        // only planes: the 1D kernels know no other shape
+    if (p->vertical()) continue;  // a floor or plate: met along the axis
+    if (!p->horizontal() || w.drive.kind() != DriveKind::none) return false;
     // A fixed side wall: the axis must stay at least R away from it.
     for (std::size_t i = 0; i < n; ++i)
-      if (dot(w.normal, s_.position(i)) - w.offset_m < s_.radius[i]) return false;
+      if (p->placed(0.0).distance(s_.position(i)) < s_.radius[i]) return false;
   }
   return true;
 }
@@ -79,7 +79,7 @@ inline void Simulation<D>::axial_wall_loop(const NL& nl, std::size_t& contacts, 
   const double* __restrict vy = s_.vel.data() + up * n;
   const double* __restrict r = s_.radius.data();
   for (std::size_t w = 0; w < walls_.size(); ++w) {
-    const Wall<D>& wall = walls_[w];
+    const Plane<D>& wall = *walls_[w].plane();  // axial mode: planes only (detect_axial)
     const double ny = wall.normal[up];
     if (ny == 0.0) continue;  // side walls: never touched in axial mode
     const double level = wall.offset_m + wall_kin_[w].position_m;
@@ -130,7 +130,7 @@ inline void Simulation<D>::setup_chain() {
   wall_cand_.clear();
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     wall_cand_begin_[w] = wall_cand_.size();
-    const double ny = walls_[w].normal[D - 1];
+    const double ny = walls_[w].plane()->normal[D - 1];  // axial mode: planes only
     if (n > 0 && ny > 0.0) wall_cand_.push_back(0);
     if (n > 0 && ny < 0.0) wall_cand_.push_back(static_cast<std::uint32_t>(n - 1));
   }

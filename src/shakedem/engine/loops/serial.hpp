@@ -78,23 +78,24 @@ template <class NL, class TL>
   rel = xi * std::max(inv_radius_[i], inv_radius_[j]);  // = xi / min(R_i, R_j), bit for bit
 }
 
-// Grain i against wall w: false without overlap, else the force and torque
-// on the grain and xi / R. The wall's normal m points into the grains; the
-// contact normal from grain to wall is -m; the wall moves along m only.
+// Grain i against wall w, placed where the drive has moved it (its shape's
+// Placed): false without overlap, else the force and torque on the grain
+// and xi / R. The inward normal m points into the grains; the contact normal
+// from grain to wall is -m; the wall's surface moves with wall_vel.
 // Candidate c of the wall lists (wall_cand_[c] = i) holds the history.
 template <int D>
-template <class NL, class TL>
+template <class NL, class TL, class Placed>
 [[gnu::always_inline]] inline bool Simulation<D>::wall_contact(std::size_t w, std::size_t c, std::size_t i,
-                                                               const NL& nl, const TL& tl, double level,
+                                                               const NL& nl, const TL& tl, const Placed& shape,
                                                                const V& wall_vel, V& f, A& t, double& rel) {
-  const Wall<D>& wall = walls_[w];
   const V x = s_.position(i);
-  const double xi = s_.radius[i] - (dot(wall.normal, x) - level);
+  V inward;
+  const double xi = s_.radius[i] - shape.probe(x, inward);
   if (xi <= 0.0) {
     if constexpr (TL::kHistory) wall_hist_[c] = V{};
     return false;
   }
-  const V nrm = -wall.normal;
+  const V nrm = -inward;
   const V vrel = s_.velocity(i) - wall_vel;
   const double rate = dot(vrel, nrm);
   const double fn = nl.force(wall_coef_[w * s_.n + i], xi, rate);
@@ -214,24 +215,29 @@ inline void Simulation<D>::add_incoming(std::size_t t) {
   }
 }
 
-// Wall w against its candidates c0 .. c1 (ascending grains), after the pairs.
+// Wall w against its candidates c0 .. c1 (ascending grains), after the pairs:
+// the shape resolved once, then its own monomorphic loop.
 template <int D>
 template <class NL, class TL>
 [[gnu::always_inline]] inline void Simulation<D>::block_walls(const NL& nl, const TL& tl, std::size_t w, std::size_t c0,
                                                               std::size_t c1, std::size_t& contacts, double& max_rel) {
-  const double level = walls_[w].offset_m + wall_kin_[w].position_m;
-  const V wall_vel = walls_[w].normal * wall_kin_[w].velocity_m_s;
-  for (std::size_t c = c0; c < c1; ++c) {
-    const std::size_t i = wall_cand_[c];
-    V f;
-    A t;
-    double rel;
-    if (!wall_contact(w, c, i, nl, tl, level, wall_vel, f, t, rel)) continue;
-    add_force(i, f);
-    add_torque(i, t);
-    ++contacts;
-    max_rel = std::max(max_rel, rel);
-  }
+  std::visit(
+      [&](const auto& sh) {
+        const auto placed = sh.placed(wall_kin_[w].position_m);
+        const V wall_vel = sh.motion_axis() * wall_kin_[w].velocity_m_s;
+        for (std::size_t c = c0; c < c1; ++c) {
+          const std::size_t i = wall_cand_[c];
+          V f;
+          A t;
+          double rel;
+          if (!wall_contact(w, c, i, nl, tl, placed, wall_vel, f, t, rel)) continue;
+          add_force(i, f);
+          add_torque(i, t);
+          ++contacts;
+          max_rel = std::max(max_rel, rel);
+        }
+      },
+      walls_[w].shape);
 }
 
 }  // namespace shakedem

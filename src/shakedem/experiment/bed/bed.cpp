@@ -176,8 +176,10 @@ bool top_layer_airborne(const Simulation<D>& sim, const std::vector<std::size_t>
   const std::size_t n = s.n;
   const double* z = s.pos.data() + static_cast<std::size_t>(D - 1) * n;
   for (std::size_t i : top) {
-    for (std::size_t w = 0; w < sim.walls().size(); ++w)
-      if (sim.walls()[w].normal[D - 1] > 0.0 && sim.wall_overlap(i, w) > 0.0) return false;
+    for (std::size_t w = 0; w < sim.walls().size(); ++w) {
+      const Plane<D>* floor = sim.walls()[w].plane();  // a plane facing up
+      if (floor && floor->normal[D - 1] > 0.0 && sim.wall_overlap(i, w) > 0.0) return false;
+    }
     for (std::size_t j = 0; j < n; ++j)
       if (!in_top[j] && z[j] < z[i] && sim.overlap(i, j) > 0.0) return false;
   }
