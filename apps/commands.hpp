@@ -52,6 +52,7 @@ struct BedOptions {
   std::string scenario;  // --scenario; empty: the file's experiment (column without a file)
   int dimension = 2, grains = 0, threads = 1;
   double radius_m = 0, radius_max_m = 0, width_m = 0;
+  std::string container;
   std::uint64_t seed = 1;
   std::string cache_dir = "results/cache";
   double scan_step_hz = 0, airborne_threshold = 0, ramp_periods = 0, observe_periods = 0;
@@ -64,7 +65,7 @@ struct BedOptions {
               *o_width = nullptr, *o_seed = nullptr, *o_threads = nullptr, *o_scan = nullptr, *o_airborne = nullptr,
               *o_ramp_periods = nullptr, *o_observe = nullptr, *o_settle_energy = nullptr,
               *o_settle_max = nullptr, *o_compaction_periods = nullptr, *o_compaction_gamma = nullptr,
-              *o_compaction_amplitude = nullptr;
+              *o_compaction_amplitude = nullptr, *o_container = nullptr;
   void add_to(CLI::App& cmd, bool with_search);
   bool bed() const { return scenario == "bed"; }  // after resolve()
   // --scenario, else the experiment of the scenario file, else column.

@@ -1,12 +1,13 @@
 // The bed's commands: --scenario bed and the bed's options, onset and run of
 // a bed scenario (Commands::onset_bed, run_bed_series).
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <optional>
-
-#include <fmt/format.h>
+#include <string>
 
 #include "commands.hpp"
 #include "report_bed.hpp"
@@ -28,18 +29,22 @@ void BedOptions::add_to(CLI::App& cmd, bool with_search) {
   o_radius_max = cmd.add_option("--radius-max", radius_max_m,
                                 "bed: largest radius [m], radii uniform in [R, this] (default R: monodisperse)");
   o_width = cmd.add_option("--width", width_m, "bed: box width W along x (and y in 3D) [m] (default 0.1)");
+  o_container = cmd.add_option("--container", container,
+                               "bed: box (plane side walls) or cylinder (3D: a round container of diameter W) "
+                               "(default box)");
   o_seed = cmd.add_option("--seed", seed, "bed: seed of the random fill (default 1)");
   cmd.add_option("--cache-dir", cache_dir, "bed: folder of the settled beds")->capture_default_str();
   o_threads = cmd.add_option("--threads", threads, "bed: OpenMP threads (0 all cores; results do not depend on it)");
-  o_settle_energy = cmd.add_option("--settle-energy", settle_energy,
-                                   "bed: settled when the translational kinetic energy per grain < this x m g R (default 1e-9)");
+  o_settle_energy =
+      cmd.add_option("--settle-energy", settle_energy,
+                     "bed: settled when the translational kinetic energy per grain < this x m g R (default 1e-9)");
   o_settle_max = cmd.add_option("--settle-max-time", settle_max_time_s,
                                 "bed: give up settling after this simulated time [s] (default 10)");
   o_compaction_periods = cmd.add_option(
       "--compaction-periods", compaction_periods,
       "bed: after settling, the floor wiggles this many periods, then the bed settles again (default 20; 0: none)");
-  o_compaction_gamma = cmd.add_option("--compaction-gamma", compaction_gamma,
-                                      "bed: the compaction's Gamma = A w^2 / g (default 2)");
+  o_compaction_gamma =
+      cmd.add_option("--compaction-gamma", compaction_gamma, "bed: the compaction's Gamma = A w^2 / g (default 2)");
   o_compaction_amplitude = cmd.add_option("--compaction-amplitude", compaction_amplitude_m,
                                           "bed: the compaction's amplitude A [m] (default 0.001)");
   o_ramp_periods = cmd.add_option("--ramp-periods", ramp_periods, "bed: envelope length [drive periods] (default 3)");
@@ -74,11 +79,10 @@ void BedOptions::validate(const ScenarioOptions& so, const CLI::Option* column_o
         throw ParameterError(fmt::format("{}: only with --scenario column ({})", o->get_name(), hint));
     return;
   }
-  for (const CLI::Option* o : {o_dimension, o_grains, o_radius, o_radius_max, o_width, o_seed, o_threads, o_scan,
-                               o_airborne, o_ramp_periods, o_observe, o_settle_energy, o_settle_max,
+  for (const CLI::Option* o : {o_dimension, o_grains, o_radius, o_radius_max, o_width, o_container, o_seed, o_threads,
+                               o_scan, o_airborne, o_ramp_periods, o_observe, o_settle_energy, o_settle_max,
                                o_compaction_periods, o_compaction_gamma, o_compaction_amplitude, o_out})
-    if (o && o->count() > 0)
-      throw ParameterError(fmt::format("{}: only with --scenario bed", o->get_name()));
+    if (o && o->count() > 0) throw ParameterError(fmt::format("{}: only with --scenario bed", o->get_name()));
 }
 
 BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& /*so*/) const {
@@ -91,8 +95,10 @@ BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& /*so*/) con
   if (given(o_grains)) m.bed.grains = grains;
   if (given(o_grains) && grains < 1) parameter_fail("--grains", grains, "", "must be an integer >= 1");
   if (given(o_radius)) require_positive("--radius", radius_m, "m"), m.bed.radius_m = radius_m;
-  if (given(o_radius_max)) m.bed.radius_max_m = radius_max_m;
-  else if (given(o_radius)) m.bed.radius_max_m = m.bed.radius_m;  // --radius alone: monodisperse
+  if (given(o_radius_max))
+    m.bed.radius_max_m = radius_max_m;
+  else if (given(o_radius))
+    m.bed.radius_max_m = m.bed.radius_m;  // --radius alone: monodisperse
   if (m.bed.radius_max_m < m.bed.radius_m)
     parameter_fail("--radius-max", m.bed.radius_max_m, "m",
                    fmt::format("must be >= --radius = {:g} m", m.bed.radius_m));
@@ -100,9 +106,16 @@ BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& /*so*/) con
   if (given(o_width) && !(width_m > 2.0 * m.bed.radius_max_m))
     parameter_fail("--width", width_m, "m",
                    fmt::format("must be > one grain diameter {:g} m", 2.0 * m.bed.radius_max_m));
+  if (given(o_container)) {
+    if (container != "box" && container != "cylinder")
+      keyword_fail("--container", container, "must be one of box, cylinder");
+    m.bed.container = container;
+  }
   if (given(o_seed)) m.bed.seed = seed;
-  if (given(o_settle_energy)) require_positive("--settle-energy", settle_energy, ""), m.bed.settle_energy_fraction = settle_energy;
-  if (given(o_settle_max)) require_positive("--settle-max-time", settle_max_time_s, "s"), m.bed.settle_max_time_s = settle_max_time_s;
+  if (given(o_settle_energy))
+    require_positive("--settle-energy", settle_energy, ""), m.bed.settle_energy_fraction = settle_energy;
+  if (given(o_settle_max))
+    require_positive("--settle-max-time", settle_max_time_s, "s"), m.bed.settle_max_time_s = settle_max_time_s;
   if (given(o_compaction_periods)) {
     if (compaction_periods < 0)
       parameter_fail("--compaction-periods", compaction_periods, "", "must be an integer >= 0 (0: no compaction)");
@@ -135,7 +148,8 @@ BedOnsetOptions BedOptions::onset(const Scenario& s, const ScenarioOptions& so) 
   if (given(o_scan)) o.scan_step_hz = scan_step_hz;
   if (given(o_airborne)) o.airborne_threshold = airborne_threshold;
   if (given(o_ramp_periods)) require_positive("--ramp-periods", ramp_periods, "periods"), o.ramp_periods = ramp_periods;
-  if (given(o_observe)) require_positive("--observe-periods", observe_periods, "periods"), o.observe_periods = observe_periods;
+  if (given(o_observe))
+    require_positive("--observe-periods", observe_periods, "periods"), o.observe_periods = observe_periods;
   o.validate();
   return o;
 }
@@ -159,12 +173,17 @@ SettledBed settled_bed_logged(const BedModel& m, const std::atomic<bool>* cancel
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double r = m.bed.radius_m;
   const double mgr = 4.0 / 3.0 * std::numbers::pi * r * r * r * m.bed.material.density_kg_m3 * m.sim.gravity_m_s2 * r;
+  // The packing fraction is measured 2 diameters away from every wall and the surface: a bed
+  // narrower or shallower than that has no window to measure in.
+  const double phi = packing_fraction(b, m.bed);
+  const std::string packing = std::isfinite(phi) ? fmt::format("{:.4f}", phi)
+                                                 : std::string("not measured (no bulk 2 diameters from walls and surface)");
   fmt::print(stderr,
              "bed: {}D, {} grains, R = {:g}-{:g} m, W = {:g} m: {} {} (settled in {:.4g} s simulated, kinetic energy "
-             "per grain {:.3g} m g R; {:.2f} s wall); z_cm = {:.6g} m, packing fraction {:.4f}\n",
+             "per grain {:.3g} m g R; {:.2f} s wall); z_cm = {:.6g} m, packing fraction {}\n",
              m.bed.dimension, m.bed.grains, m.bed.radius_m, m.bed.radius_max_m, m.bed.width_m,
              b.from_cache ? "loaded" : "settled and saved", b.cache_file.string(), b.settle_time_s,
-             b.kinetic_energy_per_grain_j / mgr, wall, centre_of_mass_height(b), packing_fraction(b, m.bed.width_m));
+             b.kinetic_energy_per_grain_j / mgr, wall, centre_of_mass_height(b), packing);
   return b;
 }
 
@@ -255,10 +274,10 @@ int Commands::onset_bed(const Scenario& s) {
   const double g = m.sim.gravity_m_s2;
   const auto t_search = std::chrono::steady_clock::now();
   o.on_run = [&](const BedOnsetRun& run) {  // each run as it ends (the search takes minutes on big beds)
-    fmt::print(stderr, "bed: onset search, f = {:.4f} Hz, Gamma = {:.4f}: {} (airborne fraction max {:.3f}); {:.0f} s wall\n",
-               run.frequency_hz, drive_gamma(s.amplitude_m, run.frequency_hz, g), run.fluidized ? "fluidized" : "at rest",
-               run.max_airborne_fraction,
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - t_search).count());
+    fmt::print(
+        stderr, "bed: onset search, f = {:.4f} Hz, Gamma = {:.4f}: {} (airborne fraction max {:.3f}); {:.0f} s wall\n",
+        run.frequency_hz, drive_gamma(s.amplitude_m, run.frequency_hz, g), run.fluidized ? "fluidized" : "at rest",
+        run.max_airborne_fraction, std::chrono::duration<double>(std::chrono::steady_clock::now() - t_search).count());
   };
   const bool out = onset_bed_.o_out && onset_bed_.o_out->count() > 0;
   const std::filesystem::path dir(onset_bed_.out_dir);
@@ -293,13 +312,15 @@ int Commands::onset_bed(const Scenario& s) {
   fmt::print("bed of N = {} grains ({}D), A = {:g} m, range {:g}-{:g} Hz: surface-fluidization onset\n", m.bed.grains,
              m.bed.dimension, r.amplitude_m, o.fmin_hz, o.fmax_hz);
   for (const BedOnsetRun& run : r.runs)
-    fmt::print("  f = {:8.4f} Hz  Gamma = {:.4f}  {}  airborne fraction max {:.3f}, expansion max {:.3g} m, T max "
-               "{:.3g} m^2/s^2\n",
-               run.frequency_hz, drive_gamma(s.amplitude_m, run.frequency_hz, m.sim.gravity_m_s2),
-               run.fluidized ? "fluidized" : "at rest   ", run.max_airborne_fraction, run.max_expansion_m,
-               run.max_temperature_m2_s2);
+    fmt::print(
+        "  f = {:8.4f} Hz  Gamma = {:.4f}  {}  airborne fraction max {:.3f}, expansion max {:.3g} m, T max "
+        "{:.3g} m^2/s^2\n",
+        run.frequency_hz, drive_gamma(s.amplitude_m, run.frequency_hz, m.sim.gravity_m_s2),
+        run.fluidized ? "fluidized" : "at rest   ", run.max_airborne_fraction, run.max_expansion_m,
+        run.max_temperature_m2_s2);
   if (r.found) {
-    if (std::isnan(r.bracket_low_hz)) fmt::print("  onset frequency        <= {:.4f} Hz\n", r.critical_frequency_hz);
+    if (std::isnan(r.bracket_low_hz))
+      fmt::print("  onset frequency        <= {:.4f} Hz\n", r.critical_frequency_hz);
     else
       fmt::print("  onset frequency        {:.4f} Hz (not fluidized at {:.4f} Hz)\n", r.critical_frequency_hz,
                  r.bracket_low_hz);
@@ -363,10 +384,10 @@ int Commands::run_bed_series(const Scenario& s) {
   if (vtk) vtk->finish();
   print_startup(r.report, m.sim.dt_s);
   const double gamma = drive_gamma(s.amplitude_m, f, m.sim.gravity_m_s2);
-  fmt::print("bed driven at f = {:g} Hz, A = {:g} m (Gamma = {:.4f}, envelope {:g} periods), {:g} s: {} periods to "
-             "{} ({} steps, {:.2f} s)\n",
-             f, s.amplitude_m, gamma, o.ramp_periods,
-             duration, r.periods.size(), (dir / "bed.csv").string(), r.steps, wall);
+  fmt::print(
+      "bed driven at f = {:g} Hz, A = {:g} m (Gamma = {:.4f}, envelope {:g} periods), {:g} s: {} periods to "
+      "{} ({} steps, {:.2f} s)\n",
+      f, s.amplitude_m, gamma, o.ramp_periods, duration, r.periods.size(), (dir / "bed.csv").string(), r.steps, wall);
   fmt::print("top layer: {} grains; settled z_cm = {:.6g} m\n", r.top_layer_grains, r.settled_com_height_m);
   if (vtk) fmt::print("{} ParaView frames to {}\n", vtk->frames(), vtk->pvd_path().string());
   json::Object info;
@@ -390,8 +411,8 @@ int Commands::run_bed_series(const Scenario& s) {
       .str("scenario", "scenario.toml")
       .str("table", "bed.csv");
   write_file_atomically(dir / "run.json", info.str() + "\n");
-  const std::string title =
-      fmt::format("A driven bed: {} grains ({}D), f = {:g} Hz, A = {:g} m", m.bed.grains, m.bed.dimension, f, s.amplitude_m);
+  const std::string title = fmt::format("A driven bed: {} grains ({}D), f = {:g} Hz, A = {:g} m", m.bed.grains,
+                                        m.bed.dimension, f, s.amplitude_m);
   write_bed_index(dir, title, {});
   if (r.interrupted) {
     fmt::print(stderr, "shakedem: interrupted; the periods up to then are kept\n");

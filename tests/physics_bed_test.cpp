@@ -31,6 +31,8 @@
 //  5. the surface-fluidization onset of the default bed and of a second fill
 //     (Slow): found, with Gamma in [0.95, 1.05], the window of a rigid bed
 //     (expect_onset_of_a_rigid_bed below), and printed.
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -38,8 +40,7 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
+#include "bed_test_support.hpp"
 #include "shakedem/experiment/bed/bed.hpp"
 #include "shakedem/experiment/bed/rigid_bed.hpp"
 
@@ -79,11 +80,12 @@ TEST(Bed, SettledDefaultBedIsAtRest) {
   EXPECT_LT(s.kinetic_energy_per_grain_j, threshold);
   // All of the bed's kinetic energy in one grain bounds its speed: sqrt(2 N threshold / m).
   EXPECT_LT(s.max_speed_m_s, std::sqrt(2.0 * static_cast<double>(s.size()) * threshold / mass));
-  std::printf("default bed: %zu grains, settled in %.4f s simulated (%.2f s wall), KE per grain %.3g J = %.3g m g R, "
-              "max speed %.3g m/s, z_cm = %.6f m, top layer %zu grains, packing fraction %.4f\n",
-              s.size(), s.settle_time_s, wall, s.kinetic_energy_per_grain_j,
-              s.kinetic_energy_per_grain_j / (mass * g * r), s.max_speed_m_s, shakedem::centre_of_mass_height(s),
-              shakedem::top_layer(s).size(), shakedem::packing_fraction(s, m.bed.width_m));
+  std::printf(
+      "default bed: %zu grains, settled in %.4f s simulated (%.2f s wall), KE per grain %.3g J = %.3g m g R, "
+      "max speed %.3g m/s, z_cm = %.6f m, top layer %zu grains, packing fraction %.4f\n",
+      s.size(), s.settle_time_s, wall, s.kinetic_energy_per_grain_j, s.kinetic_energy_per_grain_j / (mass * g * r),
+      s.max_speed_m_s, shakedem::centre_of_mass_height(s), shakedem::top_layer(s).size(),
+      shakedem::packing_fraction(s, m.bed));
 }
 
 // Equal discs in 2D need not pack at random: they may order into hexagonal
@@ -93,7 +95,7 @@ TEST(Bed, SettledDefaultBedIsAtRest) {
 // frictional discs (0.75) and the crystal.
 TEST(Bed, EqualDiscsPackBetweenRandomLooseAndHexagonal) {
   const SettledBed& s = default_settled();
-  const double phi = shakedem::packing_fraction(s, shakedem::default_bed_model().bed.width_m);
+  const double phi = shakedem::packing_fraction(s, shakedem::default_bed_model().bed);
   EXPECT_GE(phi, 0.75);
   // The hexagonal crystal's 0.9069 bounds the fraction of the whole bed, not of
   // the ~6 x 5.5 diameter window it is sampled in: a window cut through a
@@ -143,9 +145,9 @@ TEST(Bed, PolydisperseDiscsPackAtRandom) {
   m.bed.settle_energy_fraction = 1e-7;
   std::filesystem::remove_all(m.cache_dir);
   const SettledBed s = shakedem::settle_bed(m);
-  const double phi = shakedem::packing_fraction(s, m.bed.width_m);
-  std::printf("polydisperse 2D bed: %zu grains, R in [%g, %g] m, settled in %.4f s, packing fraction %.4f\n",
-              s.size(), m.bed.radius_m, m.bed.radius_max_m, s.settle_time_s, phi);
+  const double phi = shakedem::packing_fraction(s, m.bed);
+  std::printf("polydisperse 2D bed: %zu grains, R in [%g, %g] m, settled in %.4f s, packing fraction %.4f\n", s.size(),
+              m.bed.radius_m, m.bed.radius_max_m, s.settle_time_s, phi);
   // Haff-Werner friction has no tangential spring, so a bed at rest holds no
   // static friction and jams like frictionless discs: phi_J ~ 0.84 for 2D
   // polydisperse discs (O'Hern, Silbert, Liu & Nagel, PRE 68, 011306 (2003)),
@@ -190,10 +192,11 @@ double sphere_bed_packing(const std::string& tangential) {
   const auto t0 = std::chrono::steady_clock::now();
   const SettledBed s = shakedem::settle_bed(m);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double phi = shakedem::packing_fraction(s, m.bed.width_m);
-  std::printf("3D bed, %s: %zu spheres, settled in %.4f s simulated (%.1f s wall), z_cm = %.6f m, packing "
-              "fraction %.4f\n",
-              tangential.c_str(), s.size(), s.settle_time_s, wall, shakedem::centre_of_mass_height(s), phi);
+  const double phi = shakedem::packing_fraction(s, m.bed);
+  std::printf(
+      "3D bed, %s: %zu spheres, settled in %.4f s simulated (%.1f s wall), z_cm = %.6f m, packing "
+      "fraction %.4f\n",
+      tangential.c_str(), s.size(), s.settle_time_s, wall, shakedem::centre_of_mass_height(s), phi);
   return phi;
 }
 
@@ -227,32 +230,7 @@ TEST(Bed, OneAndTwoThreadsGiveTheSameObservables) {
   m.bed.settle_energy_fraction = 1e-4;
   m.cache_dir = test_cache("threads");
   const SettledBed bed = shakedem::settle_bed(m);
-  std::vector<shakedem::BedRunResult> runs;
-  for (int threads : {1, 2}) {
-    m.sim.threads = threads;
-    m.sim.parallel_min_grains = 1;
-    shakedem::DriveSpec d;
-    // 2 periods of 2.5 ms (2500 steps): few, because OpenMP's spin-waiting makes
-    // 2 threads 10-50 times slower on the busy shared machine (bench/RESULTS.md).
-    d.amplitude_m = 20e-6;
-    d.frequency_hz = 400.0;  // Gamma = 12.9: the grains move and collide within the few steps
-    d.ramp_time_s = 1.0 / 400.0;
-    shakedem::BedRunOptions ro;
-    ro.samples_per_period = 50;
-    runs.push_back(shakedem::run_bed(m, bed, shakedem::Drive(d), 2.0 / 400.0, ro));
-  }
-  ASSERT_EQ(runs[0].periods.size(), 2u);
-  ASSERT_EQ(runs[1].periods.size(), 2u);
-  for (std::size_t k = 0; k < 2; ++k) {
-    const shakedem::BedPeriod &a = runs[0].periods[k], &b = runs[1].periods[k];
-    EXPECT_EQ(a.com_height_m, b.com_height_m) << k;
-    EXPECT_EQ(a.temperature_m2_s2, b.temperature_m2_s2) << k;
-    EXPECT_EQ(a.airborne_fraction, b.airborne_fraction) << k;
-    EXPECT_EQ(a.contacts, b.contacts) << k;
-    EXPECT_EQ(a.samples, b.samples) << k;
-  }
-  EXPECT_GT(runs[0].periods[1].temperature_m2_s2, 0.0);
-  EXPECT_GT(runs[0].periods[1].contacts, 0.0);
+  shakedem::test::expect_threads_agree(m, bed);
 }
 
 // The onset of a compacted bed against the rigid bed. A bed of R = 5 mm steel
@@ -279,8 +257,8 @@ void expect_onset_of_a_rigid_bed(const BedModel& m, const SettledBed& s, const c
   for (const auto& run : r.runs)
     std::printf("  f = %.4f Hz: %s, airborne fraction max %.3f\n", run.frequency_hz,
                 run.fluidized ? "fluidized" : "at rest", run.max_airborne_fraction);
-  std::printf("%s, A = %g m: onset %.4f Hz (not at %.4f Hz), Gamma = %.4f; %zu runs, %.1f s wall\n", what,
-              amplitude, r.critical_frequency_hz, r.bracket_low_hz, r.gamma, r.runs.size(), wall);
+  std::printf("%s, A = %g m: onset %.4f Hz (not at %.4f Hz), Gamma = %.4f; %zu runs, %.1f s wall\n", what, amplitude,
+              r.critical_frequency_hz, r.bracket_low_hz, r.gamma, r.runs.size(), wall);
   ASSERT_TRUE(r.found) << r.note;
   EXPECT_FALSE(std::isnan(r.bracket_low_hz)) << r.note;
   EXPECT_LE(r.critical_frequency_hz - r.bracket_low_hz, opt.tolerance_hz + 1e-12);

@@ -229,7 +229,9 @@ std::vector<Key> hand_written_keys() {
       INT(BED, "bed", "grains", bed.grains, 1, 10'000'000, "number of grains N"),
       NUM(BED, "bed", "radius_m", "m", bed.radius_m, "smallest grain radius R"),
       NUM(BED, "bed", "radius_max_m", "m", bed.radius_max_m, "largest radius: radii uniform in [radius_m, this]"),
-      NUM(BED, "bed", "width_m", "m", bed.width_m, "box side W along x (and y in 3D)"),
+      NUM(BED, "bed", "width_m", "m", bed.width_m, "box side W along x (and y in 3D), or the cylinder's diameter"),
+      TEXT(BED, "bed", "container", bed.container,
+           "box (plane side walls at 0 and W) or cylinder (3D: a round container of diameter W)"),
       Key{BED, "bed", "seed", "",
           [](Scenario& s, const toml::node& n, const std::string& k) {
             const auto v = n.as_integer();

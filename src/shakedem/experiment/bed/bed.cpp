@@ -11,11 +11,11 @@
 #include <random>
 #include <sstream>
 
+#include "shakedem/base/atomic_file.hpp"
+#include "shakedem/engine/neighbor/spatial_order.hpp"
 #include "shakedem/experiment/bed/box.hpp"
 #include "shakedem/experiment/bed/rigid_bed.hpp"
 #include "shakedem/geometry/drive.hpp"
-#include "shakedem/engine/neighbor/spatial_order.hpp"
-#include "shakedem/base/atomic_file.hpp"
 
 namespace shakedem {
 
@@ -39,13 +39,17 @@ void validate(const BedSpec& b) {
   require_positive("bed.radius_m", b.radius_m, "m");
   require_positive("bed.radius_max_m", b.radius_max_m, "m");
   if (b.radius_max_m < b.radius_m)
-    parameter_fail("bed.radius_max_m", b.radius_max_m, "m",
-                   fmt::format("must be >= bed.radius_m = {:g} m (radii uniform in [radius_m, radius_max_m])",
-                               b.radius_m));
+    parameter_fail(
+        "bed.radius_max_m", b.radius_max_m, "m",
+        fmt::format("must be >= bed.radius_m = {:g} m (radii uniform in [radius_m, radius_max_m])", b.radius_m));
   require_positive("bed.width_m", b.width_m, "m");
   if (!(b.width_m > 2.0 * b.radius_max_m))
     parameter_fail("bed.width_m", b.width_m, "m",
                    fmt::format("must be > one grain diameter 2 radius_max_m = {:g} m", 2.0 * b.radius_max_m));
+  if (b.container != "box" && b.container != "cylinder")
+    keyword_fail("bed.container", b.container, "must be one of box, cylinder");
+  if (b.container == "cylinder" && b.dimension != 3)
+    keyword_fail("bed.container", b.container, "a cylinder needs dimension = 3 (a 2D bed lies in a box)");
   b.material.validate("bed.material");
   require_open_range("bed.fill_fraction", b.fill_fraction, "", 0.0, 0.5);
   require_positive("bed.settle_energy_fraction", b.settle_energy_fraction, "");
@@ -98,7 +102,18 @@ std::vector<std::size_t> top_layer(const SettledBed& s) {
   return out;
 }
 
-double packing_fraction(const SettledBed& s, double width_m) {
+bool inside_container(const BedSpec& b, double x, double y, double margin) {
+  const double w = b.width_m;
+  if (b.container == "cylinder") {
+    const double hx = x - 0.5 * w, hy = y - 0.5 * w, r = 0.5 * w - margin;
+    return r > 0.0 && hx * hx + hy * hy <= r * r;
+  }
+  const bool in_x = x >= margin && x <= w - margin;
+  return b.dimension == 2 ? in_x : in_x && y >= margin && y <= w - margin;
+}
+
+double packing_fraction(const SettledBed& s, const BedSpec& b) {
+  const double width_m = b.width_m;
   const int dim = s.dimension;
   const std::size_t n = s.size();
   const double d = 2.0 * mean_radius(s);
@@ -128,6 +143,7 @@ double packing_fraction(const SettledBed& s, double width_m) {
       for (std::int64_t iz = 0; iz < nz; ++iz) {
         double p[3] = {lo + (static_cast<double>(ix) + 0.5) * h, lo + (static_cast<double>(iy) + 0.5) * h, 0};
         p[dim - 1] = lo + (static_cast<double>(iz) + 0.5) * h;
+        if (b.container == "cylinder" && !inside_container(b, p[0], p[1], lo)) continue;  // the disc, not its square
         ++total;
         for (std::size_t i : near) {
           double d2 = 0;
@@ -171,7 +187,8 @@ double granular_temperature(const Simulation<D>& sim) {
 }
 
 template <int D>
-bool top_layer_airborne(const Simulation<D>& sim, const std::vector<std::size_t>& top, const std::vector<char>& in_top) {
+bool top_layer_airborne(const Simulation<D>& sim, const std::vector<std::size_t>& top,
+                        const std::vector<char>& in_top) {
   const State<D>& s = sim.state();
   const std::size_t n = s.n;
   const double* z = s.pos.data() + static_cast<std::size_t>(D - 1) * n;
@@ -210,7 +227,7 @@ BedRunResult run_bed_in(const BedModel& m, const SettledBed& settled, const Driv
   SimulationOptions so = m.sim;
   so.report_restitution = so.report_restitution && opt.report_restitution;
   Simulation<D> sim(so, {m.bed.material});
-  add_box<D>(sim, m.bed.width_m, drive);
+  add_container<D>(sim, m.bed, drive);
   add_grains<D>(sim, settled);
   BedRunResult res;
   res.report = sim.initialize();
@@ -305,7 +322,8 @@ BedRunResult write_bed_series(const BedModel& m, const SettledBed& settled, cons
                               const std::filesystem::path& csv_path, BedRunOptions opt) {
   const auto tmp = csv_path.parent_path() / (csv_path.filename().string() + ".tmp");
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(tmp.c_str(), "w"), &std::fclose);
-  if (!f) throw ParameterError(fmt::format("--out = {}: cannot write {}", csv_path.parent_path().string(), tmp.string()));
+  if (!f)
+    throw ParameterError(fmt::format("--out = {}: cannot write {}", csv_path.parent_path().string(), tmp.string()));
   std::fputs(kBedCsvHeader, f.get());
   std::fputc('\n', f.get());
   auto user = opt.on_period;
@@ -407,8 +425,10 @@ BedOnsetResult find_bed_onset(const BedModel& m, const SettledBed& settled, doub
   } else {
     while (hi - lo > opt.tolerance_hz) {
       const double mid = 0.5 * (lo + hi);
-      if (at(mid).fluidized) hi = mid;
-      else lo = mid;
+      if (at(mid).fluidized)
+        hi = mid;
+      else
+        lo = mid;
     }
     res.found = true;
     res.critical_frequency_hz = hi;
@@ -425,16 +445,17 @@ std::string bed_onset_csv(const BedOnsetResult& r, double g_m_s2) {
   std::string out = std::string(kBedOnsetCsvHeader) + "\n";
   for (const BedOnsetRun& run : runs)
     out += fmt::format("{:.9g},{:.9g},{},{:.6g},{:.6g},{:.6g},{}\n", run.frequency_hz,
-                       drive_gamma(r.amplitude_m, run.frequency_hz, g_m_s2), run.fluidized ? 1 : 0, run.max_airborne_fraction, run.max_expansion_m,
-                       run.max_temperature_m2_s2, run.steps);
+                       drive_gamma(r.amplitude_m, run.frequency_hz, g_m_s2), run.fluidized ? 1 : 0,
+                       run.max_airborne_fraction, run.max_expansion_m, run.max_temperature_m2_s2, run.steps);
   return out;
 }
 
 std::string rigid_bed_csv(double gamma_lo, double gamma_hi, int points) {
   if (!(gamma_lo >= 0.0 && gamma_hi <= 3.0 && gamma_lo < gamma_hi && points >= 2))
-    throw std::invalid_argument(fmt::format("rigid_bed_csv: Gamma {:g} to {:g} in {} points (allowed: 0 <= lo < hi <= 3, "
-                                            ">= 2 points)",
-                                            gamma_lo, gamma_hi, points));
+    throw std::invalid_argument(
+        fmt::format("rigid_bed_csv: Gamma {:g} to {:g} in {} points (allowed: 0 <= lo < hi <= 3, "
+                    ">= 2 points)",
+                    gamma_lo, gamma_hi, points));
   std::string out = "gamma,flight_fraction\n";
   for (int k = 0; k < points; ++k) {
     const double gamma = k + 1 == points ? gamma_hi : gamma_lo + (gamma_hi - gamma_lo) * k / (points - 1);

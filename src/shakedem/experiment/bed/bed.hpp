@@ -35,6 +35,10 @@ struct BedSpec {
   double radius_m = 5e-3;          // smallest radius R_min [m]
   double radius_max_m = 5e-3;      // radii uniform in [radius_m, radius_max_m]; equal: monodisperse [m]
   double width_m = 0.1;            // box side W along x (and y in 3D) [m]
+  // The side walls: "box" (planes at 0 and W along x, and y in 3D) or, in 3D,
+  // "cylinder" (a round container of diameter W about the vertical axis
+  // through (W/2, W/2)).
+  std::string container = "box";
   Material material{};             // the grains' (and walls') material
   std::uint64_t seed = 1;          // fill RNG (std::mt19937_64)
   // Random fill: grains placed without overlap in x in [R, W - R] (and y),
@@ -141,7 +145,11 @@ std::vector<std::size_t> top_layer(const SettledBed& s);
 // away from the side walls and the floor and 2 mean diameters below the mean
 // top of the top layer: the fraction of a regular grid of points (spacing
 // d / 40 in 2D, d / 12 in 3D) lying inside a grain. NaN if the bed is too small for a window.
-double packing_fraction(const SettledBed& s, double width_m);
+// In a cylinder the window is the disc 2 mean diameters inside the wall.
+double packing_fraction(const SettledBed& s, const BedSpec& b);
+// Whether the horizontal point (x, y) [m] is at least `margin` [m] inside the
+// container's side walls (the box's square or the cylinder's disc; 2D: x only).
+bool inside_container(const BedSpec& b, double x, double y, double margin);
 
 // --- observables of a running bed ---------------------------------------------
 

@@ -1,5 +1,6 @@
-// The box of a bed in a Simulation: the floor (wall 0, moved by the drive)
-// and the side walls at 0 and W, and the grains of a settled bed at rest.
+// The container of a bed in a Simulation: the floor (wall 0, moved by the
+// drive) and the side walls (BedSpec::container: the box's planes at 0 and
+// W, or the cylinder of diameter W), and the grains of a settled bed at rest.
 #pragma once
 
 #include "shakedem/engine/simulation.hpp"
@@ -9,8 +10,13 @@
 namespace shakedem {
 
 template <int D>
-inline void add_box(Simulation<D>& sim, double width_m, const Drive& floor_drive) {
+inline void add_container(Simulation<D>& sim, const BedSpec& b, const Drive& floor_drive) {
   sim.add_wall(horizontal_plate<D>("floor", 0.0, floor_drive));
+  const double width_m = b.width_m;
+  if (b.container == "cylinder") {
+    sim.add_wall(vertical_cylinder<D>("side", 0.5 * width_m, 0.5 * width_m, 0.5 * width_m));
+    return;
+  }
   sim.add_wall(side_wall<D>("left", 0, 0.0, +1.0));
   sim.add_wall(side_wall<D>("right", 0, width_m, -1.0));
   if constexpr (D == 3) {

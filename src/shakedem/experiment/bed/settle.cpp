@@ -75,9 +75,13 @@ SettledBed random_fill(const BedSpec& b) {
     solid += solid_measure(dim, s.radius[i]);
   }
   // The centres keep R_max from the side walls: the fill fraction refers to
-  // the region the grains can reach, (W - 2 R_max)^(D-1) x (H - 2 R_max).
+  // the region the grains can reach, (W - 2 R_max)^(D-1) x (H - 2 R_max) in
+  // a box, pi (W - 2 R_max)^2 / 4 x (H - 2 R_max) in a cylinder (the
+  // placement draws in the square and keeps what lies in the disc).
   const double side = b.width_m - 2.0 * b.radius_max_m;
-  const double footprint = dim == 2 ? side : side * side;
+  const double footprint = dim == 2                    ? side
+                           : b.container == "cylinder" ? std::numbers::pi * side * side / 4.0
+                                                       : side * side;
   const double height = solid / (b.fill_fraction * footprint) + 2.0 * b.radius_max_m;
   s.pos.assign(static_cast<std::size_t>(dim) * n, 0.0);
   // Random sequential placement with rejection (O(n^2) per grain: fine for the
@@ -90,7 +94,7 @@ SettledBed random_fill(const BedSpec& b) {
       double p[3];
       for (int d = 0; d < dim - 1; ++d) p[d] = r + (b.width_m - 2.0 * r) * uniform01(rng);
       p[dim - 1] = r + (height - 2.0 * r) * uniform01(rng);
-      placed = true;
+      placed = b.container != "cylinder" || inside_container(b, p[0], p[1], r);
       for (std::size_t j = 0; j < i && placed; ++j) {
         double d2 = 0;
         for (int d = 0; d < dim; ++d) {
@@ -122,12 +126,13 @@ std::string bed_cache_key(const BedModel& m) {
       "ke={:a} check={:a} max={:a} normal={} tangential={} ad={:a} clamp={} k={:a} e={:a} gt={:a} mu={:a} dt={:a} "
       "g={:a} integrator={} c0={:a} skin={:a}",
       kBedCacheFormat, b.dimension, b.grains, b.radius_m, b.radius_max_m, b.width_m, b.material.young_pa,
-      b.material.poisson, b.material.density_kg_m3, b.seed, b.fill_fraction, b.settle_energy_fraction,
-      b.settle_check_s, b.settle_max_time_s, c.normal, c.tangential, c.dissipation_s, c.clamp_attractive,
-      c.stiffness_n_m, c.restitution, c.tangential_damping_kg_s, c.friction, m.sim.dt_s, m.sim.gravity_m_s2,
-      m.sim.integrator, m.sim.gear_c0, m.sim.skin_fraction);
+      b.material.poisson, b.material.density_kg_m3, b.seed, b.fill_fraction, b.settle_energy_fraction, b.settle_check_s,
+      b.settle_max_time_s, c.normal, c.tangential, c.dissipation_s, c.clamp_attractive, c.stiffness_n_m, c.restitution,
+      c.tangential_damping_kg_s, c.friction, m.sim.dt_s, m.sim.gravity_m_s2, m.sim.integrator, m.sim.gear_c0,
+      m.sim.skin_fraction);
   // kt always: the pour uses cundall_strack whatever the scenario's law.
   std::string extra = fmt::format(" kt={:a}", c.tangential_stiffness_ratio);
+  if (b.container != "box") extra += " container=" + b.container;  // box beds keep their cache
   if (b.compaction_periods > 0)
     extra += fmt::format(" compaction={} gc={:a} ac={:a}", b.compaction_periods, b.compaction_gamma,
                          b.compaction_amplitude_m);
@@ -196,14 +201,15 @@ bool read_cache(const std::filesystem::path& path, const BedModel& m, const std:
       char* end = nullptr;
       const double v = std::strtod(word.c_str(), &end);  // parses hex floats
       if (end == word.c_str() || !std::isfinite(v)) return false;
-      if (d < dim) out.pos[static_cast<std::size_t>(d) * n + i] = v;
-      else out.radius[i] = v;
+      if (d < dim)
+        out.pos[static_cast<std::size_t>(d) * n + i] = v;
+      else
+        out.radius[i] = v;
     }
   }
   s = std::move(out);
   return true;
 }
-
 
 // Translation only: a sphere spinning about its contact normal (a "drilling"
 // spin, e.g. about z on the floor) has no contact-point velocity, so no law
@@ -271,7 +277,8 @@ class Progress {
     p_.phase_max_s = phase_max_s;
     p_.kinetic_energy_mgr = ke_per_grain / mgr_;
     p_.max_speed_m_s = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) p_.max_speed_m_s = std::max(p_.max_speed_m_s, norm(s.state().velocity(i)));
+    for (std::size_t i = 0; i < s.size(); ++i)
+      p_.max_speed_m_s = std::max(p_.max_speed_m_s, norm(s.state().velocity(i)));
     r_.report(p_);
   }
 
@@ -309,7 +316,8 @@ template <int D>
   for (std::size_t i = 0; i < sim.size(); ++i)
     if (const double v = norm(sim.state().velocity(i)); v > vmax) vmax = v, fastest = i;
   throw SimulationError(fmt::format(
-      "bed: not settled ({}) within settle_max_time_s = {:g} s (--settle-max-time, per phase): kinetic energy per grain {:.3g} J = "
+      "bed: not settled ({}) within settle_max_time_s = {:g} s (--settle-max-time, per phase): kinetic energy per "
+      "grain {:.3g} J = "
       "{:.3g} m g R, threshold {:g} m g R (--settle-energy); fastest grain {} at height {:.4g} m, {:.3g} m/s "
       "(slow impacts are nearly elastic with Hertz-Brilliantov, rolling spheres lose little energy, and grains "
       "without static friction creep; raise --settle-max-time or --settle-energy)",
@@ -323,7 +331,7 @@ template <int D>
 std::unique_ptr<Simulation<D>> continue_in(const Simulation<D>& from, const BedModel& m, const SimulationOptions& so,
                                            const Drive& floor) {
   auto to = std::make_unique<Simulation<D>>(so, std::vector<Material>{m.bed.material});
-  add_box<D>(*to, m.bed.width_m, floor);
+  add_container<D>(*to, m.bed, floor);
   const State<D>& s = from.state();
   for (const std::size_t i : bed_order(D, s.pos, m.bed))
     to->add_particle(s.position(i), s.radius[i], 0, s.velocity(i), s.angular_velocity(i), InertiaShape::sphere);
@@ -360,7 +368,7 @@ SettledBed settle_in(const BedModel& m, SettledBed fill, const SettleReporter& r
   // 1. Pour: the fill falls and comes to rest.
   progress.begin("pour");
   auto sim = std::make_unique<Simulation<D>>(pour, std::vector<Material>{b.material});
-  add_box<D>(*sim, b.width_m, Drive{});
+  add_container<D>(*sim, b, Drive{});
   add_grains<D>(*sim, fill);
   sim->initialize();
   if (!run_until_at_rest(*sim, b, threshold, t_fall, ke, progress)) not_settled(*sim, b, threshold, ke, "the pour");
