@@ -45,7 +45,8 @@ DriveSpec spec(const std::string& kind, double ramp) {
   s.kind = kind;
   s.amplitude_m = kA;
   s.frequency_hz = kF;
-  s.chirp_rate_hz_s = kind == "chirp" ? kRate : 0.0;
+  for (const shakedem::DriveRow& r : shakedem::kDrives)
+    if (r.keyword == kind && r.chirped) s.chirp_rate_hz_s = kRate;
   s.ramp_time_s = ramp;
   return s;
 }
@@ -188,6 +189,50 @@ TEST(Drive, ChirpFrequencyIsPhaseRate) {
     EXPECT_NEAR(rate, kF + kRate * t, 1e-7) << "t = " << t;
     EXPECT_DOUBLE_EQ(d.frequency_hz(t), kF + kRate * t);
   }
+}
+
+TEST(Drive, EveryTableRowDifferentiatesItsPosition) {
+  // Each row of kDrives, with and without envelope: velocity and acceleration
+  // against central differences of the position, with their truncation errors
+  //   (s(t+h) - s(t-h)) / 2h           = s'  + h^2 s^(3)(xi) / 6   -> tol h^2 M3 / 6  + 2 eps (M0 + t M1) / h
+  //   (s(t+h) - 2 s(t) + s(t-h)) / h^2 = s'' + h^2 s^(4)(xi) / 12  -> tol h^2 M4 / 12 + 4 eps (M0 + t M1) / h^2
+  // (M_n = 2 A Omega^n bounds |s^(n)|, see the top of this file; the second
+  // terms bound the rounding). With h = 1e-4 s the loosest case, the chirp
+  // with envelope, gets ~5e-6 m/s and ~3e-4 m/s^2 (its acceleration is ~9 m/s^2;
+  // dropping the chirp's phi'' term alone would be off by A 2 pi r = 3e-2 m/s^2).
+  const double h = 1e-4;
+  for (const shakedem::DriveRow& row : shakedem::kDrives) {
+    for (double ramp : {0.0, kRamp}) {
+      const DriveSpec s = spec(std::string(row.keyword), ramp);
+      const Drive d(s);
+      EXPECT_EQ(d.keyword(), row.keyword);
+      const double tol1 = h * h * bound(s, 3) / 6.0 + 2.0 * kEps * (bound(s, 0) + kTmax * bound(s, 1)) / h;
+      const double tol2 = h * h * bound(s, 4) / 12.0 + 4.0 * kEps * (bound(s, 0) + kTmax * bound(s, 1)) / (h * h);
+      for (double t : sample_times(ramp, h)) {
+        const Kinematics k = d.at(t), up = d.at(t + h), down = d.at(t - h);
+        EXPECT_NEAR(k.velocity_m_s, (up.position_m - down.position_m) / (2.0 * h), tol1)
+            << row.keyword << " ramp " << ramp << " at t = " << t;
+        EXPECT_NEAR(k.acceleration_m_s2, (up.position_m - 2.0 * k.position_m + down.position_m) / (h * h), tol2)
+            << row.keyword << " ramp " << ramp << " at t = " << t;
+      }
+    }
+  }
+}
+
+TEST(Drive, UnknownKeywordListsEveryRow) {
+  try {
+    Drive d(spec("square", 0.0));
+    FAIL() << "no error for kind square";
+  } catch (const shakedem::ParameterError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("drive.kind = square"), std::string::npos) << msg;
+    for (const shakedem::DriveRow& row : shakedem::kDrives)
+      EXPECT_NE(msg.find(std::string(row.keyword)), std::string::npos) << row.keyword << " missing in: " << msg;
+  }
+  EXPECT_EQ(Drive::keywords(), "none, sinusoid, wiggle, chirp");
+  // Drive::kind() is the row's index.
+  for (std::size_t r = 0; r < shakedem::kDrives.size(); ++r)
+    EXPECT_EQ(static_cast<std::size_t>(Drive(spec(std::string(shakedem::kDrives[r].keyword), 0.0)).kind()), r);
 }
 
 }  // namespace

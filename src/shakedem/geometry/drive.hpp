@@ -3,17 +3,21 @@
 // analytic expression, evaluated at whatever time level the integrator needs
 // (never a finite difference of positions).
 //
-// Kinds (keyword):
-//   none       s = 0
-//   sinusoid   s = A cos(w t)                       the paper's eq. (25)
-//   wiggle     s = A (1 - cos(w t))                  LAMMPS fix wall/gran ... wiggle
-//   chirp      s = A cos(phi(t)), phi = 2 pi (f0 t + r t^2 / 2), f(t) = f0 + r t
+// The kinds are the rows of kDrives below, each {keyword, help with its
+// equation, whether the phase is chirped, the carrier function}. A carrier
+// g(t) is a function of the phase
+//   phi(t) = 2 pi f0 t                     (phi' = w = 2 pi f0, phi'' = 0)
+//   phi(t) = 2 pi (f0 t + r t^2 / 2)       chirped rows: f(t) = f0 + r t, phi'' = 2 pi r
+// and gives g, g', g'' from A, phi, phi' and phi''. Adding a drive is one
+// carrier function and one row.
 // Any kind may carry an amplitude envelope over a ramp time T > 0:
 //   e(t) = (1 - cos(pi t / T)) / 2 for t < T, 1 after  (C1-smooth: e' = 0 at 0 and T)
 // and the motion is e(t) g(t) (derivatives by the product rule).
 #pragma once
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <string>
 #include <string_view>
@@ -35,14 +39,52 @@ struct Kinematics {
   double acceleration_m_s2 = 0.0;
 };
 
-enum class DriveKind { none, sinusoid, wiggle, chirp };
+// --- the carriers: g, g', g'' [m, m/s, m/s^2] from the amplitude A [m], the
+// phase phi [rad], phi' = w [rad/s] and phi'' = wdot [rad/s^2].
+
+// g = 0.
+inline Kinematics still_carrier(double, double, double, double) { return {}; }
+// g = A cos(phi):  g' = -A phi' sin(phi),  g'' = -A (phi'' sin(phi) + phi'^2 cos(phi)).
+inline Kinematics cosine_carrier(double a, double phi, double w, double wdot) {
+  const double c = std::cos(phi), s = std::sin(phi);
+  return {a * c, -a * w * s, -a * (wdot * s + w * w * c)};
+}
+// g = A (1 - cos(phi)) for phi'' = 0 (an unchirped row):  g' = A w sin(phi),  g'' = A w^2 cos(phi).
+inline Kinematics wiggle_carrier(double a, double phi, double w, double) {
+  const double c = std::cos(phi), s = std::sin(phi);
+  return {a * (1.0 - c), a * w * s, a * w * w * c};
+}
+
+// --- the table -----------------------------------------------------------------
+
+struct DriveRow {
+  std::string_view keyword;  // DriveSpec::kind
+  std::string_view help;     // the motion s(t) without envelope
+  bool chirped;              // takes DriveSpec::chirp_rate_hz_s r: f(t) = f0 + r t
+  Kinematics (*carrier)(double amplitude_m, double phi, double w, double wdot);
+};
+
+inline constexpr std::array<DriveRow, 4> kDrives{{
+    {"none", "s = 0 (a fixed wall)", false, &still_carrier},
+    {"sinusoid", "s = A cos(w t), w = 2 pi f (the paper's eq. 25)", false, &cosine_carrier},
+    {"wiggle", "s = A (1 - cos(w t)) (LAMMPS fix wall/gran ... wiggle)", false, &wiggle_carrier},
+    {"chirp", "s = A cos(phi), phi = 2 pi (f0 t + r t^2 / 2), f(t) = f0 + r t", true, &cosine_carrier},
+}};
+
+// A drive's row in kDrives. The enumerators name the rows that other code
+// asks about by name; a new row needs none (Drive::kind() returns its index).
+enum class DriveKind : std::uint8_t { none = 0, sinusoid = 1, wiggle = 2, chirp = 3 };
+static_assert(kDrives[static_cast<std::size_t>(DriveKind::none)].keyword == "none");
+static_assert(kDrives[static_cast<std::size_t>(DriveKind::sinusoid)].keyword == "sinusoid");
+static_assert(kDrives[static_cast<std::size_t>(DriveKind::wiggle)].keyword == "wiggle");
+static_assert(kDrives[static_cast<std::size_t>(DriveKind::chirp)].keyword == "chirp");
 
 struct DriveSpec {
   std::string kind = "sinusoid";
-  double amplitude_m = 1e-3;       // A
-  double frequency_hz = 10.0;      // f = w / 2 pi; for chirp the start frequency f0
-  double chirp_rate_hz_s = 0.0;    // r, chirp only
-  double ramp_time_s = 0.0;        // T; 0 = no envelope (abrupt start)
+  double amplitude_m = 1e-3;     // A
+  double frequency_hz = 10.0;    // f = w / 2 pi; for chirp the start frequency f0
+  double chirp_rate_hz_s = 0.0;  // r, chirped rows only
+  double ramp_time_s = 0.0;      // T; 0 = no envelope (abrupt start)
 };
 
 class Drive {
@@ -50,56 +92,54 @@ class Drive {
   Drive() = default;  // kind none
   explicit Drive(const DriveSpec& spec);
 
-  DriveKind kind() const { return kind_; }
-  std::string_view keyword() const;
+  DriveKind kind() const { return static_cast<DriveKind>(row_); }
+  const DriveRow& row() const { return kDrives[row_]; }
+  std::string_view keyword() const { return kDrives[row_].keyword; }
   double amplitude_m() const { return amplitude_; }
   double ramp_time_s() const { return ramp_; }
 
-  // Instantaneous frequency [Hz] at time t (f0 + r t for a chirp).
-  double frequency_hz(double t) const {
-    return kind_ == DriveKind::chirp ? f0_ + rate_ * t : f0_;
-  }
+  // Instantaneous frequency [Hz] at time t (f0 + r t for a chirped row).
+  double frequency_hz(double t) const { return chirped_ ? f0_ + rate_ * t : f0_; }
   // Phase [rad] of the oscillation at time t.
-  double phase(double t) const {
-    return 2.0 * std::numbers::pi * (kind_ == DriveKind::chirp ? f0_ * t + 0.5 * rate_ * t * t : f0_ * t);
-  }
+  double phase(double t) const { return 2.0 * std::numbers::pi * (chirped_ ? f0_ * t + 0.5 * rate_ * t * t : f0_ * t); }
   // Envelope e(t) in [0, 1].
   double envelope(double t) const;
 
   Kinematics at(double t) const;
 
-  static std::string keywords() { return "none, sinusoid, wiggle, chirp"; }
+  // The keywords of kDrives, comma separated.
+  static std::string keywords() {
+    std::string out;
+    for (const DriveRow& r : kDrives) {
+      if (!out.empty()) out += ", ";
+      out += r.keyword;
+    }
+    return out;
+  }
 
  private:
-  DriveKind kind_ = DriveKind::none;
+  std::uint8_t row_ = 0;  // index in kDrives
+  bool chirped_ = false;
+  Kinematics (*carrier_)(double, double, double, double) = &still_carrier;
   double amplitude_ = 0.0, f0_ = 0.0, rate_ = 0.0, ramp_ = 0.0;
 };
 
 inline Drive::Drive(const DriveSpec& s) {
-  if (s.kind == "none") kind_ = DriveKind::none;
-  else if (s.kind == "sinusoid") kind_ = DriveKind::sinusoid;
-  else if (s.kind == "wiggle") kind_ = DriveKind::wiggle;
-  else if (s.kind == "chirp") kind_ = DriveKind::chirp;
-  else keyword_fail("drive.kind", s.kind, "must be one of " + keywords());
-  if (kind_ == DriveKind::none) return;
+  std::size_t r = 0;
+  while (r < kDrives.size() && kDrives[r].keyword != s.kind) ++r;
+  if (r == kDrives.size()) keyword_fail("drive.kind", s.kind, "must be one of " + keywords());
+  row_ = static_cast<std::uint8_t>(r);
+  chirped_ = kDrives[r].chirped;
+  carrier_ = kDrives[r].carrier;
+  if (kind() == DriveKind::none) return;
   require_non_negative("drive.amplitude_m", s.amplitude_m, "m");
   require_positive("drive.frequency_hz", s.frequency_hz, "Hz");
   require_non_negative("drive.ramp_time_s", s.ramp_time_s, "s");
-  if (kind_ == DriveKind::chirp) require_non_negative("drive.chirp_rate_hz_s", s.chirp_rate_hz_s, "Hz/s");
+  if (chirped_) require_non_negative("drive.chirp_rate_hz_s", s.chirp_rate_hz_s, "Hz/s");
   amplitude_ = s.amplitude_m;
   f0_ = s.frequency_hz;
-  rate_ = kind_ == DriveKind::chirp ? s.chirp_rate_hz_s : 0.0;
+  rate_ = chirped_ ? s.chirp_rate_hz_s : 0.0;
   ramp_ = s.ramp_time_s;
-}
-
-inline std::string_view Drive::keyword() const {
-  switch (kind_) {
-    case DriveKind::none: return "none";
-    case DriveKind::sinusoid: return "sinusoid";
-    case DriveKind::wiggle: return "wiggle";
-    case DriveKind::chirp: return "chirp";
-  }
-  return "none";
 }
 
 inline double Drive::envelope(double t) const {
@@ -109,30 +149,20 @@ inline double Drive::envelope(double t) const {
 }
 
 inline Kinematics Drive::at(double t) const {
-  if (kind_ == DriveKind::none) return {};
+  if (kind() == DriveKind::none) return {};
   const double two_pi = 2.0 * std::numbers::pi;
   const double phi = phase(t);
   const double w = two_pi * frequency_hz(t);  // phi'
   const double wdot = two_pi * rate_;         // phi''
-  const double c = std::cos(phi), s = std::sin(phi);
-  // g, g', g'' of the carrier.
-  double g, g1, g2;
-  if (kind_ == DriveKind::wiggle) {
-    g = amplitude_ * (1.0 - c);
-    g1 = amplitude_ * w * s;
-    g2 = amplitude_ * w * w * c;
-  } else {  // sinusoid and chirp: A cos(phi)
-    g = amplitude_ * c;
-    g1 = -amplitude_ * w * s;
-    g2 = -amplitude_ * (wdot * s + w * w * c);
-  }
-  if (ramp_ <= 0.0 || t >= ramp_) return {g, g1, g2};
+  const Kinematics g = carrier_(amplitude_, phi, w, wdot);
+  if (ramp_ <= 0.0 || t >= ramp_) return g;
   if (t <= 0.0) return {};
   const double k = std::numbers::pi / ramp_;
   const double e = 0.5 * (1.0 - std::cos(k * t));
   const double e1 = 0.5 * k * std::sin(k * t);
   const double e2 = 0.5 * k * k * std::cos(k * t);
-  return {e * g, e1 * g + e * g1, e2 * g + 2.0 * e1 * g1 + e * g2};
+  return {e * g.position_m, e1 * g.position_m + e * g.velocity_m_s,
+          e2 * g.position_m + 2.0 * e1 * g.velocity_m_s + e * g.acceleration_m_s2};
 }
 
 }  // namespace shakedem
