@@ -9,6 +9,8 @@
 // more than the Verlet skin during the counted window, so the pair list is
 // rebuilt inside it (checked) and the driven wall's kinematics are evaluated
 // every step.
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -16,12 +18,14 @@
 #include <cstdlib>
 #include <new>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "shakedem/experiment/bed/bed.hpp"
 #include "shakedem/experiment/column/column.hpp"
+#include "shakedem/observe/sampler.hpp"
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -193,6 +197,40 @@ TEST(Allocation, BedObservablesAllocateNothing) {
   });
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_GT(sink, 0.0);
+}
+
+// The Sampler's rows (the column's series.csv columns) allocate nothing once
+// the output string has room: counted around append_row only, every 10 steps
+// of a driven 20-ball column.
+TEST(Allocation, SamplerRowsAllocateNothing) {
+  shakedem::SimulationOptions opt;
+  Simulation<2> sim(opt);
+  shakedem::ColumnSpec spec;
+  spec.balls = 20;
+  shakedem::DriveSpec d;
+  d.amplitude_m = 5e-3;
+  spec.plate_drive = shakedem::Drive(d);
+  build_column(sim, spec, shakedem::column_equilibrium_overlaps(spec, opt.gravity_m_s2));
+  sim.initialize();
+  const std::array<std::string_view, 7> names = {
+      "time_s", "plate_y_m", "y{}_m", "top_overlap_m", "top_force_n", "kinetic_energy_j", "potential_energy_j"};
+  const shakedem::Sampler<2> sampler(sim, names, 10);
+  std::string line;
+  line.reserve(4096);
+  long rows = 0;
+  g_allocations.store(0);
+  sim.run(2000, [&](const Simulation<2>& s) {
+    if (!sampler.due(s)) return true;
+    line.clear();
+    g_counting.store(true);
+    sampler.append_row(s, line);
+    g_counting.store(false);
+    ++rows;
+    return true;
+  });
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(rows, 200);
+  EXPECT_EQ(std::count(line.begin(), line.end(), ','), 25);  // 26 columns
 }
 
 }  // namespace

@@ -1,11 +1,21 @@
 #include "shakedem/experiment/column/time_series.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 
+#include "shakedem/observe/sampler.hpp"
+
 namespace shakedem {
+namespace {
+
+// The columns of series.csv, in order.
+constexpr std::array<std::string_view, 7> kSeriesColumns = {
+    "time_s", "plate_y_m", "y{}_m", "top_overlap_m", "top_force_n", "kinetic_energy_j", "potential_energy_j"};
+
+}  // namespace
 
 SeriesSummary write_time_series(const Scenario& sc, const Drive& drive, double duration_s,
                                 const std::filesystem::path& csv_path, const std::atomic<bool>* cancel,
@@ -20,23 +30,16 @@ SeriesSummary write_time_series(const Scenario& sc, const Drive& drive, double d
 
   const auto tmp = csv_path.parent_path() / (csv_path.filename().string() + ".tmp");
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(tmp.c_str(), "w"), &std::fclose);
-  if (!f) throw ParameterError(fmt::format("--out = {}: cannot write {}", csv_path.parent_path().string(), tmp.string()));
-  const std::size_t n = sim.size();
-  std::string header = "time_s,plate_y_m";
-  for (std::size_t i = 0; i < n; ++i) header += fmt::format(",y{}_m", i);
-  header += ",top_overlap_m,top_force_n,kinetic_energy_j,potential_energy_j\n";
-  std::fputs(header.c_str(), f.get());
+  if (!f)
+    throw ParameterError(fmt::format("--out = {}: cannot write {}", csv_path.parent_path().string(), tmp.string()));
+  const auto every = std::max<std::int64_t>(1, std::llround(sc.output_interval_s / sim.dt()));
+  const Sampler<2> sampler(sim, kSeriesColumns, every);
+  std::fputs(sampler.header().c_str(), f.get());
 
-  const bool single = n == 1;
   std::string line;
   auto write_row = [&](const Simulation<2>& s) {
     line.clear();
-    fmt::format_to(std::back_inserter(line), "{:.9g},{:.12g}", s.time(), s.wall_level(0, s.time()));
-    for (std::size_t i = 0; i < n; ++i) fmt::format_to(std::back_inserter(line), ",{:.12g}", s.state().pos[n + i]);
-    const double xi = single ? s.wall_overlap(0, 0) : s.overlap(n - 2, n - 1);
-    const double fn = single ? s.wall_normal_force(0, 0) : s.normal_force(n - 2, n - 1);
-    fmt::format_to(std::back_inserter(line), ",{:.9g},{:.9g},{:.9g},{:.12g}\n", xi, fn, s.kinetic_energy(),
-                   s.potential_energy());
+    sampler.append_row(s, line);
     std::fputs(line.c_str(), f.get());
     ++sum.rows;
   };
@@ -65,12 +68,10 @@ SeriesSummary write_time_series(const Scenario& sc, const Drive& drive, double d
 
   write_row(sim);
   emit_frames(sim);
-  const auto every = std::max<std::int64_t>(1, std::llround(sc.output_interval_s / sim.dt()));
   const auto steps = sim.steps_for(duration_s);
   sim.run(steps, [&](const Simulation<2>& s) {
     if (!sum.first_separation.detached) {
-      const double xi = single ? s.wall_overlap(0, 0) : s.overlap(n - 2, n - 1);
-      if (xi < 0.0) {
+      if (top_overlap_m(s) < 0.0) {
         Separation& sep = sum.first_separation;
         sep.detached = true;
         sep.time_s = s.time();
@@ -80,7 +81,7 @@ SeriesSummary write_time_series(const Scenario& sc, const Drive& drive, double d
       }
     }
     if (!frames.empty()) emit_frames(s);
-    if (s.step_count() % every == 0) {
+    if (sampler.due(s)) {
       write_row(s);
       if (cancel && cancel->load(std::memory_order_relaxed)) {
         sum.interrupted = true;
