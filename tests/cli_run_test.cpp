@@ -92,6 +92,16 @@ TEST(CliRun, SeriesHasUnitsAndFollowsTheDrive) {
   EXPECT_NEAR(first[cxi], std::pow(kMass * kG / rho, 2.0 / 3.0), 1e-6 * first[cxi]);
   EXPECT_NEAR(first[cy1] - first[cy0], 2 * kR - first[cxi], 1e-12);
   EXPECT_EQ(first[ck], 0.0);
+  // The last column: the centre of mass above the plate. Equal grains: the
+  // mean height minus the plate (each printed to 12 digits, ~1e-14 m here);
+  // at rest at t = 0, 2R - xi0 - xi1 / 2 with the plate contact's Hertz
+  // overlap xi0 (load 2 m g, R_eff = R: rho0 = 2 Y sqrt(R) / (3 (1 - nu^2))).
+  ASSERT_EQ(t.header.back(), "com_height_m");
+  const int cc = t.col("com_height_m");
+  for (const auto& row : t.rows) EXPECT_NEAR(row[cc], 0.5 * (row[cy0] + row[cy1]) - row[cp], 1e-12);
+  const double rho0 = 2 * 210e9 * std::sqrt(kR) / (3 * (1 - 0.29 * 0.29));
+  const double xi0 = std::pow(2 * kMass * kG / rho0, 2.0 / 3.0);
+  EXPECT_NEAR(first[cc], 2 * kR - xi0 - 0.5 * first[cxi], 1e-12);
   // Below the onset (Gamma = A w^2/g = 0.58 < 1) the top grain stays on: its
   // force stays positive and the grains move with the plate, by ~A.
   for (const auto& row : t.rows) {

@@ -212,8 +212,9 @@ TEST(Allocation, SamplerRowsAllocateNothing) {
   spec.plate_drive = shakedem::Drive(d);
   build_column(sim, spec, shakedem::column_equilibrium_overlaps(spec, opt.gravity_m_s2));
   sim.initialize();
-  const std::array<std::string_view, 7> names = {
-      "time_s", "plate_y_m", "y{}_m", "top_overlap_m", "top_force_n", "kinetic_energy_j", "potential_energy_j"};
+  const std::array<std::string_view, 8> names = {
+      "time_s",           "plate_y_m",          "y{}_m",       "top_overlap_m", "top_force_n",
+      "kinetic_energy_j", "potential_energy_j", "com_height_m"};
   const shakedem::Sampler<2> sampler(sim, names, 10);
   std::string line;
   line.reserve(4096);
@@ -230,7 +231,7 @@ TEST(Allocation, SamplerRowsAllocateNothing) {
   });
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_EQ(rows, 200);
-  EXPECT_EQ(std::count(line.begin(), line.end(), ','), 25);  // 26 columns
+  EXPECT_EQ(std::count(line.begin(), line.end(), ','), 26);  // 27 columns
 }
 
 }  // namespace

@@ -64,12 +64,12 @@ struct DriveRow {
   Kinematics (*carrier)(double amplitude_m, double phi, double w, double wdot);
 };
 
-inline constexpr std::array<DriveRow, 4> kDrives{{
+inline constexpr auto kDrives = std::to_array<DriveRow>({
     {"none", "s = 0 (a fixed wall)", false, &still_carrier},
     {"sinusoid", "s = A cos(w t), w = 2 pi f (the paper's eq. 25)", false, &cosine_carrier},
     {"wiggle", "s = A (1 - cos(w t)) (LAMMPS fix wall/gran ... wiggle)", false, &wiggle_carrier},
     {"chirp", "s = A cos(phi), phi = 2 pi (f0 t + r t^2 / 2), f(t) = f0 + r t", true, &cosine_carrier},
-}};
+});
 
 // A drive's row in kDrives. The enumerators name the rows that other code
 // asks about by name; a new row needs none (Drive::kind() returns its index).

@@ -62,6 +62,18 @@ template <int D>
 double potential_energy_j(const Simulation<D>& s) {
   return s.potential_energy();
 }
+// Height of the grains' centre of mass above the plate,
+// sum m_i y_i / sum m_i - plate level [m] (y_i: grain_height_m).
+template <int D>
+double com_height_m(const Simulation<D>& s) {
+  double mh = 0.0, m = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    mh += s.state().mass[i] * grain_height_m(s, i);
+    m += s.state().mass[i];
+  }
+  return mh / m - plate_level_m(s);
+}
+
 // --- the table ---------------------------------------------------------------
 
 // One observable. A scalar row has `scalar`; a per-grain row has `per_grain`
@@ -78,7 +90,7 @@ struct Observable {
 };
 
 template <int D>
-inline constexpr std::array<Observable<D>, 7> kObservables{{
+inline constexpr auto kObservables = std::to_array<Observable<D>>({
     {"time_s", "s", "time t", 9, &time_s<D>, nullptr},
     {"plate_y_m", "m", "plate level (wall 0): offset + s(t)", 12, &plate_level_m<D>, nullptr},
     {"y{}_m", "m", "height of grain i's centre, one column per grain", 12, nullptr, &grain_height_m<D>},
@@ -87,7 +99,9 @@ inline constexpr std::array<Observable<D>, 7> kObservables{{
     {"top_force_n", "N", "normal force of the top contact", 9, &top_force_n<D>, nullptr},
     {"kinetic_energy_j", "J", "sum m v^2 / 2 + I w^2 / 2", 9, &kinetic_energy_j<D>, nullptr},
     {"potential_energy_j", "J", "-sum m g . x (zero at the origin)", 12, &potential_energy_j<D>, nullptr},
-}};
+    {"com_height_m", "m", "centre of mass above the plate: sum m_i y_i / sum m_i - plate level", 12, &com_height_m<D>,
+     nullptr},
+});
 
 // The table's names, comma separated.
 template <int D>

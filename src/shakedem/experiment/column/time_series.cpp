@@ -12,8 +12,9 @@ namespace shakedem {
 namespace {
 
 // The columns of series.csv, in order.
-constexpr std::array<std::string_view, 7> kSeriesColumns = {
-    "time_s", "plate_y_m", "y{}_m", "top_overlap_m", "top_force_n", "kinetic_energy_j", "potential_energy_j"};
+constexpr auto kSeriesColumns =
+    std::to_array<std::string_view>({"time_s", "plate_y_m", "y{}_m", "top_overlap_m", "top_force_n", "kinetic_energy_j",
+                                     "potential_energy_j", "com_height_m"});
 
 }  // namespace
 

@@ -1,6 +1,7 @@
 // `run`: one driven column, recorded as a time series (CSV, SI units in the
 // header): time, plate height, every grain's height, the top contact's overlap
-// and normal force, kinetic and potential energy, one row per output interval. The columns are observables
+// and normal force, kinetic and potential energy, the centre of mass's height
+// above the plate, one row per output interval. The columns are observables
 // (observe/observables.hpp) written by a Sampler (observe/sampler.hpp).
 // The file is written to a temporary name and renamed when the run ends, also
 // when it is interrupted (the rows finished so far are kept).
