@@ -10,6 +10,7 @@
 
 #include "report.hpp"
 #include "report_bed.hpp"
+#include "report_collision.hpp"
 #include "shakedem/model/restitution_theory.hpp"
 #include "shakedem/experiment/collision/collision.hpp"
 #include "shakedem/io/sweep.hpp"
@@ -23,15 +24,6 @@
 #include "shakedem/io/vtk.hpp"
 
 namespace shakedem::cli {
-
-namespace {
-
-PairCoefficients equal_pair(double radius, const Material& mat) {
-  const double m = 4.0 / 3.0 * std::numbers::pi * radius * radius * radius * mat.density_kg_m3;
-  return {hertz_prefactor(effective_modulus(mat, mat), 0.5 * radius), 0.5 * m};
-}
-
-}  // namespace
 
 void print_startup(const StartupReport& r, double dt) {
   fmt::print(stderr,
@@ -139,18 +131,20 @@ void validate_material_options(const Material& m) {
 }
 
 void GrainOptions::add_to(CLI::App& cmd) {
-  cmd.add_option("--radius", radius_m, "grain radius R [m]")->capture_default_str();
-  cmd.add_option("--young", material.young_pa, "Young's modulus Y [Pa]")->capture_default_str();
-  cmd.add_option("--poisson", material.poisson, "Poisson ratio nu [-]")->capture_default_str();
-  cmd.add_option("--density", material.density_kg_m3, "density [kg/m^3]")->capture_default_str();
-  cmd.add_option("--normal", contact.normal, "normal law: " + normal_law_keywords())->capture_default_str();
-  cmd.add_option("--stiffness", contact.stiffness_n_m, "linear_dashpot stiffness k [N/m]")->capture_default_str();
-  cmd.add_option("--law-restitution", contact.restitution, "linear_dashpot restitution e [-]")->capture_default_str();
-  cmd.add_flag("--no-clamp", no_clamp, "let the normal force turn attractive at the end of a contact");
-  cmd.add_option("--integrator", integrator, "gear5 or velocity_verlet")->capture_default_str();
-  cmd.add_option("--gear-c0", gear_c0, "Gear corrector c0 [-] (19/90 default, 19/120 textbook)")
-      ->capture_default_str();
-  cmd.add_option("--dt", dt_s, "time step [s]; 0 = contact time / 2000")->capture_default_str();
+  o_radius = cmd.add_option("--radius", radius_m, "grain radius R [m]")->capture_default_str();
+  o_young = cmd.add_option("--young", material.young_pa, "Young's modulus Y [Pa]")->capture_default_str();
+  o_poisson = cmd.add_option("--poisson", material.poisson, "Poisson ratio nu [-]")->capture_default_str();
+  o_density = cmd.add_option("--density", material.density_kg_m3, "density [kg/m^3]")->capture_default_str();
+  o_normal = cmd.add_option("--normal", contact.normal, "normal law: " + normal_law_keywords())->capture_default_str();
+  o_stiffness =
+      cmd.add_option("--stiffness", contact.stiffness_n_m, "linear_dashpot stiffness k [N/m]")->capture_default_str();
+  o_law_restitution = cmd.add_option("--law-restitution", contact.restitution, "linear_dashpot restitution e [-]")
+                          ->capture_default_str();
+  o_no_clamp = cmd.add_flag("--no-clamp", no_clamp, "let the normal force turn attractive at the end of a contact");
+  o_integrator = cmd.add_option("--integrator", integrator, "gear5 or velocity_verlet")->capture_default_str();
+  o_gear_c0 = cmd.add_option("--gear-c0", gear_c0, "Gear corrector c0 [-] (19/90 default, 19/120 textbook)")
+                  ->capture_default_str();
+  o_dt = cmd.add_option("--dt", dt_s, "time step [s]; 0 = contact time / 2000")->capture_default_str();
 }
 
 void ScenarioOptions::add_to(CLI::App& cmd, bool with_balls_amplitude, bool with_search, bool with_protocol) {
@@ -174,6 +168,10 @@ void ScenarioOptions::add_to(CLI::App& cmd, bool with_balls_amplitude, bool with
 
 Scenario ScenarioOptions::load(bool column_range, bool bed) const {
   Scenario s = file.empty() ? (bed ? default_bed_scenario() : default_scenario()) : load_scenario(file);
+  if (s.is_collision())
+    throw ParameterError(fmt::format("scenario = {}: holds a collision ([experiment] kind = \"collision\"); run it "
+                                     "with `shakedem run {} --out DIR` or `shakedem collide {}`",
+                                     file, file, file));
   if (bed && !s.is_bed()) {
     s.experiment = kExperimentBed;
     use_experiment_defaults(s);
@@ -229,10 +227,20 @@ Scenario ScenarioOptions::load(bool column_range, bool bed) const {
 
 Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interrupted_(interrupted) {
   collide_ = app.add_subcommand("collide", "head-on collision of two equal grains: restitution, contact time");
-  collide_->add_option("--speed", collide_speed_, "impact speed v [m/s]")->capture_default_str();
-  collide_->add_option("--dissipation", collide_opts_.contact.dissipation_s, "dissipative constant A_d [s]")
-      ->capture_default_str();
-  collide_->add_flag("--json", collide_json_, "print one JSON object");
+  collide_->add_option(
+      "scenario", collide_file_,
+      "collision scenario TOML file (default: `shakedem scenario collision`); the options override it");
+  o_collide_speed_ = collide_->add_option("--speed", collide_speed_, "impact speed v [m/s]")->capture_default_str();
+  o_collide_speeds_ = collide_->add_option("--speeds", collide_speeds_,
+                                           "impact speeds [m/s], comma separated: a restitution-vs-speed curve")
+                          ->delimiter(',');
+  o_collide_diss_ =
+      collide_->add_option("--dissipation", collide_opts_.contact.dissipation_s, "dissipative constant A_d [s]")
+          ->capture_default_str();
+  collide_->add_flag("--json", collide_json_, "print one JSON object (one line per impact speed)");
+  o_collide_out_ = collide_->add_option(
+      "--out", collide_out_, "also write DIR: scenario.toml, run.json, collision.csv, the figure, index.html");
+  collide_->add_flag("--no-figures", collide_no_figures_, "with --out: do not draw the figure (gnuplot)");
   collide_opts_.add_to(*collide_);
 
   calibrate_ = app.add_subcommand("calibrate", "the A_d [s] that gives a restitution at an impact speed");
@@ -246,7 +254,8 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
   onset_->add_flag("--json", onset_json_, "print one JSON object");
   onset_bed_.add_to(*onset_, true);
 
-  run_ = app.add_subcommand("run", "one driven column as a time series (DIR/series.csv)");
+  run_ = app.add_subcommand("run", "one driven column as a time series (DIR/series.csv), the bed or the collision "
+                                   "a scenario file holds");
   run_sc_.add_to(*run_, true, false);
   o_run_frequency_ = run_->add_option("--frequency", run_frequency_hz_,
                                       "drive frequency f [Hz] (chirp: start frequency); a column needs it, a bed "
@@ -291,8 +300,10 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
   reproduce_->add_flag("--no-figures", reproduce_no_figures_, "do not draw the figures (gnuplot)");
 
   plot_ = app.add_subcommand("plot", "redraw the figures and DIR/index.html from the tables in DIR (written by "
-                                     "reproduce, sweep or run), without simulating");
-  plot_->add_option("DIR", plot_dir_, "folder with onset.csv, or series.csv and run.json (also in DIR/run)")
+                                     "reproduce, sweep, run or collide), without simulating");
+  plot_->add_option("DIR", plot_dir_,
+                    "folder with onset.csv, or series.csv and run.json (also in DIR/run), or a bed's or a "
+                    "collision's scenario.toml and tables")
       ->required();
   plot_->add_option("--experiment", plot_experiment_,
                     "measured onsets to overlay (CSV: balls, frequency_hz, critical_acceleration_m_s2[, "
@@ -300,7 +311,7 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
                     "present");
 
   scenario_ = app.add_subcommand("scenario", "print an experiment's built-in default scenario as TOML");
-  scenario_->add_option("experiment", scenario_kind_, "column (the paper's Table 1, the default) or bed")
+  scenario_->add_option("experiment", scenario_kind_, "column (the paper's Table 1, the default), bed or collision")
       ->capture_default_str();
 }
 
@@ -318,56 +329,6 @@ int Commands::run() {
 
 int Commands::scenario() {
   fmt::print("{}", to_toml(default_scenario_of(scenario_kind_)));
-  return 0;
-}
-
-int Commands::collide() {
-  GrainOptions& g = collide_opts_;
-  require_positive("--speed", collide_speed_, "m/s");
-  require_positive("--radius", g.radius_m, "m");
-  validate_material_options(g.material);
-  CollisionSpec spec;
-  spec.speed_m_s = collide_speed_;
-  spec.radius_m = g.radius_m;
-  spec.material = g.material;
-  spec.contact = g.contact;
-  spec.contact.clamp_attractive = !g.no_clamp;
-  spec.integrator = g.integrator;
-  spec.gear_c0 = g.gear_c0;
-  spec.dt_s = g.dt_s;
-  const CollisionResult r = simulate_collision(spec);
-  const bool hertz = g.contact.normal == HertzBrilliantov::keyword;
-  const PairCoefficients pc = equal_pair(g.radius_m, g.material);
-  const double v = collide_speed_;
-  CollisionOutcome th{};
-  if (hertz) th = hertz_brilliantov_collision(pc.rho, pc.m_eff, g.contact.dissipation_s, v, !g.no_clamp);
-  if (collide_json_) {
-    json::Object o;
-    o.num("restitution", r.restitution)
-        .num("contact_time_s", r.contact_time_s)
-        .num("max_overlap_m", r.max_overlap_m)
-        .num("speed_m_s", v)
-        .num("dt_s", r.dt_s)
-        .str("normal", g.contact.normal)
-        .boolean("clamp_attractive", !g.no_clamp);
-    if (hertz)
-      o.num("damping_parameter_a", viscoelastic_damping_parameter(g.contact.dissipation_s, pc.rho, pc.m_eff, v))
-          .num("theory_restitution", th.restitution)
-          .num("theory_contact_time_s", th.contact_time)
-          .num("theory_max_overlap_m", th.max_overlap);
-    fmt::print("{}\n", o.str());
-    return 0;
-  }
-  fmt::print("head-on collision of two grains, R = {:g} m, v = {:g} m/s, normal law {} ({}), dt = {:.3g} s\n",
-             g.radius_m, v, g.contact.normal, g.no_clamp ? "unclamped" : "clamped", r.dt_s);
-  fmt::print("  restitution      {:.6f}\n  contact time     {:.6g} s\n  max overlap      {:.6g} m\n", r.restitution,
-             r.contact_time_s, r.max_overlap_m);
-  if (hertz) {
-    fmt::print("theory (scaled equation, a = A_d (rho/m_eff)^(2/5) v^(1/5) = {:.5g}):\n",
-               viscoelastic_damping_parameter(g.contact.dissipation_s, pc.rho, pc.m_eff, v));
-    fmt::print("  restitution      {:.6f}\n  contact time     {:.6g} s\n  max overlap      {:.6g} m\n", th.restitution,
-               th.contact_time, th.max_overlap);
-  }
   return 0;
 }
 
@@ -409,6 +370,10 @@ int Commands::calibrate() {
 }
 
 int Commands::onset() {
+  if (collision_file(onset_sc_, onset_bed_))
+    throw ParameterError(fmt::format("scenario = {}: holds a collision, which has no onset; run it with `shakedem "
+                                     "run {} --out DIR` or `shakedem collide {}`",
+                                     onset_sc_.file, onset_sc_.file, onset_sc_.file));
   onset_bed_.resolve(onset_sc_);
   onset_bed_.validate(onset_sc_);
   Scenario s = onset_sc_.load(!onset_bed_.bed(), onset_bed_.bed());
@@ -443,6 +408,7 @@ int Commands::onset() {
 }
 
 int Commands::run_series() {
+  if (collision_file(run_sc_, run_bed_)) return run_collision();
   run_bed_.resolve(run_sc_);
   run_bed_.validate(run_sc_, o_run_snapshots_);
   Scenario s = run_sc_.load(true, run_bed_.bed());
@@ -608,14 +574,15 @@ int Commands::reproduce() {
 }
 
 int Commands::plot() {
-  if (is_bed_folder(plot_dir_)) {
+  const bool collision = is_collision_folder(plot_dir_);
+  if (collision || is_bed_folder(plot_dir_)) {
     if (!plot_experiment_.empty())
-      throw ParameterError(fmt::format("--experiment = {}: measured onsets overlay the column's figures; {} holds a bed",
-                                       plot_experiment_, plot_dir_));
-    for (const Figure& f : plot_bed_folder(plot_dir_))
-      fmt::print("figure {}.png, {}.svg: {}\n", (std::filesystem::path(plot_dir_) / f.name).string(),
-                 (std::filesystem::path(plot_dir_) / f.name).string(), f.title);
-    fmt::print("report {}\n", (std::filesystem::path(plot_dir_) / "index.html").string());
+      throw ParameterError(fmt::format("--experiment = {}: measured onsets overlay the column's figures; {} holds a {}",
+                                       plot_experiment_, plot_dir_, collision ? "collision" : "bed"));
+    const std::filesystem::path dir(plot_dir_);
+    for (const Figure& f : collision ? plot_collision_folder(dir) : plot_bed_folder(dir))
+      fmt::print("figure {}.png, {}.svg: {}\n", (dir / f.name).string(), (dir / f.name).string(), f.title);
+    fmt::print("report {}\n", (dir / "index.html").string());
     return 0;
   }
   std::optional<std::filesystem::path> experiment;

@@ -24,7 +24,12 @@ struct GrainOptions {
   double gear_c0 = 19.0 / 90.0;
   bool no_clamp = false;
   double dt_s = 0.0;
+  CLI::Option *o_radius = nullptr, *o_young = nullptr, *o_poisson = nullptr, *o_density = nullptr,
+              *o_normal = nullptr, *o_stiffness = nullptr, *o_law_restitution = nullptr, *o_no_clamp = nullptr,
+              *o_integrator = nullptr, *o_gear_c0 = nullptr, *o_dt = nullptr;
   void add_to(CLI::App& cmd);
+  // The options given, on top of a collision scenario (validated by name).
+  void apply_to(Scenario& s) const;
 };
 
 // A scenario file and the overrides every column command accepts.
@@ -78,6 +83,9 @@ struct BedOptions {
   BedOnsetOptions onset(const Scenario& s, const ScenarioOptions& so) const;
 };
 
+// The material as given by --young, --poisson, --density (messages name the options).
+void validate_material_options(const Material& m);
+
 // The engine's start-up report on stderr (time step, contact time, restitution).
 void print_startup(const StartupReport& r, double dt);
 
@@ -97,6 +105,11 @@ class Commands {
   int scenario();
   int onset_bed(const Scenario& s);
   int run_bed_series(const Scenario& s);
+  // A collision scenario's speeds simulated; with `dir`, its folder written there.
+  int collision_experiment(const Scenario& s, const std::string* dir, bool json, bool figures);
+  // Whether `run` or `onset` was given a collision scenario file (and no --scenario).
+  bool collision_file(const ScenarioOptions& so, const BedOptions& bed) const;
+  int run_collision();
 
   const std::atomic<bool>& interrupted_;
   CLI::App *collide_ = nullptr, *calibrate_ = nullptr, *onset_ = nullptr, *run_ = nullptr, *sweep_ = nullptr,
@@ -104,7 +117,11 @@ class Commands {
 
   GrainOptions collide_opts_, cal_opts_;
   double collide_speed_ = 0.1, cal_restitution_ = 0.9, cal_speed_ = 0.1;
-  bool collide_json_ = false, cal_json_ = false;
+  bool collide_json_ = false, cal_json_ = false, collide_no_figures_ = false;
+  std::string collide_file_, collide_out_;
+  std::vector<double> collide_speeds_;
+  CLI::Option *o_collide_speed_ = nullptr, *o_collide_speeds_ = nullptr, *o_collide_diss_ = nullptr,
+              *o_collide_out_ = nullptr;
 
   ScenarioOptions onset_sc_, run_sc_, sweep_sc_, reproduce_sc_;
   BedOptions onset_bed_, run_bed_;

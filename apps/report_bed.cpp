@@ -24,8 +24,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-
-
 // The onset Gamma_c (lowest Gamma fluidized) and the highest Gamma at rest
 // below it, from bed_onset.csv (ascending frequency; NaN where none).
 std::pair<double, double> onset_from_table(const fs::path& csv) {
@@ -57,7 +55,8 @@ std::pair<double, double> onset_from_table(const fs::path& csv) {
 
 }  // namespace
 
-void write_bed_index(const fs::path& dir, const std::string& title, const std::vector<Figure>& figures) {
+void write_folder_index(const fs::path& dir, const std::string& title, const std::vector<Figure>& figures,
+                        const std::string& tables) {
   std::string facts;
   if (fs::exists(dir / "run.json"))
     for (const auto& [k, v] : parse_flat_json(read_text(dir / "run.json"), (dir / "run.json").string()))
@@ -75,9 +74,12 @@ void write_bed_index(const fs::path& dir, const std::string& title, const std::v
       "<h1>{0}</h1>\n{1}<h2>The run</h2>\n<table>\n{2}</table>\n"
       "<h2>The scenario (scenario.toml: <code>shakedem run scenario.toml --out DIR</code> runs it again)</h2>\n"
       "<pre>{3}</pre>\n<p>Tables: {4}. Redraw with <code>shakedem plot {5}</code>.</p>\n</body></html>\n",
-      html_escape(title), figs, facts, html_escape(scenario), fs::exists(dir / "bed.csv") ? "bed.csv" : "bed_onset.csv, rigid_bed.csv",
-      html_escape(dir.string()));
+      html_escape(title), figs, facts, html_escape(scenario), html_escape(tables), html_escape(dir.string()));
   write_file_atomically(dir / "index.html", page);
+}
+
+void write_bed_index(const fs::path& dir, const std::string& title, const std::vector<Figure>& figures) {
+  write_folder_index(dir, title, figures, fs::exists(dir / "bed.csv") ? "bed.csv" : "bed_onset.csv, rigid_bed.csv");
 }
 
 bool is_bed_folder(const fs::path& dir) {

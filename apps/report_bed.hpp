@@ -9,7 +9,11 @@
 
 namespace shakedem::cli {
 
-// DIR/index.html: `title`, the figures, DIR/run.json's facts and DIR/scenario.toml.
+// DIR/index.html of a scenario experiment's folder (bed, collision): `title`,
+// the figures, DIR/run.json's facts, DIR/scenario.toml and the names of its `tables`.
+void write_folder_index(const std::filesystem::path& dir, const std::string& title, const std::vector<Figure>& figures,
+                        const std::string& tables);
+// The same for a bed's folder (its tables bed.csv, or bed_onset.csv and rigid_bed.csv).
 void write_bed_index(const std::filesystem::path& dir, const std::string& title, const std::vector<Figure>& figures);
 
 // Whether DIR is a bed's folder: scenario.toml with bed.csv or bed_onset.csv (and no column tables).

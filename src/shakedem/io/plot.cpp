@@ -120,4 +120,16 @@ std::vector<Figure> draw_bed_onset_figures(const std::filesystem::path& dir, int
            "Surface fluidization: the top layer's largest airborne fraction vs Γ, against a rigid inelastic body"}};
 }
 
+std::vector<Figure> draw_collision_figures(const std::filesystem::path& dir, const Scenario& s) {
+  const ContactSpec& c = s.model.sim.contact;
+  const bool theory = c.normal == HertzBrilliantov::keyword;
+  draw(dir, "collision.gp",
+       {c.normal, arg(s.collision.radius_m), theory ? arg(c.dissipation_s) : "",
+        c.clamp_attractive ? "clamped" : "unclamped", theory ? "1" : "0"},
+       {"collision_restitution"});
+  return {{"collision_restitution",
+           theory ? "Restitution ε vs impact speed v: the simulated collisions and the viscoelastic theory"
+                  : "Restitution ε vs impact speed v: the simulated collisions"}};
+}
+
 }  // namespace shakedem

@@ -8,6 +8,7 @@
 //   snapshots.gp  frames.csv                   -> snapshots
 //   bed.gp        bed.csv                      -> bed_periods
 //   bed_onset.gp  bed_onset.csv + rigid_bed.csv -> bed_onset
+//   collision.gp  collision.csv + collision_theory.csv -> collision_restitution
 #pragma once
 
 #include <filesystem>
@@ -48,5 +49,10 @@ std::vector<Figure> draw_bed_figures(const std::filesystem::path& dir, int grain
 // the highest Gamma seen at rest below it (NaN: none).
 std::vector<Figure> draw_bed_onset_figures(const std::filesystem::path& dir, int grains, int dimension,
                                            double amplitude_m, double threshold, double gamma_c, double gamma_low);
+
+// A collision experiment's restitution vs impact speed (DIR/collision.csv, and
+// DIR/collision_theory.csv's curve where the normal law has a theory), labelled
+// by the scenario's grains and law.
+std::vector<Figure> draw_collision_figures(const std::filesystem::path& dir, const Scenario& s);
 
 }  // namespace shakedem

@@ -40,9 +40,18 @@ Scenario default_bed_scenario() {
   return s;
 }
 
+Scenario default_collision_scenario() {
+  Scenario s = default_scenario();
+  s.source = "built-in default collision";
+  s.experiment = kExperimentCollision;
+  s.model.sim.dt_s = 0.0;  // the step from collision.steps_per_contact
+  return s;
+}
+
 Scenario default_scenario_of(std::string_view experiment) {
   if (experiment == kExperimentColumn) return default_scenario();
   if (experiment == kExperimentBed) return default_bed_scenario();
+  if (experiment == kExperimentCollision) return default_collision_scenario();
   keyword_fail("experiment", std::string(experiment), "must be one of " + experiment_keywords());
 }
 
@@ -82,10 +91,26 @@ int read_integer(const toml::node& n, const std::string& key, long long lo, long
 std::string fmt_num(double v) { return fmt::format("{}", v); }
 std::string fmt_text(const std::string& v) { return json::quote(v); }
 
+// The experiments a key belongs to, as bits.
+enum ExperimentBits : unsigned { kColumnBit = 1, kBedBit = 2, kCollisionBit = 4, kAllBits = 7 };
+unsigned experiment_bit(std::string_view experiment) {
+  if (experiment == kExperimentBed) return kBedBit;
+  if (experiment == kExperimentCollision) return kCollisionBit;
+  return kColumnBit;
+}
+// "column", "column or bed", ...: the experiments of `bits`.
+std::string experiment_names(unsigned bits) {
+  std::string out;
+  for (const auto& [bit, name] : {std::pair{kColumnBit, kExperimentColumn}, std::pair{kBedBit, kExperimentBed},
+                                  std::pair{kCollisionBit, kExperimentCollision}})
+    if (bits & bit) out += (out.empty() ? "" : " or ") + std::string(name);
+  return out;
+}
+
 // The schema: one row per key. read() parses a node into the scenario,
 // write() renders the current value as TOML.
 struct Key {
-  const char* only;  // the experiment the key belongs to (nullptr: every one)
+  unsigned only;  // the experiments the key belongs to (ExperimentBits)
   const char* section;
   const char* name;
   const char* unit;  // for messages; "" for dimensionless, words, flags
@@ -117,11 +142,38 @@ struct Key {
       s.field = read_integer(n, k, lo, hi);                                                              \
     }, [](const Scenario& s) { return fmt::format("{}", s.field); }, comment                              \
   }
-#define ALL nullptr
-#define COL kExperimentColumn
-#define BED kExperimentBed
+#define ALL kAllBits
+#define COL kColumnBit
+#define BED kBedBit
+#define COLL kCollisionBit
+#define COL_BED (kColumnBit | kBedBit)
 
 std::vector<Key> hand_written_keys();
+
+// `v` if it is an experiment keyword; ParameterError naming `key` otherwise.
+const std::string& checked_experiment(const std::string& v, const std::string& key) {
+  if (v != kExperimentColumn && v != kExperimentBed && v != kExperimentCollision)
+    keyword_fail(key, v, "must be one of " + experiment_keywords());
+  return v;
+}
+
+// [collision] speeds_m_s: an array of at most kMaxCollisionSpeeds numbers [m/s].
+void read_speeds(Scenario& s, const toml::node& n, const std::string& key) {
+  const toml::array* a = n.as_array();
+  if (!a)
+    throw ParameterError(fmt::format("{} = {}: must be an array of impact speeds in m/s, e.g. [0.01, 0.1, 1]", key,
+                                     node_text(n)));
+  if (a->size() > kMaxCollisionSpeeds)
+    throw ParameterError(fmt::format("{}: {} speeds; at most {} allowed", key, a->size(), kMaxCollisionSpeeds));
+  s.collision.speeds_m_s.clear();
+  for (std::size_t i = 0; i < a->size(); ++i)
+    s.collision.speeds_m_s.push_back(read_number(*a->get(i), fmt::format("{}[{}]", key, i), "m/s"));
+}
+std::string write_speeds(const Scenario& s) {
+  std::string out;
+  for (double v : s.collision.speeds_m_s) out += (out.empty() ? "" : ", ") + fmt_num(v);
+  return "[" + out + "]";
+}
 
 // The [contact] rows of the laws' parameters that ContactSpec holds.
 std::vector<Key> law_keys() {
@@ -152,12 +204,11 @@ std::vector<Key> hand_written_keys() {
       Key{ALL, "experiment", "kind", "",
           [](Scenario& s, const toml::node& n, const std::string& k) {
             const std::string v = read_text(n, k);
-            if (v != kExperimentColumn && v != kExperimentBed)
-              keyword_fail(k, v, "must be one of " + experiment_keywords());
+            (void)experiment_bit(checked_experiment(v, k));
             s.experiment = v;
           },
           [](const Scenario& s) { return fmt_text(s.experiment); },
-          "column (the paper's) or bed (a box of grains on a vibrating floor)"},
+          "column (the paper's), bed (a box of grains on a vibrating floor) or collision (two grains head-on)"},
       Key{COL, "grains", "count", "",
           [](Scenario& s, const toml::node& n, const std::string& k) {
             const auto v = n.as_integer();
@@ -198,11 +249,12 @@ std::vector<Key> hand_written_keys() {
             s.dt_given = true;
           },
           [](const Scenario& s) { return fmt_num(s.model.sim.dt_s); },
-          "time step (default: the column's 1e-6, the bed's 2e-6)"},
+          "time step (default: the column's 1e-6, the bed's 2e-6; the collision's 0: contact time / "
+          "steps_per_contact)"},
       NUM(ALL, "integrator", "gear_c0", "", model.sim.gear_c0, "Gear corrector c0: 19/90 (default) or 19/120"),
-      NUM(ALL, "integrator", "typical_speed_m_s", "m/s", model.sim.typical_speed_m_s,
+      NUM(COL_BED, "integrator", "typical_speed_m_s", "m/s", model.sim.typical_speed_m_s,
           "impact speed for the time-step check (dt <= contact time / 10)"),
-      Key{ALL, "integrator", "threads", "",
+      Key{COL_BED, "integrator", "threads", "",
           [](Scenario& s, const toml::node& n, const std::string& k) {
             const auto v = n.as_integer();
             if (!v || v->get() < 0 || v->get() > 1024)
@@ -213,7 +265,7 @@ std::vector<Key> hand_written_keys() {
           },
           [](const Scenario& s) { return fmt::format("{}", s.model.sim.threads); },
           "OpenMP threads (used from 1000 grains on): 1 serial, 0 all cores, n that many; same results"},
-      Key{ALL, "integrator", "pair_search", "",
+      Key{COL_BED, "integrator", "pair_search", "",
           [](Scenario& s, const toml::node& n, const std::string& k) {
             const std::string v = read_text(n, k);
             (void)make_pair_search<2>(v, k);  // refuses another keyword, naming the key and the valid ones
@@ -221,10 +273,11 @@ std::vector<Key> hand_written_keys() {
           },
           [](const Scenario& s) { return fmt_text(s.model.sim.pair_search); },
           "Verlet-list builder: auto (by the grain count), all_pairs or cell_list (same results)"},
-      NUM(ALL, "gravity", "g_m_s2", "m/s^2", model.sim.gravity_m_s2, "gravitational acceleration"),
+      NUM(COL_BED, "gravity", "g_m_s2", "m/s^2", model.sim.gravity_m_s2, "gravitational acceleration"),
       BOOL(COL, "tube", "enabled", model.column.tube, "side walls around the column"),
       NUM(COL, "tube", "clearance_m", "m", model.column.tube_clearance_m, "gap between a centred grain and each wall"),
-      NUM(ALL, "plate", "amplitude_m", "m", amplitude_m, "vibration amplitude A (the column's plate, the bed's floor)"),
+      NUM(COL_BED, "plate", "amplitude_m", "m", amplitude_m,
+          "vibration amplitude A (the column's plate, the bed's floor)"),
       INT(BED, "bed", "dimension", bed.dimension, 2, 3, "2 (discs in the x-y plane, y up) or 3 (spheres, z up)"),
       INT(BED, "bed", "grains", bed.grains, 1, 10'000'000, "number of grains N"),
       NUM(BED, "bed", "radius_m", "m", bed.radius_m, "smallest grain radius R"),
@@ -289,6 +342,13 @@ std::vector<Key> hand_written_keys() {
       NUM(COL, "onset", "chirp_rate_hz_s", "Hz/s", onset.chirp_rate_hz_s, "chirp: frequency rise rate"),
       NUM(COL, "onset", "chirp_start_gamma", "", onset.chirp_start_gamma, "chirp: start where A w^2 / g is this"),
       NUM(COL, "output", "interval_s", "s", output_interval_s, "run: time between rows of series.csv"),
+      NUM(COLL, "collision", "speed_m_s", "m/s", collision.speed_m_s,
+          "impact (relative) speed v, > 0 (used when speeds_m_s is empty)"),
+      Key{COLL, "collision", "speeds_m_s", "m/s", read_speeds, write_speeds,
+          "impact speeds for a restitution-vs-speed curve, each > 0, at most 1000 ([]: speed_m_s alone)"},
+      NUM(COLL, "collision", "radius_m", "m", collision.radius_m, "radius R of both grains, > 0"),
+      NUM(COLL, "collision", "steps_per_contact", "", collision.steps_per_contact,
+          "with integrator.dt_s = 0: dt = elastic contact time / this, in [10, 1e7]"),
   };
 }
 
@@ -297,6 +357,8 @@ std::vector<Key> hand_written_keys() {
 #undef ALL
 #undef COL
 #undef BED
+#undef COLL
+#undef COL_BED
 #undef BOOL
 #undef TEXT
 
@@ -315,16 +377,13 @@ std::string valid_keys(std::string_view section) {
 }
 
 // The experiment a file holds: its [experiment] kind, else bed when it has a
-// bed section, else column.
+// bed section, collision when it has [collision], else column.
 std::string experiment_of(const toml::table& root) {
-  if (const toml::node* kind = root.at_path("experiment.kind").node()) {
-    const std::string v = read_text(*kind, "experiment.kind");
-    if (v != kExperimentColumn && v != kExperimentBed)
-      keyword_fail("experiment.kind", v, "must be one of " + experiment_keywords());
-    return v;
-  }
+  if (const toml::node* kind = root.at_path("experiment.kind").node())
+    return checked_experiment(read_text(*kind, "experiment.kind"), "experiment.kind");
   for (const char* sec : {"bed", "bed_onset", "bed_run"})
     if (root.contains(sec)) return kExperimentBed;
+  if (root.contains("collision")) return kExperimentCollision;
   return kExperimentColumn;
 }
 
@@ -386,11 +445,13 @@ void apply(Scenario& s, const toml::table& root, const std::string& experiment) 
       if (!found)
         throw ParameterError(
             fmt::format("{}.{}: unknown key in [{}]; valid keys: {}", sec, name, sec, valid_keys(sec)));
-      if (found->only && experiment != found->only)
+      if (!(found->only & experiment_bit(experiment)))
         throw ParameterError(fmt::format(
             "{}.{}: only in a {} scenario; this file holds a {} ([experiment] kind = \"{}\"{})", sec, name,
-            found->only, experiment, experiment,
-            experiment == kExperimentBed ? "; the bed's grains are [bed], its search [bed_onset]" : ""));
+            experiment_names(found->only), experiment, experiment,
+            experiment == kExperimentBed         ? "; the bed's grains are [bed], its search [bed_onset]"
+            : experiment == kExperimentCollision ? "; the collision's grains and speeds are [collision]"
+                                                 : ""));
       if (found->law) read_law_param(s, *found->law, node, sec + "." + name);
       else found->read(s, node, sec + "." + name);
       if (sec == "contact") contact_keys.push_back(name);
@@ -409,6 +470,7 @@ Scenario parse_scenario(std::string_view text, const std::string& source_name) {
     const toml::table root = toml::parse(text, source_name);
     const std::string experiment = experiment_of(root);
     if (experiment == kExperimentBed) s = default_bed_scenario(), s.dt_given = false, s.source = source_name;
+    if (experiment == kExperimentCollision) s = default_collision_scenario(), s.source = source_name;
     apply(s, root, experiment);
   } catch (const toml::parse_error& e) {
     throw ParameterError(fmt::format("{}:{}:{}: broken TOML: {}", source_name, e.source().begin.line,
@@ -430,6 +492,20 @@ Scenario load_scenario(const std::filesystem::path& path) {
   return parse_scenario(text.str(), path.string());
 }
 
+namespace {
+void validate_collision(const CollisionScenario& c) {
+  require_positive("collision.speed_m_s", c.speed_m_s, "m/s");
+  if (c.speeds_m_s.size() > kMaxCollisionSpeeds)
+    throw ParameterError(fmt::format("collision.speeds_m_s: {} speeds; at most {} allowed", c.speeds_m_s.size(),
+                                     kMaxCollisionSpeeds));
+  for (std::size_t i = 0; i < c.speeds_m_s.size(); ++i)
+    require_positive(fmt::format("collision.speeds_m_s[{}]", i), c.speeds_m_s[i], "m/s");
+  require_positive("collision.radius_m", c.radius_m, "m");
+  if (!(c.steps_per_contact >= 10.0 && c.steps_per_contact <= 1e7))
+    parameter_fail("collision.steps_per_contact", c.steps_per_contact, "", "must be in [10, 1e7]");
+}
+}  // namespace
+
 void finalize(Scenario& s) {
   auto& c = s.model.column;
   auto& sim = s.model.sim;
@@ -437,7 +513,8 @@ void finalize(Scenario& s) {
   require_positive("grains.radius_m", c.radius_m, "m");
   c.material.validate("grains");
   require_positive("plate.amplitude_m", s.amplitude_m, "m");
-  require_positive("integrator.dt_s", sim.dt_s, "s");
+  if (s.is_collision()) require_non_negative("integrator.dt_s", sim.dt_s, "s");  // 0: from steps_per_contact
+  else require_positive("integrator.dt_s", sim.dt_s, "s");
   require_positive("gravity.g_m_s2", sim.gravity_m_s2, "m/s^2");
   require_non_negative("tube.clearance_m", c.tube_clearance_m, "m");
   require_positive("output.interval_s", s.output_interval_s, "s");
@@ -449,12 +526,11 @@ void finalize(Scenario& s) {
     if (!(s.restitution_speed_m_s > 0.0))
       parameter_fail("contact.restitution_speed_m_s", s.restitution_speed_m_s, "m/s",
                      "must be > 0 when contact.restitution is given (the speed the restitution refers to)");
-    // Two equal grains of the experiment (the bed's smallest): R_eff = R / 2, m_eff = m / 2.
-    const double r = s.is_bed() ? s.bed.radius_m : c.radius_m;
-    const double m = 4.0 / 3.0 * std::numbers::pi * r * r * r * c.material.density_kg_m3;
-    const double rho = hertz_prefactor(effective_modulus(c.material, c.material), 0.5 * r);
-    sim.contact.dissipation_s =
-        dissipation_for_restitution(s.restitution, rho, 0.5 * m, s.restitution_speed_m_s, sim.contact.clamp_attractive);
+    // Two equal grains of the experiment (the bed's smallest, the collision's).
+    const double r = s.is_bed() ? s.bed.radius_m : s.is_collision() ? s.collision.radius_m : c.radius_m;
+    const PairCoefficients pc = equal_pair(r, c.material);
+    sim.contact.dissipation_s = dissipation_for_restitution(s.restitution, pc.rho, pc.m_eff, s.restitution_speed_m_s,
+                                                            sim.contact.clamp_attractive);
   }
   (void)make_normal_law(sim.contact);
   (void)make_tangential_law(sim.contact);
@@ -467,6 +543,7 @@ void finalize(Scenario& s) {
     require_positive("bed_run.duration_s", s.bed_run.duration_s, "s");
     s.bed_onset.validate();
   }
+  if (s.is_collision()) validate_collision(s.collision);
 }
 
 std::string to_toml(const Scenario& s) {
@@ -474,8 +551,8 @@ std::string to_toml(const Scenario& s) {
                                 s.source);
   const char* last = "";
   for (const Key& k : schema()) {
-    if (k.only && s.experiment != k.only) continue;
-    if (!s.is_bed() && std::string_view(k.section) == "experiment") continue;  // a column: the default
+    if (!(k.only & experiment_bit(s.experiment))) continue;
+    if (s.experiment == kExperimentColumn && std::string_view(k.section) == "experiment") continue;  // the default
     if (std::string_view(k.section) != last) {
       out += fmt::format("\n[{}]\n", k.section);
       last = k.section;

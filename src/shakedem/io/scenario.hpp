@@ -1,5 +1,5 @@
-// Scenarios: plain data describing a vibrated column and how to probe it,
-// read from TOML. Every key carries its unit in its name (_m, _s, _hz, _pa,
+// Scenarios: plain data describing one experiment (column, bed, collision)
+// and how to probe it, read from TOML. Every key carries its unit in its name (_m, _s, _hz, _pa,
 // _kg_m3, _kg_s, _m_s2, _n_m); dimensionless keys have none. Unknown sections
 // and keys are errors that list the valid ones.
 //
@@ -17,7 +17,10 @@ namespace shakedem {
 Scenario default_scenario();
 // The default bed (experiment/bed/bed.hpp, default_bed_model) as a scenario.
 Scenario default_bed_scenario();
-// The default of an experiment by keyword (column, bed); ParameterError otherwise.
+// The default collision: the column's grains, laws and integrator, dt from
+// collision.steps_per_contact (integrator.dt_s = 0), one impact speed.
+Scenario default_collision_scenario();
+// The default of an experiment by keyword (column, bed, collision); ParameterError otherwise.
 Scenario default_scenario_of(std::string_view experiment);
 // A column scenario turned into a bed (--scenario bed): integrator.dt_s, when
 // the file did not set it, becomes the bed's default.

@@ -8,6 +8,46 @@
 
 namespace shakedem {
 
+PairCoefficients equal_pair(double radius_m, const Material& material) {
+  const double r = radius_m;
+  const double mass = 4.0 / 3.0 * std::numbers::pi * r * r * r * material.density_kg_m3;
+  return {hertz_prefactor(effective_modulus(material, material), 0.5 * r), 0.5 * mass};
+}
+
+namespace {
+
+// The theory of `spec`'s collision into `p` (hertz_brilliantov only).
+void add_theory(const CollisionSpec& spec, CollisionPoint& p) {
+  if (spec.contact.normal != HertzBrilliantov::keyword) return;
+  const PairCoefficients pc = equal_pair(spec.radius_m, spec.material);
+  const double v = spec.speed_m_s, a_d = spec.contact.dissipation_s;
+  p.damping_parameter_a = viscoelastic_damping_parameter(a_d, pc.rho, pc.m_eff, v);
+  p.theory = hertz_brilliantov_collision(pc.rho, pc.m_eff, a_d, v, spec.contact.clamp_attractive);
+  p.has_theory = true;
+}
+
+}  // namespace
+
+CollisionPoint collide_with_theory(const CollisionSpec& spec) {
+  CollisionPoint p;
+  p.speed_m_s = spec.speed_m_s;
+  p.sim = simulate_collision(spec);
+  add_theory(spec, p);
+  return p;
+}
+
+CollisionPoint collision_theory(const CollisionSpec& spec) {
+  CollisionPoint p;
+  p.speed_m_s = spec.speed_m_s;
+  try {
+    add_theory(spec, p);
+  } catch (const ParameterError&) {  // the unclamped grains do not separate: no value
+    p = CollisionPoint{};
+    p.speed_m_s = spec.speed_m_s;
+  }
+  return p;
+}
+
 CollisionResult simulate_collision(const CollisionSpec& spec) {
   require_positive("speed_m_s", spec.speed_m_s, "m/s");
   require_positive("radius_m", spec.radius_m, "m");
@@ -16,8 +56,7 @@ CollisionResult simulate_collision(const CollisionSpec& spec) {
   require_positive("steps_per_contact", spec.steps_per_contact, "");
 
   const double r = spec.radius_m;
-  const double mass = 4.0 / 3.0 * std::numbers::pi * r * r * r * spec.material.density_kg_m3;
-  const PairCoefficients pc{hertz_prefactor(effective_modulus(spec.material, spec.material), 0.5 * r), 0.5 * mass};
+  const PairCoefficients pc = equal_pair(r, spec.material);
 
   SimulationOptions opt;
   opt.contact = spec.contact;

@@ -9,10 +9,12 @@
 // linearly between the two steps around it.
 #pragma once
 
+#include <cmath>
 #include <string>
 
 #include "shakedem/model/material.hpp"
 #include "shakedem/model/model.hpp"
+#include "shakedem/model/restitution_theory.hpp"
 
 namespace shakedem {
 
@@ -36,5 +38,23 @@ struct CollisionResult {
 };
 
 CollisionResult simulate_collision(const CollisionSpec& spec);
+
+// Two equal grains of radius R [m]: rho with R_eff = R / 2, m_eff = m / 2.
+PairCoefficients equal_pair(double radius_m, const Material& material);
+
+// One collision simulated and, where the normal law has one
+// (hertz_brilliantov: model/restitution_theory.hpp), its theory.
+struct CollisionPoint {
+  double speed_m_s = 0;  // [m/s]
+  CollisionResult sim{};
+  bool has_theory = false;
+  double damping_parameter_a = NAN;               // a = A_d (rho/m_eff)^(2/5) v^(1/5) [-]
+  CollisionOutcome theory{NAN, NAN, NAN};         // restitution [-], contact time [s], max overlap [m]
+};
+CollisionPoint collide_with_theory(const CollisionSpec& spec);
+
+// The theory alone at spec.speed_m_s (no simulation); has_theory false, NaNs,
+// for a law without one or a collision the theory cannot finish.
+CollisionPoint collision_theory(const CollisionSpec& spec);
 
 }  // namespace shakedem

@@ -1,0 +1,232 @@
+// The collision's commands: `collide [FILE.toml] [options]` (the options
+// override the file) and `run COLLISION.toml --out DIR`. Both simulate the
+// scenario's impact speeds one after the other; with a folder they write
+// scenario.toml (everything used, rereadable), run.json, collision.csv,
+// collision_theory.csv (hertz_brilliantov), the figure and index.html.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "commands.hpp"
+#include "report_collision.hpp"
+#include "shakedem/base/atomic_file.hpp"
+#include "shakedem/io/collision_table.hpp"
+#include "shakedem/io/gnuplot.hpp"
+#include "shakedem/io/json.hpp"
+#include "shakedem/io/run_summary.hpp"
+
+namespace shakedem::cli {
+
+namespace {
+bool given(const CLI::Option* o) { return o && o->count() > 0; }
+}  // namespace
+
+void GrainOptions::apply_to(Scenario& s) const {
+  if (given(o_radius)) require_positive("--radius", radius_m, "m"), s.collision.radius_m = radius_m;
+  Material& m = s.model.column.material;
+  if (given(o_young)) m.young_pa = material.young_pa;
+  if (given(o_poisson)) m.poisson = material.poisson;
+  if (given(o_density)) m.density_kg_m3 = material.density_kg_m3;
+  if (given(o_young) || given(o_poisson) || given(o_density)) validate_material_options(m);
+  ContactSpec& c = s.model.sim.contact;
+  if (given(o_normal)) c.normal = contact.normal;
+  if (given(o_stiffness)) c.stiffness_n_m = contact.stiffness_n_m;
+  if (given(o_law_restitution)) {
+    c.restitution = contact.restitution;
+    if (c.normal == LinearDashpot::keyword) s.restitution = contact.restitution;  // the scenario's key of that law
+  }
+  if (given(o_no_clamp)) c.clamp_attractive = !no_clamp;
+  if (given(o_integrator)) s.model.sim.integrator = integrator;
+  if (given(o_gear_c0)) s.model.sim.gear_c0 = gear_c0;
+  if (given(o_dt)) require_non_negative("--dt", dt_s, "s"), s.model.sim.dt_s = dt_s;
+}
+
+namespace {
+
+// The scenario as run, rereadable: a restitution at a reference speed is
+// already A_d (hertz_brilliantov); linear_dashpot's restitution is its own.
+Scenario collision_used(const Scenario& s) {
+  Scenario used = s;
+  const ContactSpec& c = s.model.sim.contact;
+  used.restitution = c.normal == LinearDashpot::keyword ? c.restitution : 0.0;
+  return used;
+}
+
+void print_collision(const CollisionSpec& spec, const CollisionPoint& p) {
+  const bool clamp = spec.contact.clamp_attractive;
+  fmt::print("head-on collision of two grains, R = {:g} m, v = {:g} m/s, normal law {} ({}), dt = {:.3g} s\n",
+             spec.radius_m, p.speed_m_s, spec.contact.normal, clamp ? "clamped" : "unclamped", p.sim.dt_s);
+  fmt::print("  restitution      {:.6f}\n  contact time     {:.6g} s\n  max overlap      {:.6g} m\n", p.sim.restitution,
+             p.sim.contact_time_s, p.sim.max_overlap_m);
+  if (p.has_theory) {
+    fmt::print("theory (scaled equation, a = A_d (rho/m_eff)^(2/5) v^(1/5) = {:.5g}):\n", p.damping_parameter_a);
+    fmt::print("  restitution      {:.6f}\n  contact time     {:.6g} s\n  max overlap      {:.6g} m\n",
+               p.theory.restitution, p.theory.contact_time, p.theory.max_overlap);
+  }
+}
+
+// Several speeds: one line each.
+void print_collision_table(const Scenario& s, const std::vector<CollisionPoint>& points) {
+  const ContactSpec& c = s.model.sim.contact;
+  fmt::print("head-on collisions of two grains, R = {:g} m, normal law {} ({}), {} impact speeds\n",
+             s.collision.radius_m, c.normal, c.clamp_attractive ? "clamped" : "unclamped", points.size());
+  fmt::print("  {:>12} {:>12} {:>12} {:>14} {:>14} {:>10}\n", "v [m/s]", "restitution", "theory", "contact [s]",
+             "theory [s]", "dt [s]");
+  for (const CollisionPoint& p : points)
+    fmt::print("  {:12.6g} {:12.6f} {:12.6f} {:14.6g} {:14.6g} {:10.3g}\n", p.speed_m_s, p.sim.restitution,
+               p.theory.restitution, p.sim.contact_time_s, p.theory.contact_time, p.sim.dt_s);
+}
+
+// DIR/run.json: the run's facts and, for one speed, its numbers.
+std::string collision_run_json(const Scenario& s, const std::vector<CollisionPoint>& points, double wall_s,
+                               bool interrupted) {
+  const ContactSpec& c = s.model.sim.contact;
+  double v_min = INFINITY, v_max = 0, e_min = INFINITY, e_max = 0, deviation = 0;
+  long steps = 0;
+  bool theory = !points.empty();
+  for (const CollisionPoint& p : points) {
+    v_min = std::min(v_min, p.speed_m_s), v_max = std::max(v_max, p.speed_m_s);
+    e_min = std::min(e_min, p.sim.restitution), e_max = std::max(e_max, p.sim.restitution);
+    steps += p.sim.steps;
+    theory = theory && p.has_theory;
+    if (p.has_theory) deviation = std::max(deviation, std::abs(p.sim.restitution - p.theory.restitution));
+  }
+  json::Object j;
+  j.str("command", "run")
+      .str("experiment", "collision")
+      .str("version", SHAKEDEM_GIT_DESCRIBE)
+      .str("date_utc", utc_now())
+      .str("normal", c.normal)
+      .boolean("clamp_attractive", c.clamp_attractive)
+      .num("radius_m", s.collision.radius_m)
+      .str("integrator", s.model.sim.integrator)
+      .integer("speeds", static_cast<long long>(points.size()))
+      .num("speed_min_m_s", v_min)
+      .num("speed_max_m_s", v_max)
+      .num("restitution_min", e_min)
+      .num("restitution_max", e_max)
+      .num("max_restitution_deviation_from_theory", theory ? deviation : NAN);
+  if (points.size() == 1) {
+    const CollisionPoint& p = points.front();
+    j.num("speed_m_s", p.speed_m_s)
+        .num("restitution", p.sim.restitution)
+        .num("restitution_theory", p.theory.restitution)
+        .num("contact_time_s", p.sim.contact_time_s)
+        .num("contact_time_theory_s", p.theory.contact_time)
+        .num("max_overlap_m", p.sim.max_overlap_m)
+        .num("max_overlap_theory_m", p.theory.max_overlap)
+        .num("damping_parameter_a", p.damping_parameter_a)
+        .num("dt_s", p.sim.dt_s);
+  }
+  j.integer("steps", steps)
+      .boolean("interrupted", interrupted)
+      .num("wall_time_s", wall_s)
+      .str("scenario", "scenario.toml")
+      .str("table", "collision.csv");
+  return j.str() + "\n";
+}
+
+}  // namespace
+
+bool Commands::collision_file(const ScenarioOptions& so, const BedOptions& bed) const {
+  return bed.scenario.empty() && !so.file.empty() && load_scenario(so.file).is_collision();
+}
+
+int Commands::collision_experiment(const Scenario& s, const std::string* out, bool json, bool figures) {
+  const Scenario used = collision_used(s);
+  const std::filesystem::path dir = out ? *out : "";
+  if (out) {  // before simulating: a bad folder fails at once
+    make_output_dir(dir, "--out");
+    write_file_atomically(dir / "scenario.toml", to_toml(used));
+  }
+  std::vector<CollisionPoint> points;
+  bool interrupted = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (double v : used.collision.speeds()) {
+    if (interrupted_.load()) {
+      interrupted = true;
+      break;
+    }
+    const CollisionSpec spec = collision_spec(used, v);
+    points.push_back(collide_with_theory(spec));
+    if (json) fmt::print("{}\n", collision_json(spec, points.back()).str());
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!json && points.size() == 1)
+    print_collision(collision_spec(used, points[0].speed_m_s), points[0]);
+  else if (!json)
+    print_collision_table(used, points);
+  if (out) {
+    std::FILE* info = json ? stderr : stdout;  // --json: stdout holds the JSON alone
+    write_file_atomically(dir / "collision.csv", collision_csv(points));
+    const bool theory = used.model.sim.contact.normal == HertzBrilliantov::keyword;
+    if (theory) write_file_atomically(dir / "collision_theory.csv", collision_theory_csv(used));
+    write_file_atomically(dir / "run.json", collision_run_json(used, points, wall, interrupted));
+    write_collision_index(dir, used, {});
+    fmt::print(info, "{} collisions to {}\n", points.size(), (dir / "collision.csv").string());
+    if (figures && !interrupted) {
+      try {
+        const std::vector<Figure> figs = draw_collision_figures(dir, used);
+        write_collision_index(dir, used, figs);
+        for (const Figure& f : figs)
+          fmt::print(info, "figure {}.png, {}.svg: {}\n", (dir / f.name).string(), (dir / f.name).string(), f.title);
+      } catch (const ToolError& e) {
+        throw ToolError(fmt::format("{}\ncollision.csv in {} is saved; redraw with `shakedem plot {}`", e.what(),
+                                    dir.string(), dir.string()));
+      }
+    }
+    fmt::print(info, "report {}\n", (dir / "index.html").string());
+  }
+  if (interrupted) {
+    fmt::print(stderr, "shakedem: interrupted; the collisions up to then are kept\n");
+    return 130;
+  }
+  return 0;
+}
+
+int Commands::collide() {
+  Scenario s = collide_file_.empty() ? default_collision_scenario() : load_scenario(collide_file_);
+  if (!s.is_collision())
+    throw ParameterError(
+        fmt::format("scenario = {}: holds a {} ([experiment] kind = \"{}\"); collide reads a "
+                    "collision scenario (see `shakedem scenario collision`)",
+                    collide_file_, s.experiment, s.experiment));
+  collide_opts_.apply_to(s);
+  if (given(o_collide_speed_)) {
+    require_positive("--speed", collide_speed_, "m/s");
+    s.collision.speed_m_s = collide_speed_;
+    s.collision.speeds_m_s.clear();  // one speed
+  }
+  if (given(o_collide_speeds_)) {
+    if (collide_speeds_.size() > kMaxCollisionSpeeds)
+      throw ParameterError(
+          fmt::format("--speeds: {} speeds; at most {} allowed", collide_speeds_.size(), kMaxCollisionSpeeds));
+    for (double v : collide_speeds_) require_positive("--speeds", v, "m/s");
+    s.collision.speeds_m_s = collide_speeds_;
+  }
+  if (given(o_collide_diss_)) {
+    require_non_negative("--dissipation", collide_opts_.contact.dissipation_s, "s");
+    s.model.sim.contact.dissipation_s = collide_opts_.contact.dissipation_s;
+    if (s.model.sim.contact.normal != LinearDashpot::keyword) s.restitution = 0.0;  // A_d given directly
+  }
+  finalize(s);
+  return collision_experiment(s, given(o_collide_out_) ? &collide_out_ : nullptr, collide_json_, !collide_no_figures_);
+}
+
+int Commands::run_collision() {
+  for (const CLI::Option* o : run_->get_options())
+    if (o->count() > 0 && o->get_name() != "scenario" && o->get_name() != "--out" && o->get_name() != "--no-figures")
+      throw ParameterError(
+          fmt::format("{}: not an option of a collision run ({} holds a collision; its speeds and "
+                      "grains are its [collision] keys, and `shakedem collide {} --speed V --out "
+                      "DIR` overrides them)",
+                      o->get_name(), run_sc_.file, run_sc_.file));
+  Scenario s = load_scenario(run_sc_.file);
+  finalize(s);
+  return collision_experiment(s, &run_out_, false, !run_no_figures_);
+}
+
+}  // namespace shakedem::cli
