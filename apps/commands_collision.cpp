@@ -75,9 +75,12 @@ void print_collision_table(const Scenario& s, const std::vector<CollisionPoint>&
              s.collision.radius_m, c.normal, c.clamp_attractive ? "clamped" : "unclamped", points.size());
   fmt::print("  {:>12} {:>12} {:>12} {:>14} {:>14} {:>10}\n", "v [m/s]", "restitution", "theory", "contact [s]",
              "theory [s]", "dt [s]");
+  // A law without a theory: "-" in its columns.
+  auto theory = [](double v, const char* spec) { return std::isfinite(v) ? fmt::format(fmt::runtime(spec), v) : "-"; };
   for (const CollisionPoint& p : points)
-    fmt::print("  {:12.6g} {:12.6f} {:12.6f} {:14.6g} {:14.6g} {:10.3g}\n", p.speed_m_s, p.sim.restitution,
-               p.theory.restitution, p.sim.contact_time_s, p.theory.contact_time, p.sim.dt_s);
+    fmt::print("  {:12.6g} {:12.6f} {:>12} {:14.6g} {:>14} {:10.3g}\n", p.speed_m_s, p.sim.restitution,
+               theory(p.theory.restitution, "{:.6f}"), p.sim.contact_time_s, theory(p.theory.contact_time, "{:.6g}"),
+               p.sim.dt_s);
 }
 
 // DIR/run.json: the run's facts and, for one speed, its numbers.
