@@ -144,7 +144,9 @@ void GrainOptions::add_to(CLI::App& cmd) {
   o_integrator = cmd.add_option("--integrator", integrator, "gear5 or velocity_verlet")->capture_default_str();
   o_gear_c0 = cmd.add_option("--gear-c0", gear_c0, "Gear corrector c0 [-] (19/90 default, 19/120 textbook)")
                   ->capture_default_str();
-  o_dt = cmd.add_option("--dt", dt_s, "time step [s]; 0 = contact time / 2000")->capture_default_str();
+  o_dt = cmd.add_option("--dt", dt_s,
+                        "time step [s]; 0: the elastic contact time / 2000 (or a collision file's steps_per_contact)")
+             ->capture_default_str();
 }
 
 void ScenarioOptions::add_to(CLI::App& cmd, bool with_balls_amplitude, bool with_search, bool with_protocol) {
