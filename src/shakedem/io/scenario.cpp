@@ -151,7 +151,7 @@ struct Key {
 std::vector<Key> hand_written_keys();
 
 // `v` if it is an experiment keyword; ParameterError naming `key` otherwise.
-const std::string& checked_experiment(const std::string& v, const std::string& key) {
+std::string checked_experiment(const std::string& v, const std::string& key) {
   if (v != kExperimentColumn && v != kExperimentBed && v != kExperimentCollision)
     keyword_fail(key, v, "must be one of " + experiment_keywords());
   return v;
@@ -203,9 +203,7 @@ std::vector<Key> hand_written_keys() {
   return std::vector<Key>{
       Key{ALL, "experiment", "kind", "",
           [](Scenario& s, const toml::node& n, const std::string& k) {
-            const std::string v = read_text(n, k);
-            (void)experiment_bit(checked_experiment(v, k));
-            s.experiment = v;
+            s.experiment = checked_experiment(read_text(n, k), k);
           },
           [](const Scenario& s) { return fmt_text(s.experiment); },
           "column (the paper's), bed (a box of grains on a vibrating floor) or collision (two grains head-on)"},
