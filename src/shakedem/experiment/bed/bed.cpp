@@ -15,6 +15,7 @@
 #include "shakedem/engine/neighbor/spatial_order.hpp"
 #include "shakedem/experiment/bed/box.hpp"
 #include "shakedem/experiment/bed/rigid_bed.hpp"
+#include "shakedem/experiment/search.hpp"
 #include "shakedem/geometry/drive.hpp"
 
 namespace shakedem {
@@ -404,35 +405,22 @@ BedOnsetResult find_bed_onset(const BedModel& m, const SettledBed& settled, doub
     if (opt.on_run) opt.on_run(r);
     return r;
   };
-  double lo = kNaN, hi = kNaN;
-  for (int k = 0;; ++k) {
-    const double f = std::min(opt.fmin_hz + k * opt.scan_step_hz, opt.fmax_hz);
-    if (at(f).fluidized) {
-      hi = f;
+  const auto r = scan_then_bisect({opt.fmin_hz, opt.fmax_hz, opt.scan_step_hz, opt.tolerance_hz}, at,
+                                  [](const BedOnsetRun& run) { return run.fluidized; });
+  switch (r.outcome) {
+    case ScanOutcome::above_range:
+      res.note = fmt::format("the top layer never became airborne up to fmax = {:g} Hz", opt.fmax_hz);
+      return res;
+    case ScanOutcome::at_minimum:
+      res.found = true;
+      res.critical_frequency_hz = r.hi;
+      res.note = fmt::format("already fluidized at fmin = {:g} Hz: the onset is at or below it", opt.fmin_hz);
       break;
-    }
-    lo = f;
-    if (f >= opt.fmax_hz) break;
-  }
-  if (std::isnan(hi)) {
-    res.note = fmt::format("the top layer never became airborne up to fmax = {:g} Hz", opt.fmax_hz);
-    return res;
-  }
-  if (std::isnan(lo)) {
-    res.found = true;
-    res.critical_frequency_hz = hi;
-    res.note = fmt::format("already fluidized at fmin = {:g} Hz: the onset is at or below it", opt.fmin_hz);
-  } else {
-    while (hi - lo > opt.tolerance_hz) {
-      const double mid = 0.5 * (lo + hi);
-      if (at(mid).fluidized)
-        hi = mid;
-      else
-        lo = mid;
-    }
-    res.found = true;
-    res.critical_frequency_hz = hi;
-    res.bracket_low_hz = lo;
+    case ScanOutcome::found:
+      res.found = true;
+      res.critical_frequency_hz = r.hi;
+      res.bracket_low_hz = r.lo;
+      break;
   }
   res.gamma = drive_gamma(amplitude_m, res.critical_frequency_hz, m.sim.gravity_m_s2);
   return res;

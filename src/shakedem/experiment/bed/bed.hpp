@@ -259,7 +259,8 @@ struct BedOnsetResult {
 ProtocolRun bed_protocol_run(const BedOnsetOptions& opt, double amplitude_m, double frequency_hz);
 BedOnsetRun observe_bed(const BedModel& m, const SettledBed& settled, double amplitude_m, double frequency_hz,
                         const BedOnsetOptions& opt);
-// Scan up from fmin in scan_step, then bisect the first bracket to the tolerance.
+// Scan up from fmin in scan_step, then bisect the first bracket to the tolerance
+// (experiment/search.hpp, the search the column shares).
 BedOnsetResult find_bed_onset(const BedModel& m, const SettledBed& settled, double amplitude_m,
                               const BedOnsetOptions& opt);
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "shakedem/experiment/search.hpp"
+
 namespace shakedem {
 
 Protocol protocol_from(std::string_view k) {
@@ -184,18 +186,19 @@ struct Search {
     return s;
   }
 
+  auto run_at() {
+    return [this](double f) { return at(f); };
+  }
+  static bool detached(const Separation& s) { return s.detached; }
+  void found(const SearchResult<Separation>& r) {
+    res.detached = true;
+    res.critical_frequency_hz = r.hi;
+    res.bracket_low_hz = r.lo;
+    res.at_onset = *r.at_hi;
+  }
   // lo does not separate, hi does (sep_hi its run): halve to the tolerance.
   void bisect(double lo, double hi, Separation sep_hi) {
-    while (hi - lo > opt.tolerance_hz) {
-      const double mid = 0.5 * (lo + hi);
-      Separation s = at(mid);
-      if (s.detached) hi = mid, sep_hi = s;
-      else lo = mid;
-    }
-    res.detached = true;
-    res.critical_frequency_hz = hi;
-    res.bracket_low_hz = lo;
-    res.at_onset = sep_hi;
+    found(shakedem::bisect(lo, hi, sep_hi, opt.tolerance_hz, run_at(), detached));
   }
 
   // The onset of a slowly ramped drive lies near the quasi-static
@@ -249,17 +252,15 @@ struct Search {
     bisect(lo, hi, s_hi);
   }
 
-  // Abrupt starts: scan upward from fmin, refine the first step that separates.
+  // Abrupt starts: scan upward from fmin, refine the first step that separates
+  // (experiment/search.hpp, the search the bed shares).
   void scan() {
-    double prev = opt.fmin_hz;
-    Separation s = at(prev);
-    if (s.detached) return out_of_range_low();
-    for (;;) {
-      if (prev >= opt.fmax_hz) return out_of_range_high();
-      const double f = std::min(opt.fmax_hz, prev + opt.scan_step_hz);
-      s = at(f);
-      if (s.detached) return bisect(prev, f, s);
-      prev = f;
+    const auto r =
+        scan_then_bisect({opt.fmin_hz, opt.fmax_hz, opt.scan_step_hz, opt.tolerance_hz}, run_at(), detached);
+    switch (r.outcome) {
+      case ScanOutcome::found: return found(r);
+      case ScanOutcome::at_minimum: return out_of_range_low();
+      case ScanOutcome::above_range: return out_of_range_high();
     }
   }
 
