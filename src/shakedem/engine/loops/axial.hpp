@@ -145,7 +145,7 @@ inline void Simulation<D>::chain_contact_loop(const NL& nl) {
   const ChainArrays a{
       s_.pos.data() + up * n, s_.vel.data() + up * n, s_.radius.data(), weight_.data(),           chain_rho_.data(),
       chain_m_eff_.data(),    chain_inv_rmin_.data(), chain_fn_.data(), s_.force.data() + up * n, n};
-  const ChainResult res = chain_forces(nl, a);
+  const ChainResult res = chain_forces(normal_, a);  // the law variant: chain.cpp compiles the kernel per law
   std::size_t contacts = res.contacts;
   double max_rel = res.max_rel_overlap;
   axial_wall_loop(nl, contacts, max_rel);

@@ -2,17 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <variant>
 
 namespace shakedem {
 namespace {
-
-// The laws without their clamp (applied by the caller), on plain numbers.
-inline double unclamped_force(const HertzBrilliantov& l, double rho, double, double xi, double rate) {
-  return hertz_brilliantov_force(rho, l.dissipation_s, xi, rate, false);
-}
-inline double unclamped_force(const LinearDashpot& l, double, double m_eff, double xi, double rate) {
-  return linear_dashpot_force(l.stiffness_n_m, l.zeta, m_eff, xi, rate, false);
-}
 
 template <class NL>
 [[gnu::always_inline]] inline ChainResult chain_forces_impl(const NL& law, const ChainArrays& a) {
@@ -38,7 +31,7 @@ template <class NL>
   for (std::size_t k = 0; k < m; ++k) {
     const double xi = r[k] + r[k + 1] - (y[k + 1] - y[k]);
     const double rate = vy[k] - vy[k + 1];
-    const double f = std::max(unclamped_force(law, rho[k], m_eff[k], std::max(xi, 0.0), rate), floor_force);
+    const double f = std::max(law.unclamped_force(PairCoefficients{rho[k], m_eff[k]}, std::max(xi, 0.0), rate), floor_force);
     fn[k + 1] = xi > 0.0 ? f : 0.0;
     max_rel = std::max(max_rel, xi * inv_rmin[k]);  // <= 0 while apart
     contacts += xi > 0.0 ? 1 : 0;
@@ -59,16 +52,16 @@ template <class NL>
   return {contacts, max_rel, finite_check};
 }
 
-}  // namespace
-
-__attribute__((target_clones("avx2", "default"))) ChainResult chain_forces(const HertzBrilliantov& law,
-                                                                             const ChainArrays& a) {
+// Compiled twice (AVX2 and baseline x86-64, picked at load time), once per law.
+template <class NL>
+__attribute__((target_clones("avx2", "default"))) ChainResult chain_forces_of(const NL& law, const ChainArrays& a) {
   return chain_forces_impl(law, a);
 }
 
-__attribute__((target_clones("avx2", "default"))) ChainResult chain_forces(const LinearDashpot& law,
-                                                                             const ChainArrays& a) {
-  return chain_forces_impl(law, a);
+}  // namespace
+
+ChainResult chain_forces(const NormalLaw& law, const ChainArrays& a) {
+  return std::visit([&](const auto& l) { return chain_forces_of(l, a); }, law);
 }
 
 }  // namespace shakedem

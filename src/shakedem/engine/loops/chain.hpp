@@ -17,7 +17,7 @@
 
 #include <cstddef>
 
-#include "shakedem/model/normal_force.hpp"
+#include "shakedem/model/model.hpp"
 
 namespace shakedem {
 
@@ -40,7 +40,8 @@ struct ChainResult {
   double finite_check;     // sum of every fy and y: not finite iff one of them is not
 };
 
-ChainResult chain_forces(const HertzBrilliantov& law, const ChainArrays& a);
-ChainResult chain_forces(const LinearDashpot& law, const ChainArrays& a);
+// The kernel for the normal law `law` (every law of NormalLaw: its
+// unclamped_force, the clamp applied here).
+ChainResult chain_forces(const NormalLaw& law, const ChainArrays& a);
 
 }  // namespace shakedem

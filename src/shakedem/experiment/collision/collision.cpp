@@ -64,18 +64,11 @@ CollisionResult simulate_collision(const CollisionSpec& spec) {
   opt.gear_c0 = spec.gear_c0;
   opt.gravity_m_s2 = 0.0;
   opt.typical_speed_m_s = spec.speed_m_s;
-  // Default step: a fraction of the elastic contact time (linear law: its own).
+  // Default step: a fraction of the law's contact time, and 20 steps per
+  // damping time at least (strong dissipation): the law's traits.
   const NormalLaw law = make_normal_law(spec.contact);
-  double tc_guess = elastic_contact_time_scaled() * hertz_scales(pc.rho, pc.m_eff, spec.speed_m_s).time_s;
-  if (const auto* ld = std::get_if<LinearDashpot>(&law))
-    tc_guess = std::numbers::pi / std::sqrt(ld->stiffness_n_m / pc.m_eff);
-  // Strong dissipation: also resolve the dashpot's time m_eff / c (c at the
-  // elastic maximum overlap), 20 steps per damping time at least.
-  double damping_time = INFINITY;
-  if (const auto* hb = std::get_if<HertzBrilliantov>(&law); hb && hb->dissipation_s > 0.0) {
-    const double xi_max = elastic_max_overlap_scaled() * hertz_scales(pc.rho, pc.m_eff, spec.speed_m_s).length_m;
-    damping_time = pc.m_eff / (pc.rho * hb->dissipation_s * std::sqrt(xi_max));
-  }
+  const double tc_guess = std::visit([&](const auto& l) { return l.contact_time(pc, spec.speed_m_s); }, law);
+  const double damping_time = std::visit([&](const auto& l) { return l.damping_time(pc, spec.speed_m_s); }, law);
   opt.dt_s = spec.dt_s > 0.0 ? spec.dt_s : std::min(tc_guess / spec.steps_per_contact, 0.05 * damping_time);
 
   Simulation<2> sim(opt, {spec.material});

@@ -49,6 +49,10 @@ struct LinearDashpot {
   double force(const PairCoefficients& p, double xi, double xi_rate) const {
     return linear_dashpot_force(stiffness_n_m, zeta, p.m_eff, xi, xi_rate, clamp_attractive);
   }
+  // The same without the clamp (the chain kernel applies it once for all pairs) [N].
+  double unclamped_force(const PairCoefficients& p, double xi, double xi_rate) const {
+    return linear_dashpot_force(stiffness_n_m, zeta, p.m_eff, xi, xi_rate, false);
+  }
   double elastic_energy(const PairCoefficients&, double xi) const { return 0.5 * stiffness_n_m * xi * xi; }
   double stiffness(const PairCoefficients&, double) const { return stiffness_n_m; }  // k [N/m]
 
