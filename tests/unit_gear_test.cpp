@@ -36,6 +36,7 @@
 #include "shakedem/engine/state.hpp"
 #include "shakedem/engine/integrate/gear5.hpp"
 #include "shakedem/engine/integrate/velocity_verlet.hpp"
+#include "shakedem/engine/simulation.hpp"
 
 namespace {
 
@@ -95,6 +96,12 @@ class TinySim {
   long step_ = 0;
   shakedem::State<2> s_;
 };
+
+// The test double and what Simulation hands its integrator are both the
+// integrators' narrow step interface (engine/integrate/step_target.hpp).
+static_assert(shakedem::StepTarget<TinySim>);
+static_assert(shakedem::StepTarget<shakedem::StepView<shakedem::Simulation<2>>>);
+static_assert(shakedem::StepTarget<shakedem::StepView<shakedem::Simulation<3>>>);
 
 struct Errors {
   double x, v;  // |x - x_exact|, |v - v_exact| / omega at T

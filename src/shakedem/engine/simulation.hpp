@@ -32,6 +32,7 @@
 #include "shakedem/engine/neighbor/pair_search_choice.hpp"
 #include "shakedem/geometry/wall.hpp"
 #include "shakedem/engine/integrate/gear5.hpp"
+#include "shakedem/engine/integrate/step_target.hpp"
 #include "shakedem/engine/integrate/velocity_verlet.hpp"
 #include "shakedem/engine/options.hpp"
 
@@ -142,7 +143,12 @@ class Simulation {
     hist_dt_ = 0.0;  // the forces at t0: no tangential displacement has built up yet
     compute_forces(time_);
     hist_dt_ = opt_.dt_s;
-    std::visit([this](auto& integ) { integ.initialize(*this); }, integrator_);
+    std::visit(
+        [this](auto& integ) {
+          StepView view(*this);
+          integ.initialize(view);
+        },
+        integrator_);
     initialized_ = true;
     return report_;
   }
@@ -171,9 +177,10 @@ class Simulation {
     return std::visit(
         [&](auto& integ) {
           std::int64_t k = 0;
+          StepView view(*this);  // all the integrator sees
           while (k < steps) {
             const bool observed = k + 1 == steps || (step_ + 1) % every == 0;
-            integ.step(*this, observed);
+            integ.step(view, observed);
             ++k;
             if (observed && !after_step(static_cast<const Simulation&>(*this))) break;
           }

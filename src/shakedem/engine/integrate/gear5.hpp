@@ -29,6 +29,7 @@
 
 #include "shakedem/base/error.hpp"
 #include "shakedem/engine/integrate/integrator_threads.hpp"
+#include "shakedem/engine/integrate/step_target.hpp"
 
 namespace shakedem {
 
@@ -57,7 +58,7 @@ class Gear5 {
   double c0() const { return c_[0]; }
 
   // Called once the forces at t0 are known: r2 = dt^2/2 a(t0), r3 = r4 = 0.
-  template <class Sim>
+  template <StepTarget Sim>
   void initialize(Sim& sim) {
     auto& s = sim.state();
     const double h2 = 0.5 * sim.dt() * sim.dt();
@@ -90,7 +91,7 @@ class Gear5 {
 
   // observed: whether the corrected state is looked at after this step
   // (false: the State is left holding the next step's prediction).
-  template <class Sim>
+  template <StepTarget Sim>
   void step(Sim& sim, bool observed = true) {
     auto& s = sim.state();
     const double dt = sim.dt();

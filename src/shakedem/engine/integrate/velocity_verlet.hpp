@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "shakedem/engine/integrate/integrator_threads.hpp"
+#include "shakedem/engine/integrate/step_target.hpp"
 
 namespace shakedem {
 
@@ -17,14 +18,14 @@ class VelocityVerlet {
  public:
   static constexpr const char* keyword = "velocity_verlet";
 
-  template <class Sim>
+  template <StepTarget Sim>
   void initialize(Sim& sim) {
     old_tr_.assign(sim.state().vel.size(), 0.0);
     old_rot_.assign(sim.state().angvel.size(), 0.0);
   }
 
   // observed: ignored (the State holds the step's result either way).
-  template <class Sim>
+  template <StepTarget Sim>
   void step(Sim& sim, bool /*observed*/ = true) {
     auto& s = sim.state();
     const double dt = sim.dt();
