@@ -21,6 +21,7 @@
 #include <numbers>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "shakedem/base/error.hpp"
 
@@ -118,9 +119,17 @@ class Drive {
   }
 
  private:
+  // The carrier of row `row`, called directly (each kDrives[I].carrier is a
+  // constant: the call inlines, with no indirect branch per evaluation).
+  template <std::size_t... I>
+  Kinematics carrier(std::size_t row, double phi, double w, double wdot, std::index_sequence<I...>) const {
+    Kinematics g{};
+    (void)((row == I && (g = kDrives[I].carrier(amplitude_, phi, w, wdot), true)) || ...);
+    return g;
+  }
+
   std::uint8_t row_ = 0;  // index in kDrives
   bool chirped_ = false;
-  Kinematics (*carrier_)(double, double, double, double) = &still_carrier;
   double amplitude_ = 0.0, f0_ = 0.0, rate_ = 0.0, ramp_ = 0.0;
 };
 
@@ -130,7 +139,6 @@ inline Drive::Drive(const DriveSpec& s) {
   if (r == kDrives.size()) keyword_fail("drive.kind", s.kind, "must be one of " + keywords());
   row_ = static_cast<std::uint8_t>(r);
   chirped_ = kDrives[r].chirped;
-  carrier_ = kDrives[r].carrier;
   if (kind() == DriveKind::none) return;
   require_non_negative("drive.amplitude_m", s.amplitude_m, "m");
   require_positive("drive.frequency_hz", s.frequency_hz, "Hz");
@@ -154,7 +162,7 @@ inline Kinematics Drive::at(double t) const {
   const double phi = phase(t);
   const double w = two_pi * frequency_hz(t);  // phi'
   const double wdot = two_pi * rate_;         // phi''
-  const Kinematics g = carrier_(amplitude_, phi, w, wdot);
+  const Kinematics g = carrier(row_, phi, w, wdot, std::make_index_sequence<kDrives.size()>{});
   if (ramp_ <= 0.0 || t >= ramp_) return g;
   if (t <= 0.0) return {};
   const double k = std::numbers::pi / ramp_;

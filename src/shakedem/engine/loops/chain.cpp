@@ -31,7 +31,7 @@ template <class NL>
   for (std::size_t k = 0; k < m; ++k) {
     const double xi = r[k] + r[k + 1] - (y[k + 1] - y[k]);
     const double rate = vy[k] - vy[k + 1];
-    const double f = std::max(law.unclamped_force(PairCoefficients{rho[k], m_eff[k]}, std::max(xi, 0.0), rate), floor_force);
+    const double f = std::max(law.unclamped_force(rho[k], m_eff[k], std::max(xi, 0.0), rate), floor_force);
     fn[k + 1] = xi > 0.0 ? f : 0.0;
     max_rel = std::max(max_rel, xi * inv_rmin[k]);  // <= 0 while apart
     contacts += xi > 0.0 ? 1 : 0;

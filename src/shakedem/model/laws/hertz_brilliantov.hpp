@@ -41,9 +41,10 @@ struct HertzBrilliantov {
   double force(const PairCoefficients& p, double xi, double xi_rate) const {
     return hertz_brilliantov_force(p.rho, dissipation_s, xi, xi_rate, clamp_attractive);
   }
-  // The same without the clamp (the chain kernel applies it once for all pairs) [N].
-  double unclamped_force(const PairCoefficients& p, double xi, double xi_rate) const {
-    return hertz_brilliantov_force(p.rho, dissipation_s, xi, xi_rate, false);
+  // The same without the clamp, on plain numbers (rho [N/m^(3/2)], m_eff [kg]):
+  // the chain kernel applies the clamp once for all pairs, in a SIMD loop [N].
+  double unclamped_force(double rho, double, double xi, double xi_rate) const {
+    return hertz_brilliantov_force(rho, dissipation_s, xi, xi_rate, false);
   }
   // Elastic energy stored in the contact: (2/5) rho xi^(5/2) [J].
   double elastic_energy(const PairCoefficients& p, double xi) const { return 0.4 * p.rho * xi * xi * std::sqrt(xi); }

@@ -49,9 +49,10 @@ struct LinearDashpot {
   double force(const PairCoefficients& p, double xi, double xi_rate) const {
     return linear_dashpot_force(stiffness_n_m, zeta, p.m_eff, xi, xi_rate, clamp_attractive);
   }
-  // The same without the clamp (the chain kernel applies it once for all pairs) [N].
-  double unclamped_force(const PairCoefficients& p, double xi, double xi_rate) const {
-    return linear_dashpot_force(stiffness_n_m, zeta, p.m_eff, xi, xi_rate, false);
+  // The same without the clamp, on plain numbers (rho [N/m^(3/2)], m_eff [kg]):
+  // the chain kernel applies the clamp once for all pairs, in a SIMD loop [N].
+  double unclamped_force(double, double m_eff, double xi, double xi_rate) const {
+    return linear_dashpot_force(stiffness_n_m, zeta, m_eff, xi, xi_rate, false);
   }
   double elastic_energy(const PairCoefficients&, double xi) const { return 0.5 * stiffness_n_m * xi * xi; }
   double stiffness(const PairCoefficients&, double) const { return stiffness_n_m; }  // k [N/m]
