@@ -197,3 +197,36 @@ TEST(CliErrors, HelpForEveryCommand) {
 }
 
 }  // namespace
+
+namespace {
+
+// Work bounded by the input (issue 21, rows 3 and 5): a tolerance below what
+// doubles resolve ends at neighbouring doubles; a scan step that would need
+// more than 10000 runs, and a run too long to count in steps, are refused
+// (before: never ended; exit 0 with 0 steps).
+TEST(CliErrors, BoundedWork) {
+  ScratchDir dir;
+  const cli_test::Result fine = cli_test::run(
+      {"onset", "--balls", "2", "--amplitude", "1e-3", "--protocol", "paper", "--tolerance", "1e-15", "--json"},
+      dir.path());
+  EXPECT_EQ(fine.code, 0) << fine.err;
+  EXPECT_NE(fine.out.find("\"critical_frequency_hz\""), std::string::npos) << fine.out;
+
+  cli_test::write_file(dir / "step.toml", "[onset]\nprotocol = \"paper\"\nscan_step_hz = 1e-300\n");
+  const cli_test::Result step = cli_test::run({"onset", (dir / "step.toml").string(), "--json"}, dir.path());
+  EXPECT_EQ(step.code, 2) << step.err;
+  EXPECT_EQ(cli_test::count_lines(step.err), 1) << step.err;
+  EXPECT_NE(step.err.find("scan_step_hz = 1e-300 Hz"), std::string::npos) << step.err;
+
+  for (const char* duration : {"1e13", "1e300"}) {
+    const cli_test::Result run = cli_test::run({"run", "--balls", "2", "--amplitude", "1e-3", "--frequency", "10",
+                                                "--duration", duration, "--out", (dir / "long").string()},
+                                               dir.path());
+    SCOPED_TRACE(duration);
+    EXPECT_EQ(run.code, 2) << run.err;
+    EXPECT_EQ(cli_test::count_lines(run.err), 1) << run.err;
+    EXPECT_NE(run.err.find("at most 2^53"), std::string::npos) << run.err;
+  }
+}
+
+}  // namespace

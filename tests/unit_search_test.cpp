@@ -5,6 +5,7 @@
 // the bed's onset have always stepped); the ends of the range are reported.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "shakedem/experiment/search.hpp"
@@ -65,6 +66,21 @@ TEST(OnsetSearch, AThresholdOnAScanPointIsItsUpperEnd) {
   ASSERT_EQ(r.outcome, ScanOutcome::found);
   EXPECT_EQ(r.hi, 14.0);  // hi only ever moves to frequencies that crossed
   EXPECT_GE(r.lo, 14.0 - 0.1);
+}
+
+TEST(OnsetSearch, ATolerancePastDoublePrecisionEndsAtNeighbouringDoubles) {
+  Probe p{17.3, {}};
+  const auto r = shakedem::scan_then_bisect({10.0, 30.0, 2.0, 0.0}, [&](double f) { return p(f); },
+                                            [&](double f) { return f >= p.f_star; });
+  ASSERT_EQ(r.outcome, ScanOutcome::found);
+  EXPECT_EQ(std::nextafter(r.lo, r.hi), r.hi);  // nothing left to halve
+  EXPECT_LT(p.visited.size(), 5u + 60u);        // a 2 Hz bracket halves to an ulp of 17 Hz in ~50 runs
+}
+
+TEST(OnsetSearch, AScanOfMoreThanTenThousandRunsIsRefused) {
+  EXPECT_NO_THROW(shakedem::require_bounded_scan(6.0, 22.0, 0.5, "scan_step_hz"));
+  EXPECT_THROW(shakedem::require_bounded_scan(6.0, 22.0, 1e-300, "scan_step_hz"), shakedem::ParameterError);
+  EXPECT_THROW(shakedem::require_bounded_scan(6.0, 22.0, 16.0 / 10000.0, "scan_step_hz"), shakedem::ParameterError);
 }
 
 }  // namespace

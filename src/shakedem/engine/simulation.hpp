@@ -191,8 +191,15 @@ class Simulation {
 
   // Steps that cover `duration_s`: ceil(duration / dt), ignoring the rounding
   // of the division (0.05 s / 1e-6 s is 50000 steps, not 50001).
+  // A duration that is negative, not finite, or more than 2^53 steps long (the
+  // count a double holds exactly; 2^53 steps of 10 ns would be 3 years) is a
+  // ParameterError.
   std::int64_t steps_for(double duration_s) const {
     const double q = duration_s / opt_.dt_s;
+    if (!(q >= 0.0 && q <= 0x1p53))
+      throw ParameterError(fmt::format("duration = {:g} s at dt = {:g} s is {:g} steps; allowed: a finite duration "
+                                       ">= 0 of at most 2^53 = 9.0e15 steps",
+                                       duration_s, opt_.dt_s, q));
     const double r = std::nearbyint(q);
     return static_cast<std::int64_t>(std::abs(q - r) <= 1e-9 * std::max(1.0, r) ? r : std::ceil(q));
   }

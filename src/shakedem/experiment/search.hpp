@@ -7,9 +7,15 @@
 // same values whichever experiment runs it.
 #pragma once
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 #include <optional>
+#include <string>
 #include <utility>
+
+#include "shakedem/base/error.hpp"
 
 namespace shakedem {
 
@@ -33,12 +39,29 @@ struct SearchResult {
   std::optional<R> at_hi;  // the run at hi, where one crossed
 };
 
+// At most this many runs in one upward scan: a step that would need more is
+// refused (a scan step of 1e-300 Hz would otherwise never end).
+inline constexpr double kMaxScanRuns = 10000;
+
+// ParameterError naming `step_key` unless the scan from fmin to fmax [Hz] in
+// steps of `step` [Hz] takes at most kMaxScanRuns runs.
+inline void require_bounded_scan(double fmin, double fmax, double step, const std::string& step_key) {
+  const double runs = std::ceil((fmax - fmin) / step) + 1.0;
+  if (!(runs <= kMaxScanRuns))
+    throw ParameterError(fmt::format(
+        "{} = {:g} Hz: the scan from fmin = {:g} Hz to fmax = {:g} Hz would take {:.3g} runs; allowed: a step of "
+        "at least (fmax - fmin) / {:g} = {:g} Hz",
+        step_key, step, fmin, fmax, runs, kMaxScanRuns - 1.0, (fmax - fmin) / (kMaxScanRuns - 1.0)));
+}
+
 // [lo, hi] with a run at lo that did not cross and `r_hi`, one at hi that did:
-// halves it until hi - lo <= tolerance.
+// halves it until hi - lo <= tolerance, or until no double lies between lo
+// and hi (a tolerance below what doubles resolve ends there).
 template <class R, class At, class Crossed>
 SearchResult<R> bisect(double lo, double hi, R r_hi, double tolerance, At&& at, Crossed&& crossed) {
   while (hi - lo > tolerance) {
     const double mid = 0.5 * (lo + hi);
+    if (!(mid > lo && mid < hi)) break;  // lo and hi are neighbouring doubles
     R r = at(mid);
     if (crossed(r))
       hi = mid, r_hi = std::move(r);

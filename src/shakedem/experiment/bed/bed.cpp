@@ -351,6 +351,7 @@ void BedOnsetOptions::validate() const {
   if (!(fmin_hz < fmax_hz))
     throw ParameterError(fmt::format("--fmin = {:g} Hz, --fmax = {:g} Hz: fmin must be < fmax", fmin_hz, fmax_hz));
   require_positive("--scan-step", scan_step_hz, "Hz");
+  require_bounded_scan(fmin_hz, fmax_hz, scan_step_hz, "--scan-step");
   require_positive("--tolerance", tolerance_hz, "Hz");
   require_positive("ramp_periods", ramp_periods, "periods");
   require_positive("observe_periods", observe_periods, "periods");

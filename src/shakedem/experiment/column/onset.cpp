@@ -38,6 +38,8 @@ void OnsetOptions::validate() const {
   require_non_negative("ramp_time_s", ramp_time_s, "s");
   require_non_negative("duration_s", duration_s, "s");
   require_positive("scan_step_hz", scan_step_hz, "Hz");
+  if (protocol == Protocol::paper || protocol == Protocol::wiggle)
+    require_bounded_scan(fmin_hz, fmax_hz, scan_step_hz, "scan_step_hz");
   require_positive("chirp_rate_hz_s", chirp_rate_hz_s, "Hz/s");
   if (duration_s > 0.0 && ramp_time_s > 0.0 && protocol == Protocol::ramp && !(duration_s > ramp_time_s))
     throw ParameterError(fmt::format("duration_s = {:g} s: must be > ramp_time_s = {:g} s (the ramp is included)",

@@ -28,6 +28,7 @@ SeriesSummary write_time_series(const Scenario& sc, const Drive& drive, double d
   build_column(sim, spec, column_equilibrium_overlaps(spec, sc.model.sim.gravity_m_s2));
   SeriesSummary sum;
   sum.report = sim.initialize();
+  const auto steps = sim.steps_for(duration_s);  // refuses a run too long to count before a file is opened
 
   const auto tmp = csv_path.parent_path() / (csv_path.filename().string() + ".tmp");
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(tmp.c_str(), "w"), &std::fclose);
@@ -69,7 +70,6 @@ SeriesSummary write_time_series(const Scenario& sc, const Drive& drive, double d
 
   write_row(sim);
   emit_frames(sim);
-  const auto steps = sim.steps_for(duration_s);
   sim.run(steps, [&](const Simulation<2>& s) {
     if (!sum.first_separation.detached) {
       if (top_overlap_m(s) < 0.0) {
