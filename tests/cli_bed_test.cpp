@@ -116,7 +116,7 @@ TEST(CliBed, RunWritesPeriodsAndReusesTheSettledBed) {
   for (char c : csv) lines += c == '\n';
   EXPECT_EQ(lines, 1 + 4) << csv;  // header + 4 periods of 50 ms
   EXPECT_TRUE(std::filesystem::exists(d / "out" / "bed.pvd"));
-  EXPECT_FALSE(std::filesystem::exists(d / "out" / "bed.csv.tmp"));
+  EXPECT_EQ(cli_test::temporary_files(d / "out"), 0);
   // The figure of the periods, whole (no temporary left), and its script beside it.
   const auto png = figure_test::png_info(d / "out" / "bed_periods.png");
   EXPECT_TRUE(png.valid);

@@ -112,7 +112,7 @@ TEST(CliRun, SeriesHasUnitsAndFollowsTheDrive) {
   EXPECT_NE(r.out.find("2501 rows"), std::string::npos) << r.out;
   // The scenario used is recorded next to the series, and leaves no temporary file.
   EXPECT_TRUE(cli_test::fs::exists(dir / "out" / "scenario.toml"));
-  EXPECT_FALSE(cli_test::fs::exists(dir / "out" / "series.csv.tmp"));
+  EXPECT_EQ(cli_test::temporary_files(dir / "out"), 0);
 }
 
 TEST(CliRun, ReportsTheFirstSeparation) {

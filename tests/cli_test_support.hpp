@@ -58,6 +58,17 @@ struct Result {
   std::string out, err;
 };
 
+// Files in `dir` (not below) whose name ends in ".tmp": the temporary files a
+// finished command must not leave.
+inline int temporary_files(const fs::path& dir) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    n += name.size() >= 4 && name.compare(name.size() - 4, 4, ".tmp") == 0;
+  }
+  return n;
+}
+
 // Runs SHAKEDEM_CLI with `args` (no shell), stdout and stderr to files in `scratch`.
 inline Result run(const std::vector<std::string>& args, const fs::path& scratch) {
   const fs::path out = scratch / ".stdout", err = scratch / ".stderr";

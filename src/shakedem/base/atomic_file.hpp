@@ -1,12 +1,17 @@
 // Files are written whole or not at all: the text goes to a temporary file in
-// the same folder, which is then renamed over the target (rename is atomic on
-// POSIX file systems). A reader never sees half a file, and an interrupted
-// write leaves the previous version in place.
+// the same folder (a unique name: .NAME.XXXXXX.tmp), synced to disk, then
+// renamed over the target (rename is atomic on POSIX file systems). A reader
+// never sees half a file, an interrupted write leaves the previous version in
+// place, and two writers never share a temporary file.
 #pragma once
+
+#include <stdlib.h>  // mkstemps
+#include <unistd.h>  // fsync, close
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <stdexcept>
+#include <string>
 #include <string_view>
 #include <system_error>
 
@@ -16,19 +21,64 @@
 
 namespace shakedem {
 
-inline void write_file_atomically(const std::filesystem::path& path, std::string_view text) {
-  namespace fs = std::filesystem;
-  const fs::path tmp = path.parent_path() / (path.filename().string() + ".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
-    if (!out) throw std::runtime_error(fmt::format("writing {} failed (disk full?)", tmp.string()));
+// A temporary file beside `target`, to be renamed over it: a new file with a
+// unique name (mkstemp: created exclusively, so no existing file or symbolic
+// link of that name is followed, and two writers of the same target never
+// share one), removed again unless commit() renamed it.
+class TempFile {
+ public:
+  explicit TempFile(const std::filesystem::path& target) : target_(target) {
+    std::string leaf = target.filename().string();
+    leaf.insert(0, 1, '.');
+    leaf.append(".XXXXXX.tmp");
+    std::string name = (target.parent_path() / leaf).string();
+    const int fd = ::mkstemps(name.data(), 4);
+    if (fd < 0) throw std::runtime_error(fmt::format("cannot write a temporary file beside {}", target.string()));
+    path_ = name;
+    file_ = ::fdopen(fd, "w");
+    if (!file_) {
+      ::close(fd);
+      std::error_code ec;
+      std::filesystem::remove(path_, ec);
+      throw std::runtime_error(fmt::format("cannot write {}", path_.string()));
+    }
   }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(), ec.message()));
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  ~TempFile() {
+    if (file_) std::fclose(file_);
+    if (!committed_) {
+      std::error_code ec;
+      std::filesystem::remove(path_, ec);
+    }
+  }
+  std::FILE* get() const { return file_; }
+  const std::filesystem::path& path() const { return path_; }
+  // Flushes, syncs to disk and renames the file over the target.
+  void commit() {
+    const bool ok = std::fflush(file_) == 0 && ::fsync(::fileno(file_)) == 0;
+    const bool closed = std::fclose(file_) == 0;
+    file_ = nullptr;
+    if (!ok || !closed) throw std::runtime_error(fmt::format("writing {} failed (disk full?)", path_.string()));
+    std::error_code ec;
+    std::filesystem::rename(path_, target_, ec);
+    if (ec)
+      throw std::runtime_error(
+          fmt::format("cannot rename {} to {}: {}", path_.string(), target_.string(), ec.message()));
+    committed_ = true;
+  }
+
+ private:
+  std::filesystem::path target_, path_;
+  std::FILE* file_ = nullptr;
+  bool committed_ = false;
+};
+
+inline void write_file_atomically(const std::filesystem::path& path, std::string_view text) {
+  TempFile tmp(path);
+  if (std::fwrite(text.data(), 1, text.size(), tmp.get()) != text.size())
+    throw std::runtime_error(fmt::format("writing {} failed (disk full?)", tmp.path().string()));
+  tmp.commit();
 }
 
 // Creates DIR (and parents); a ParameterError naming the option if impossible.

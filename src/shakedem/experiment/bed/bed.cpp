@@ -321,10 +321,14 @@ std::string bed_csv_row(const BedPeriod& p) {
 
 BedRunResult write_bed_series(const BedModel& m, const SettledBed& settled, const Drive& drive, double duration_s,
                               const std::filesystem::path& csv_path, BedRunOptions opt) {
-  const auto tmp = csv_path.parent_path() / (csv_path.filename().string() + ".tmp");
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(tmp.c_str(), "w"), &std::fclose);
-  if (!f)
-    throw ParameterError(fmt::format("--out = {}: cannot write {}", csv_path.parent_path().string(), tmp.string()));
+  TempFile f = [&] {
+    try {
+      return TempFile(csv_path);
+    } catch (const std::runtime_error&) {
+      throw ParameterError(fmt::format("--out = {}: cannot write {}", csv_path.parent_path().string(),
+                                       csv_path.filename().string()));
+    }
+  }();
   std::fputs(kBedCsvHeader, f.get());
   std::fputc('\n', f.get());
   auto user = opt.on_period;
@@ -337,9 +341,7 @@ BedRunResult write_bed_series(const BedModel& m, const SettledBed& settled, cons
     if (user) user(p);
   };
   BedRunResult r = run_bed(m, settled, drive, duration_s, opt);
-  if (std::fflush(f.get()) != 0) throw std::runtime_error("writing the bed series failed (disk full?)");
-  f.reset();
-  std::filesystem::rename(tmp, csv_path);
+  f.commit();
   return r;
 }
 

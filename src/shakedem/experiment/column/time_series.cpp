@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "shakedem/base/atomic_file.hpp"
 #include "shakedem/observe/sampler.hpp"
 
 namespace shakedem {
@@ -30,10 +31,14 @@ SeriesSummary write_time_series(const Scenario& sc, const Drive& drive, double d
   sum.report = sim.initialize();
   const auto steps = sim.steps_for(duration_s);  // refuses a run too long to count before a file is opened
 
-  const auto tmp = csv_path.parent_path() / (csv_path.filename().string() + ".tmp");
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(tmp.c_str(), "w"), &std::fclose);
-  if (!f)
-    throw ParameterError(fmt::format("--out = {}: cannot write {}", csv_path.parent_path().string(), tmp.string()));
+  TempFile f = [&] {
+    try {
+      return TempFile(csv_path);
+    } catch (const std::runtime_error&) {
+      throw ParameterError(fmt::format("--out = {}: cannot write {}", csv_path.parent_path().string(),
+                                       csv_path.filename().string()));
+    }
+  }();
   const auto every = std::max<std::int64_t>(1, std::llround(sc.output_interval_s / sim.dt()));
   const Sampler<2> sampler(sim, kSeriesColumns, every);
   std::fputs(sampler.header().c_str(), f.get());
@@ -92,9 +97,7 @@ SeriesSummary write_time_series(const Scenario& sc, const Drive& drive, double d
     return true;
   });
   sum.steps = sim.step_count();
-  if (std::fflush(f.get()) != 0) throw std::runtime_error("writing the time series failed (disk full?)");
-  f.reset();
-  std::filesystem::rename(tmp, csv_path);
+  f.commit();
   return sum;
 }
 
