@@ -74,6 +74,17 @@ class TempFile {
   bool committed_ = false;
 };
 
+// A TempFile for an output `target` the user named with `option` (--out):
+// a ParameterError naming the option and the folder if it cannot be created.
+inline TempFile output_temp_file(const std::filesystem::path& target, std::string_view option) {
+  try {
+    return TempFile(target);
+  } catch (const std::runtime_error&) {
+    throw ParameterError(
+        fmt::format("{} = {}: cannot write {}", option, target.parent_path().string(), target.filename().string()));
+  }
+}
+
 inline void write_file_atomically(const std::filesystem::path& path, std::string_view text) {
   TempFile tmp(path);
   if (std::fwrite(text.data(), 1, text.size(), tmp.get()) != text.size())

@@ -321,14 +321,7 @@ std::string bed_csv_row(const BedPeriod& p) {
 
 BedRunResult write_bed_series(const BedModel& m, const SettledBed& settled, const Drive& drive, double duration_s,
                               const std::filesystem::path& csv_path, BedRunOptions opt) {
-  TempFile f = [&] {
-    try {
-      return TempFile(csv_path);
-    } catch (const std::runtime_error&) {
-      throw ParameterError(fmt::format("--out = {}: cannot write {}", csv_path.parent_path().string(),
-                                       csv_path.filename().string()));
-    }
-  }();
+  TempFile f = output_temp_file(csv_path, "--out");
   std::fputs(kBedCsvHeader, f.get());
   std::fputc('\n', f.get());
   auto user = opt.on_period;

@@ -31,14 +31,7 @@ SeriesSummary write_time_series(const Scenario& sc, const Drive& drive, double d
   sum.report = sim.initialize();
   const auto steps = sim.steps_for(duration_s);  // refuses a run too long to count before a file is opened
 
-  TempFile f = [&] {
-    try {
-      return TempFile(csv_path);
-    } catch (const std::runtime_error&) {
-      throw ParameterError(fmt::format("--out = {}: cannot write {}", csv_path.parent_path().string(),
-                                       csv_path.filename().string()));
-    }
-  }();
+  TempFile f = output_temp_file(csv_path, "--out");
   const auto every = std::max<std::int64_t>(1, std::llround(sc.output_interval_s / sim.dt()));
   const Sampler<2> sampler(sim, kSeriesColumns, every);
   std::fputs(sampler.header().c_str(), f.get());
