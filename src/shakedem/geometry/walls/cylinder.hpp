@@ -20,8 +20,6 @@
 namespace shakedem {
 
 template <int D>
-struct Cylinder;
-template <int D>
 struct Cylinder {
   static constexpr const char* keyword = "cylinder";
   double center_x_m = 0, center_y_m = 0;  // the axis [m]
