@@ -19,6 +19,7 @@ option(SHAKEDEM_WERROR "Treat warnings as errors" OFF)
 add_compile_options(-fno-math-errno -fopenmp-simd)
 
 find_package(fmt REQUIRED)
+find_package(ZLIB REQUIRED)  # crc32 of checkpoint files
 find_package(Threads REQUIRED)
 # OpenMP for the deterministic parallel force loop and integrators
 # (SimulationOptions::threads); with g++ it is libgomp, part of the compiler.
@@ -58,7 +59,7 @@ set(SD ${CMAKE_SOURCE_DIR}/src/shakedem)
 # base: vectors, errors and units, atomic files.
 add_library(shakedem_base INTERFACE)
 target_include_directories(shakedem_base INTERFACE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(shakedem_base INTERFACE fmt::fmt)
+target_link_libraries(shakedem_base INTERFACE fmt::fmt ZLIB::ZLIB)
 target_compile_definitions(shakedem_base INTERFACE SHAKEDEM_VERSION="${PROJECT_VERSION}"
                                                    SHAKEDEM_GIT_DESCRIBE="${SHAKEDEM_GIT_DESCRIBE}")
 

@@ -4,7 +4,7 @@
 
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 APT_PACKAGES := cmake g++ make pkg-config libgtest-dev libbenchmark-dev libcli11-dev libfmt-dev \
-                libtomlplusplus-dev gnuplot-nox libxml2-utils chromium chromium-driver
+                libtomlplusplus-dev zlib1g-dev gnuplot-nox libxml2-utils chromium chromium-driver
 OUT ?= results/paper
 
 .PHONY: run test deps build sanitize bench clean

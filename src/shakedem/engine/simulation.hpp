@@ -24,6 +24,7 @@
 #include "shakedem/model/material.hpp"
 #include "shakedem/model/model.hpp"
 #include "shakedem/model/restitution_theory.hpp"
+#include "shakedem/base/checkpoint.hpp"
 #include "shakedem/base/error.hpp"
 #include "shakedem/engine/state.hpp"
 #include "shakedem/base/vec.hpp"
@@ -124,17 +125,7 @@ class Simulation {
     layout();
     t_origin_ = time_ = t0;
     report_ = startup_report();
-    if (report_.dt_over_contact_time > opt_.max_dt_fraction)
-      throw ParameterError(fmt::format(
-          "dt_s = {:g} s: must be <= {:g} x contact time = {:.3g} s (shortest elastic contact at the typical speed "
-          "{:g} m/s); dt / contact time = {:.3g}",
-          opt_.dt_s, opt_.max_dt_fraction, report_.contact_time_s, opt_.typical_speed_m_s,
-          report_.dt_over_contact_time));
-    if (report_.dt_over_damping_time > opt_.max_dt_fraction)
-      throw ParameterError(fmt::format(
-          "dt_s = {:g} s: must be <= {:g} x damping time m_eff / c = {:.3g} s (the dissipation is so strong that "
-          "the explicit step would be unstable); dt / damping time = {:.3g}",
-          opt_.dt_s, opt_.max_dt_fraction, report_.damping_time_s, report_.dt_over_damping_time));
+    check_time_step();
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_kin_[w] = walls_[w].drive.at(time_);
     axial_ = opt_.axial_fast_path && opt_.drag_per_s == 0.0 && detect_axial();  // the 1D kernels have no drag
     rebuild_pairs();
@@ -152,6 +143,15 @@ class Simulation {
     initialized_ = true;
     return report_;
   }
+
+  // Writes everything the next step reads, between two steps
+  // (engine/checkpoint.hpp; docs/checkpoint.md lists the records).
+  void save(CheckpointWriter& w) const;
+  // Instead of initialize(): continues the run that save() wrote, to the
+  // same bits as if it had never stopped. The grains and walls must be added
+  // as they were (the same scenario); a checkpoint of another system is a
+  // ParameterError naming the record that differs.
+  StartupReport resume(const CheckpointReader& r);
 
   // Advances `steps` time steps; after each, calls after_step(*this) and stops
   // early when it returns false. Returns the number of steps taken.
@@ -437,6 +437,21 @@ class Simulation {
     return estar_[static_cast<std::size_t>(a) * materials_.size() + static_cast<std::size_t>(b)];
   }
 
+  // initialize() and resume(): dt against the contact and damping times.
+  void check_time_step() const {
+    if (report_.dt_over_contact_time > opt_.max_dt_fraction)
+      throw ParameterError(fmt::format(
+          "dt_s = {:g} s: must be <= {:g} x contact time = {:.3g} s (shortest elastic contact at the typical speed "
+          "{:g} m/s); dt / contact time = {:.3g}",
+          opt_.dt_s, opt_.max_dt_fraction, report_.contact_time_s, opt_.typical_speed_m_s,
+          report_.dt_over_contact_time));
+    if (report_.dt_over_damping_time > opt_.max_dt_fraction)
+      throw ParameterError(fmt::format(
+          "dt_s = {:g} s: must be <= {:g} x damping time m_eff / c = {:.3g} s (the dissipation is so strong that "
+          "the explicit step would be unstable); dt / damping time = {:.3g}",
+          opt_.dt_s, opt_.max_dt_fraction, report_.damping_time_s, report_.dt_over_damping_time));
+  }
+
   void require_initialized() const {
     if (!initialized_) throw ParameterError("run: call initialize() first");
   }
@@ -591,3 +606,4 @@ class Simulation {
 #include "shakedem/engine/loops/serial.hpp"
 #include "shakedem/engine/loops/threaded.hpp"
 #include "shakedem/engine/sanity.hpp"
+#include "shakedem/engine/checkpoint.hpp"

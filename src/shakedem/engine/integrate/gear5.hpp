@@ -27,6 +27,7 @@
 #include <array>
 #include <vector>
 
+#include "shakedem/base/checkpoint.hpp"
 #include "shakedem/base/error.hpp"
 #include "shakedem/engine/integrate/integrator_threads.hpp"
 #include "shakedem/engine/integrate/step_target.hpp"
@@ -87,6 +88,37 @@ class Gear5 {
     rot_.v = s.angvel;
     predicted_ = false;
     in_place_ = false;
+  }
+
+  // The checkpoint (base/checkpoint.hpp): r2..r4 in the State's layout
+  // (whatever the blocks now), the spare positions and velocities and the
+  // flags, everything the next step reads. Between two steps only.
+  void save(CheckpointWriter& w, std::size_t n) const {
+    for (const auto& [b, tag] : {std::pair{&tr_, "gear5.translation."}, std::pair{&rot_, "gear5.rotation."}}) {
+      const std::string pre(tag);
+      const std::array<const std::vector<double>*, 3> arr{&b->r2, &b->r3, &b->r4};
+      for (std::size_t k = 0; k < 3; ++k) w.put(pre + "r" + std::to_string(k + 2), canonical(*b, *arr[k], n));
+      w.put(pre + "spare_x", b->x);
+      w.put(pre + "spare_v", b->v);
+    }
+    w.put_int("gear5.predicted", predicted_);
+    w.put_int("gear5.in_place", in_place_);
+    w.put("gear5.c0", c_[0]);
+  }
+  // Continues from save()'s records: initialize(), then the saved values.
+  template <StepTarget Sim>
+  void restore(Sim& sim, const CheckpointReader& r) {
+    if (r.f64("gear5.c0") != c_[0]) r.fail(fmt::format("gear5.c0 = {:g}, this run has {:g}", r.f64("gear5.c0"), c_[0]));
+    initialize(sim);
+    for (const auto& [b, tag] : {std::pair{&tr_, "gear5.translation."}, std::pair{&rot_, "gear5.rotation."}}) {
+      const std::string pre(tag);
+      const std::array<std::vector<double>*, 3> arr{&b->r2, &b->r3, &b->r4};
+      for (std::size_t k = 0; k < 3; ++k) *arr[k] = r.f64s(pre + "r" + std::to_string(k + 2), arr[k]->size());
+      b->x = r.f64s(pre + "spare_x", b->x.size());
+      b->v = r.f64s(pre + "spare_v", b->v.size());
+    }
+    predicted_ = r.i64("gear5.predicted") != 0;
+    in_place_ = r.i64("gear5.in_place") != 0;
   }
 
   // observed: whether the corrected state is looked at after this step
@@ -222,6 +254,14 @@ class Gear5 {
     cut_.assign(next.begin(), next.end());
   }
 
+  // r2, r3 or r4 of block b in the State's layout (component d of grain i at d * n + i).
+  std::vector<double> canonical(const Block& b, const std::vector<double>& arr, std::size_t n) const {
+    std::vector<double> out(b.comps * n);
+    for (std::size_t t = 0; t + 1 < cut_.size(); ++t)
+      for (std::size_t d = 0; d < b.comps; ++d)
+        for (std::size_t i = cut_[t]; i < cut_[t + 1]; ++i) out[d * n + i] = arr[where(b, t, d, i)];
+    return out;
+  }
   // Exchanges the State's positions and velocities (and angular velocities
   // when they move) with the spare ones, without copying.
   template <class State>

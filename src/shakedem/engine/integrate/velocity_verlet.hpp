@@ -9,6 +9,7 @@
 
 #include <vector>
 
+#include "shakedem/base/checkpoint.hpp"
 #include "shakedem/engine/integrate/integrator_threads.hpp"
 #include "shakedem/engine/integrate/step_target.hpp"
 
@@ -24,6 +25,13 @@ class VelocityVerlet {
     old_rot_.assign(sim.state().angvel.size(), 0.0);
   }
 
+  // Nothing outlives a step but the State (old_* is written before it is
+  // read): a checkpoint holds no record of its own.
+  void save(CheckpointWriter&, std::size_t) const {}
+  template <StepTarget Sim>
+  void restore(Sim& sim, const CheckpointReader&) {
+    initialize(sim);
+  }
   // observed: ignored (the State holds the step's result either way).
   template <StepTarget Sim>
   void step(Sim& sim, bool /*observed*/ = true) {
