@@ -33,77 +33,6 @@ void print_startup(const StartupReport& r, double dt) {
              r.typical_speed_m_s, r.restitution);
 }
 
-namespace {
-
-// From 0.3 mm (the abrupt start separates near 20 Hz) to 6 mm (a slow ramp near 6.4 Hz).
-std::vector<double> default_amplitudes() { return {0.3e-3, 0.4e-3, 0.6e-3, 0.75e-3, 1e-3, 1.5e-3, 2e-3, 3e-3, 4e-3, 6e-3}; }
-
-// The times of the paper's Fig. 7 snapshots [s].
-std::vector<double> paper_snapshot_times() { return {0.0, 0.2, 0.35, 0.5}; }
-
-// The column `reproduce` runs for the time-series figure and the snapshots:
-// the paper's procedure (abrupt start) at a drive that fluidizes the top of a
-// 20-ball column clearly (Gamma = 1.81), for the 0.5 s of the paper's Fig. 7.
-struct IllustrativeRun {
-  int balls = 20;
-  double amplitude_m = 2e-3;
-  double frequency_hz = 15.0;
-  Protocol protocol = Protocol::paper;
-  double duration_s = 0.5;
-};
-
-struct ColumnRun {
-  RunSummary summary;
-  SeriesSummary series;
-};
-
-// One driven column into DIR: scenario.toml, series.csv, frames.csv (the
-// snapshots), run.json and, with vtk_interval_s > 0, column.pvd + column/.
-ColumnRun run_column(const Scenario& s, double frequency_hz, const std::filesystem::path& dir,
-                     const std::vector<double>& snapshots_s, double vtk_interval_s,
-                     const std::atomic<bool>* interrupted) {
-  const ProtocolRun pr = protocol_run(s.onset, s.amplitude_m, frequency_hz);
-  make_output_dir(dir, "--out");
-  write_file_atomically(dir / "scenario.toml", to_toml(s));
-  std::string frames_text = std::string(kFramesCsvHeader) + "\n";
-  int frame_count = 0;
-  std::vector<FrameRequest> requests;
-  if (!snapshots_s.empty())
-    requests.push_back({snapshots_s, 0.0, [&](const Frame& f) { frames_text += frame_csv_rows(f, frame_count++); }});
-  std::optional<VtkSeries> vtk;
-  if (vtk_interval_s > 0) {
-    vtk.emplace(dir, "column");
-    requests.push_back({{}, vtk_interval_s, [&](const Frame& f) { vtk->add(f); }});
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  ColumnRun out;
-  out.series = write_time_series(s, pr.drive, s.onset.duration_s, dir / "series.csv", interrupted, requests);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!snapshots_s.empty()) write_file_atomically(dir / "frames.csv", frames_text);
-  if (vtk) vtk->finish();
-  RunSummary& r = out.summary;
-  r.balls = s.model.column.balls;
-  r.amplitude_m = s.amplitude_m;
-  r.frequency_hz = frequency_hz;
-  r.protocol = std::string(keyword(s.onset.protocol));
-  r.duration_s = s.onset.duration_s;
-  r.dt_s = s.model.sim.dt_s;
-  r.gravity_m_s2 = s.model.sim.gravity_m_s2;
-  r.gamma = drive_gamma(s.amplitude_m, frequency_hz, s.model.sim.gravity_m_s2);
-  r.rows = out.series.rows;
-  r.steps = out.series.steps;
-  r.interrupted = out.series.interrupted;
-  r.separation = out.series.first_separation;
-  r.snapshot_frames = frame_count;
-  r.vtk_frames = vtk ? vtk->frames() : 0;
-  r.vtk_pvd = vtk ? "column.pvd" : "";
-  r.wall_time_s = wall;
-  r.date_utc = utc_now();
-  r.version = SHAKEDEM_GIT_DESCRIBE;
-  write_file_atomically(dir / "run.json", run_summary_json(r));
-  return out;
-}
-
 // The figures and index.html of DIR; a missing or failing gnuplot says what is kept.
 cli::FolderReport draw_or_explain(const std::filesystem::path& dir, const std::optional<std::filesystem::path>& exp,
                                   bool figures) {
@@ -120,7 +49,25 @@ void print_figures(const cli::FolderReport& rep) {
   fmt::print("report {}\n", rep.index.string());
 }
 
+namespace {
+
+// From 0.3 mm (the abrupt start separates near 20 Hz) to 6 mm (a slow ramp near 6.4 Hz).
+std::vector<double> default_amplitudes() { return {0.3e-3, 0.4e-3, 0.6e-3, 0.75e-3, 1e-3, 1.5e-3, 2e-3, 3e-3, 4e-3, 6e-3}; }
+
+// The column `reproduce` runs for the time-series figure and the snapshots:
+// the paper's procedure (abrupt start) at a drive that fluidizes the top of a
+// 20-ball column clearly (Gamma = 1.81), for the 0.5 s of the paper's Fig. 7.
+struct IllustrativeRun {
+  int balls = 20;
+  double amplitude_m = 2e-3;
+  double frequency_hz = 15.0;
+  Protocol protocol = Protocol::paper;
+  double duration_s = 0.5;
+};
+
 }  // namespace
+
+std::vector<double> paper_snapshot_times() { return {0.0, 0.2, 0.35, 0.5}; }
 
 // The material as given by --young, --poisson, --density (messages name the options).
 void validate_material_options(const Material& m) {
@@ -262,7 +209,14 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
   o_run_frequency_ = run_->add_option("--frequency", run_frequency_hz_,
                                       "drive frequency f [Hz] (chirp: start frequency); a column needs it, a bed "
                                       "takes [bed_run] frequency_hz without it");
-  run_->add_option("--out", run_out_, "output folder DIR")->required();
+  o_run_out_ = run_->add_option("--out", run_out_, "output folder DIR (required unless --resume)");
+  o_run_checkpoint_ = run_->add_option(
+      "--checkpoint-interval", run_checkpoint_s_,
+      "write DIR/checkpoint every this much simulated time [s] and at the end, to continue the run with --resume "
+      "(an interrupted run writes one anyway)");
+  o_run_resume_ = run_->add_option("--resume", run_resume_,
+                                   "continue the column or bed run in DIR from DIR/checkpoint, to --duration (the "
+                                   "total from t = 0 [s]; default the run's own): the same tables as one run");
   run_sc_.o_duration->description("run length, ramp included [s] (a column needs it; a bed takes [bed_run] duration_s without it)");
   o_run_snapshots_ = run_->add_option("--snapshots", run_snapshots_,
                                       "times [s] of the column snapshots (DIR/frames.csv, snapshots.png), comma "
@@ -409,58 +363,6 @@ int Commands::onset() {
   return 0;
 }
 
-int Commands::run_series() {
-  if (collision_file(run_sc_, run_bed_)) return run_collision();
-  run_bed_.resolve(run_sc_);
-  run_bed_.validate(run_sc_, o_run_snapshots_);
-  Scenario s = run_sc_.load(true, run_bed_.bed());
-  if (run_bed_.bed()) return run_bed_series(s);
-  if (o_run_frequency_->count() == 0)
-    throw ParameterError("--frequency: required for a column run (the drive frequency f [Hz], > 0)");
-  if (run_sc_.o_duration->count() == 0)
-    throw ParameterError("--duration: required for a column run (the run length [s], > 0)");
-  require_positive("--frequency", run_frequency_hz_, "Hz");
-  const double duration = s.onset.duration_s;
-  std::vector<double> snapshots;
-  if (o_run_snapshots_->count() > 0) {
-    for (double t : run_snapshots_)
-      if (!(t >= 0.0 && t <= duration))
-        parameter_fail("--snapshots", t, "s", fmt::format("each must be in [0, --duration = {:g} s]", duration));
-    snapshots = run_snapshots_;
-  } else {
-    for (double t : paper_snapshot_times())
-      if (t <= duration) snapshots.push_back(t);
-  }
-  if (run_vtk_) {
-    require_positive("--vtk-interval", run_vtk_interval_s_, "s");
-    if (run_vtk_interval_s_ < s.model.sim.dt_s)
-      parameter_fail("--vtk-interval", run_vtk_interval_s_, "s",
-                     fmt::format("must be >= the time step dt = {:g} s", s.model.sim.dt_s));
-  }
-  const std::filesystem::path dir(run_out_);
-  const ColumnRun run =
-      run_column(s, run_frequency_hz_, dir, snapshots, run_vtk_ ? run_vtk_interval_s_ : 0.0, &interrupted_);
-  const SeriesSummary& sum = run.series;
-  print_startup(sum.report, s.model.sim.dt_s);
-  fmt::print("{} rows to {}\n", sum.rows, (dir / "series.csv").string());
-  if (run.summary.snapshot_frames > 0)
-    fmt::print("{} snapshots to {}\n", run.summary.snapshot_frames, (dir / "frames.csv").string());
-  if (run.summary.vtk_frames > 0)
-    fmt::print("{} ParaView frames to {}\n", run.summary.vtk_frames, (dir / run.summary.vtk_pvd).string());
-  if (sum.first_separation.detached)
-    fmt::print("top grain first separated at t = {:.6f} s (phase {:.3f} rad, plate acceleration {:.4f} m/s^2)\n",
-               sum.first_separation.time_s, sum.first_separation.phase_rad,
-               sum.first_separation.plate_acceleration_m_s2);
-  else
-    fmt::print("top grain never separated\n");
-  if (sum.interrupted) {
-    fmt::print(stderr, "shakedem: interrupted; the rows up to then are kept\n");
-    return 130;
-  }
-  print_figures(draw_or_explain(dir, std::nullopt, !run_no_figures_));
-  return 0;
-}
-
 namespace {
 SweepOutcome sweep_with_progress(const Scenario& s, const SweepPlan& plan, const std::atomic<bool>& interrupted) {
   return run_sweep(s, plan, interrupted, [](int done, int total, const OnsetRow& row) {
@@ -576,6 +478,7 @@ int Commands::reproduce() {
 }
 
 int Commands::plot() {
+  if (std::filesystem::is_directory(plot_dir_)) lock_folder(plot_dir_, "DIR");
   const bool collision = is_collision_folder(plot_dir_);
   if (collision || is_bed_folder(plot_dir_)) {
     if (!plot_experiment_.empty())

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <atomic>
+#include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +13,9 @@
 #include "shakedem/model/material.hpp"
 #include "shakedem/model/model.hpp"
 #include "shakedem/experiment/bed/bed.hpp"
+#include "shakedem/experiment/column/time_series.hpp"
+#include "report.hpp"
+#include "shakedem/io/run_summary.hpp"
 #include "shakedem/io/scenario.hpp"
 
 namespace shakedem::cli {
@@ -89,6 +94,28 @@ void validate_material_options(const Material& m);
 
 // The engine's start-up report on stderr (time step, contact time, restitution).
 void print_startup(const StartupReport& r, double dt);
+// The figures and index.html of DIR; a missing or failing gnuplot says what is kept.
+FolderReport draw_or_explain(const std::filesystem::path& dir, const std::optional<std::filesystem::path>& exp,
+                             bool figures);
+void print_figures(const FolderReport& rep);
+// The records of every run's checkpoint besides the experiment's: version,
+// experiment, scenario (TOML), checkpoint interval [s].
+void put_run_records(CheckpointWriter& w, std::string_view experiment, const Scenario& s, double interval_s);
+// The times of the paper's Fig. 7 snapshots [s].
+std::vector<double> paper_snapshot_times();
+
+struct ColumnRun {
+  RunSummary summary;
+  SeriesSummary series;
+};
+// One driven column into DIR: scenario.toml, series.csv, frames.csv (the
+// snapshots), run.json and, with vtk_interval_s > 0, column.pvd + column/.
+// With `checkpoints` (its file set): DIR/checkpoint on its schedule and at an
+// interrupt, with the frames and the command's settings besides the run's
+// records; with checkpoints.resume, the run continues from it (apps/commands_run.cpp).
+ColumnRun run_column(const Scenario& s, double frequency_hz, const std::filesystem::path& dir,
+                     const std::vector<double>& snapshots_s, double vtk_interval_s,
+                     const std::atomic<bool>* interrupted, CheckpointPlan checkpoints = {});
 
 class Commands {
  public:
@@ -100,12 +127,17 @@ class Commands {
   int calibrate();
   int onset();
   int run_series();
+  // run --resume DIR: a column or bed run continued from DIR/checkpoint.
+  int resume_run();
+  // The checkpoint plan of `run` for DIR (--checkpoint-interval).
+  CheckpointPlan checkpoint_plan(const std::filesystem::path& dir) const;
   int sweep();
   int reproduce();
   int plot();
   int scenario();
   int onset_bed(const Scenario& s);
-  int run_bed_series(const Scenario& s);
+  // A bed run into --out, or (plan.resume) continued in its folder.
+  int run_bed_series(const Scenario& s, CheckpointPlan plan);
   // A collision scenario's speeds simulated; with `dir`, its folder written there.
   int collision_experiment(const Scenario& s, const std::string* dir, bool json, bool figures);
   // Whether `run` or `onset` was given a collision scenario file (and no --scenario).
@@ -141,6 +173,9 @@ class Commands {
   std::string scenario_kind_ = "column";
   bool run_vtk_ = false, run_no_figures_ = false, reproduce_no_figures_ = false;
   double run_vtk_interval_s_ = 0.005;
+  double run_checkpoint_s_ = 0;
+  std::string run_resume_;
+  CLI::Option *o_run_out_ = nullptr, *o_run_checkpoint_ = nullptr, *o_run_resume_ = nullptr;
   std::string reproduce_experiment_, plot_dir_, plot_experiment_;
 };
 

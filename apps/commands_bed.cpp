@@ -281,7 +281,7 @@ int Commands::onset_bed(const Scenario& s) {
   };
   const bool out = onset_bed_.o_out && onset_bed_.o_out->count() > 0;
   const std::filesystem::path dir(onset_bed_.out_dir);
-  if (out) make_output_dir(dir, "--out");  // before the search: a bad folder fails at once
+  if (out) make_result_dir(dir, "--out");  // before the search: a bad folder fails at once
   if (out) write_file_atomically(dir / "scenario.toml", to_toml(bed_scenario_used(s, m, o)));
   const SettledBed b = settled_bed_logged(m, &interrupted_);
   const auto t0 = std::chrono::steady_clock::now();
@@ -334,14 +334,16 @@ int Commands::onset_bed(const Scenario& s) {
   return 0;
 }
 
-int Commands::run_bed_series(const Scenario& s) {
+int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
   const BedModel m = run_bed_.model(s, run_sc_);
   const double f = o_run_frequency_->count() > 0 ? run_frequency_hz_ : s.bed_run.frequency_hz;
   require_positive(o_run_frequency_->count() > 0 ? "--frequency" : "bed_run.frequency_hz", f, "Hz");
-  if (run_vtk_) {
-    require_positive("--vtk-interval", run_vtk_interval_s_, "s");
-    if (run_vtk_interval_s_ < m.sim.dt_s)
-      parameter_fail("--vtk-interval", run_vtk_interval_s_, "s",
+  // A resumed run: ParaView frames as the checkpoint says.
+  const double vtk_interval = plan.resume ? plan.resume->f64("run.vtk_interval_s") : run_vtk_ ? run_vtk_interval_s_ : 0;
+  if (vtk_interval > 0) {
+    require_positive("--vtk-interval", vtk_interval, "s");
+    if (vtk_interval < m.sim.dt_s)
+      parameter_fail("--vtk-interval", vtk_interval, "s",
                      fmt::format("must be >= the time step dt = {:g} s", m.sim.dt_s));
   }
   BedOnsetOptions o = s.bed_onset;
@@ -352,7 +354,7 @@ int Commands::run_bed_series(const Scenario& s) {
   const double duration = s.bed_run.duration_s;
   const ProtocolRun pr = bed_protocol_run(o, s.amplitude_m, f);
   const std::filesystem::path dir(run_out_);
-  make_output_dir(dir, "--out");
+  make_result_dir(dir, "--out");
   // Everything this run uses, rereadable: `shakedem run DIR/scenario.toml --out DIR2` runs it again.
   Scenario used = bed_scenario_used(s, m, o);
   used.bed_run.frequency_hz = f;
@@ -373,16 +375,30 @@ int Commands::run_bed_series(const Scenario& s) {
                p.period, std::chrono::duration<double>(now - t_run).count(), p.t_end_s, duration, p.expansion_m,
                p.temperature_m2_s2, p.airborne_fraction);
   };
-  if (run_vtk_) {
+  if (vtk_interval > 0) {
     vtk.emplace(dir, "bed");
-    ro.frame_every_s = run_vtk_interval_s_;
+    if (plan.resume) vtk->restore(*plan.resume);
+    ro.frame_every_s = vtk_interval;
     ro.frame_sink = [&](const Frame& f) { vtk->add(f); };
   }
+  plan.add_records = [&](CheckpointWriter& w) {
+    put_run_records(w, kExperimentBed, used, plan.interval_s);
+    w.put("run.vtk_interval_s", vtk_interval);
+    if (vtk) vtk->save(w);
+  };
+  ro.checkpoints = plan;
   const auto t0 = std::chrono::steady_clock::now();
   const BedRunResult r = write_bed_series(m, b, pr.drive, duration, dir / "bed.csv", ro);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (vtk) vtk->finish();
+  if (plan.interval_s == 0.0 && !r.interrupted) {
+    std::error_code ec;  // a finished run without a schedule keeps no checkpoint (it would be stale)
+    std::filesystem::remove(plan.file, ec);
+  }
   print_startup(r.report, m.sim.dt_s);
+  if (r.resumed_at_step > 0)
+    fmt::print("resumed at step {} (t = {:.9g} s)\n", r.resumed_at_step, static_cast<double>(r.resumed_at_step) * m.sim.dt_s);
+  if (r.checkpoints > 0) fmt::print("checkpoint at step {} in {}\n", r.steps, plan.file.string());
   const double gamma = drive_gamma(s.amplitude_m, f, m.sim.gravity_m_s2);
   fmt::print(
       "bed driven at f = {:g} Hz, A = {:g} m (Gamma = {:.4f}, envelope {:g} periods), {:g} s: {} periods to "
@@ -415,7 +431,8 @@ int Commands::run_bed_series(const Scenario& s) {
                                         m.bed.dimension, f, s.amplitude_m);
   write_bed_index(dir, title, {});
   if (r.interrupted) {
-    fmt::print(stderr, "shakedem: interrupted; the periods up to then are kept\n");
+    fmt::print(stderr, "shakedem: interrupted; the periods up to then are kept; continue with `shakedem run --resume {}`\n",
+               dir.string());
     return 130;
   }
   if (!run_no_figures_ && !r.periods.empty())

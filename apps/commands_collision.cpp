@@ -142,7 +142,7 @@ int Commands::collision_experiment(const Scenario& s, const std::string* out, bo
   const Scenario used = collision_used(s);
   const std::filesystem::path dir = out ? *out : "";
   if (out) {  // before simulating: a bad folder fails at once
-    make_output_dir(dir, "--out");
+    make_result_dir(dir, "--out");
     write_file_atomically(dir / "scenario.toml", to_toml(used));
   }
   std::vector<CollisionPoint> points;

@@ -3,7 +3,8 @@
 // value, its unit and what is allowed, exit code 2, and no partial output.
 // Exit codes: 0 done, 1 internal error, 2 bad input, 3 the simulation stopped
 // (NaN, runaway overlap), 4 an external program (gnuplot) is missing or
-// failed (the tables are kept), 130 interrupted (finished results are kept).
+// failed (the tables are kept), 130 / 143 interrupted by SIGINT / SIGTERM
+// (finished results are kept).
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -20,10 +21,16 @@
 
 namespace {
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint(int) {
+volatile std::sig_atomic_t g_signal = 0;
+// SIGINT (Ctrl-C) and SIGTERM (kill, a batch system's time limit): the run
+// stops at its next check, keeps what finished and writes its checkpoint.
+extern "C" void on_signal(int sig) {
+  g_signal = sig;
   g_interrupted.store(true);
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the program at once
+  std::signal(sig, SIG_DFL);  // a second one ends the program at once
 }
+// 130 for SIGINT, 143 for SIGTERM (128 + the signal, as shells report it).
+int interrupted_code() { return g_signal == SIGTERM ? 143 : 130; }
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -46,9 +53,11 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  std::signal(SIGINT, on_sigint);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   try {
-    return commands.run();
+    const int code = commands.run();
+    return code == 130 ? interrupted_code() : code;
   } catch (const ParameterError& e) {
     fmt::print(stderr, "shakedem: {}\n", e.what());
     return 2;
@@ -60,7 +69,7 @@ int main(int argc, char** argv) {
     return 4;
   } catch (const Cancelled&) {
     fmt::print(stderr, "shakedem: interrupted\n");
-    return 130;
+    return interrupted_code();
   } catch (const std::exception& e) {
     fmt::print(stderr, "shakedem: internal error: {}\n", e.what());
     return 1;

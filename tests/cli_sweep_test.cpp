@@ -206,22 +206,6 @@ TEST(CliSweep, FolderOfAnOlderVersionResumes) {
   EXPECT_EQ(changed.code, 2) << changed.err;
 }
 
-// Starts the program without waiting; stdout and stderr to files.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr)) ::_exit(127);
-    std::vector<std::string> copy = args;
-    std::string prog = SHAKEDEM_CLI;
-    std::vector<char*> argv{prog.data()};
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(prog.c_str(), argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
 TEST(CliSweep, InterruptedSweepResumesWithoutRecomputing) {
   ScratchDir dir;
   const fs::path out = dir / "out";
@@ -233,7 +217,7 @@ TEST(CliSweep, InterruptedSweepResumesWithoutRecomputing) {
                                       "--dt",        "2e-6",        "--ramp-time", "0.2",
                                       "--duration",  "0.5",         "--jobs",      "1",
                                       "--out",       out.string()};
-  const pid_t pid = spawn(args, dir / "stdout", dir / "stderr");
+  const pid_t pid = cli_test::spawn(args, dir / "stdout", dir / "stderr");
   ASSERT_GT(pid, 0);
   // Wait for the first finished row (files are replaced atomically, so a read sees a whole file).
   const auto t0 = std::chrono::steady_clock::now();

@@ -69,9 +69,8 @@ inline int temporary_files(const fs::path& dir) {
   return n;
 }
 
-// Runs SHAKEDEM_CLI with `args` (no shell), stdout and stderr to files in `scratch`.
-inline Result run(const std::vector<std::string>& args, const fs::path& scratch) {
-  const fs::path out = scratch / ".stdout", err = scratch / ".stderr";
+// Starts SHAKEDEM_CLI with `args` (no shell) without waiting; stdout and stderr to files.
+inline pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr)) ::_exit(127);
@@ -84,10 +83,21 @@ inline Result run(const std::vector<std::string>& args, const fs::path& scratch)
     ::execv(prog.c_str(), argv.data());
     ::_exit(127);
   }
+  return pid;
+}
+
+// Waits for a spawned program: its exit code, 128 + signal if killed.
+inline int wait_for(pid_t pid) {
   int status = 0;
   ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// Runs SHAKEDEM_CLI with `args` (no shell), stdout and stderr to files in `scratch`.
+inline Result run(const std::vector<std::string>& args, const fs::path& scratch) {
+  const fs::path out = scratch / ".stdout", err = scratch / ".stderr";
   Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.code = wait_for(spawn(args, out, err));
   r.out = read_file(out);
   r.err = read_file(err);
   fs::remove(out);

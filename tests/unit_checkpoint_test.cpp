@@ -4,13 +4,13 @@
 // doubles): the paper's column (chain fast path), hot frictional boxes in 2D
 // and 3D (the general loop, pair lists rebuilt, tangential springs), serial and
 // threaded, and across thread counts.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "shakedem/base/checkpoint.hpp"
 #include "shakedem/engine/simulation.hpp"
@@ -211,10 +211,10 @@ TEST(CheckpointRestart, HotBoxes2DAnd3DSerialThreadedAndAcross) {
     SCOPED_TRACE(tangential);
     for (const auto& [a, b] : {std::pair{1, 1}, std::pair{2, 2}, std::pair{1, 2}, std::pair{2, 1}}) {
       SCOPED_TRACE(testing::Message() << a << " then " << b << " threads");
-      expect_exact_restart<3>(box_options(a, tangential), box_options(b, tangential),
-                              [](Simulation<3>& s) { hot_box<3>(s, 6); }, 3000, 5);
-      expect_exact_restart<2>(box_options(a, tangential), box_options(b, tangential),
-                              [](Simulation<2>& s) { hot_box<2>(s, 12); }, 3000, 1);
+      expect_exact_restart<3>(
+          box_options(a, tangential), box_options(b, tangential), [](Simulation<3>& s) { hot_box<3>(s, 6); }, 3000, 5);
+      expect_exact_restart<2>(
+          box_options(a, tangential), box_options(b, tangential), [](Simulation<2>& s) { hot_box<2>(s, 12); }, 3000, 1);
     }
   }
 }

@@ -8,6 +8,8 @@
 #include <stdlib.h>  // mkstemps
 #include <unistd.h>  // fsync, close
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -18,6 +20,7 @@
 #include <fmt/format.h>
 
 #include "shakedem/base/error.hpp"
+#include "shakedem/base/folder_lock.hpp"
 
 namespace shakedem {
 
@@ -47,7 +50,7 @@ class TempFile {
   TempFile& operator=(const TempFile&) = delete;
   ~TempFile() {
     if (file_) std::fclose(file_);
-    if (!committed_) {
+    if (!committed_ && !published_) {
       std::error_code ec;
       std::filesystem::remove(path_, ec);
     }
@@ -60,18 +63,32 @@ class TempFile {
     const bool closed = std::fclose(file_) == 0;
     file_ = nullptr;
     if (!ok || !closed) throw std::runtime_error(fmt::format("writing {} failed (disk full?)", path_.string()));
+    if (!published_) rename_to_target();
+    committed_ = true;
+  }
+  // Flushes and syncs what is written so far and renames the file over the
+  // target now, and stays open: what follows is appended to the target
+  // itself (a growing table whose rows up to here are safe on disk, for a run
+  // that checkpoints; commit() then only closes it). Never removed after this.
+  void publish() {
+    if (!(std::fflush(file_) == 0 && ::fsync(::fileno(file_)) == 0))
+      throw std::runtime_error(fmt::format("writing {} failed (disk full?)", path_.string()));
+    if (!published_) rename_to_target();
+    published_ = true;
+  }
+
+ private:
+  void rename_to_target() {
     std::error_code ec;
     std::filesystem::rename(path_, target_, ec);
     if (ec)
       throw std::runtime_error(
           fmt::format("cannot rename {} to {}: {}", path_.string(), target_.string(), ec.message()));
-    committed_ = true;
   }
-
- private:
   std::filesystem::path target_, path_;
   std::FILE* file_ = nullptr;
   bool committed_ = false;
+  bool published_ = false;
 };
 
 // A TempFile for an output `target` the user named with `option` (--out):
@@ -92,6 +109,24 @@ inline void write_file_atomically(const std::filesystem::path& path, std::string
   tmp.commit();
 }
 
+// The first `max_bytes` bytes of a file (fewer if it is shorter; empty if it
+// cannot be read).
+inline std::string read_prefix(const std::filesystem::path& path, std::int64_t max_bytes) {
+  std::string out;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return out;
+  char buf[1 << 16];
+  while (static_cast<std::int64_t>(out.size()) < max_bytes) {
+    const std::size_t want =
+        static_cast<std::size_t>(std::min<std::int64_t>(sizeof buf, max_bytes - static_cast<std::int64_t>(out.size())));
+    const std::size_t got = std::fread(buf, 1, want, f);
+    out.append(buf, got);
+    if (got < want) break;
+  }
+  std::fclose(f);
+  return out;
+}
+
 // Creates DIR (and parents); a ParameterError naming the option if impossible.
 inline void make_output_dir(const std::filesystem::path& dir, std::string_view option) {
   std::error_code ec;
@@ -99,6 +134,23 @@ inline void make_output_dir(const std::filesystem::path& dir, std::string_view o
   if (ec || !std::filesystem::is_directory(dir))
     throw ParameterError(fmt::format("{} = {}: cannot create the folder ({})", option, dir.string(),
                                      ec ? ec.message() : "a file of that name exists"));
+}
+
+// DIR/NAME, a folder inside a result folder; a symbolic link there is
+// refused (it would send the writes elsewhere).
+inline void make_subfolder(const std::filesystem::path& dir, std::string_view name, std::string_view option) {
+  const std::filesystem::path sub = dir / name;
+  if (std::filesystem::is_symlink(sub))
+    throw ParameterError(fmt::format("{} = {}: {} is a symbolic link; shakedem writes only into real folders there",
+                                     option, dir.string(), sub.filename().string()));
+  make_output_dir(sub, option);
+}
+
+// A result folder: make_output_dir, then this process's lock on it
+// (base/folder_lock.hpp): a second writer is refused naming the holder.
+inline void make_result_dir(const std::filesystem::path& dir, std::string_view option) {
+  make_output_dir(dir, option);
+  lock_folder(dir, option);
 }
 
 }  // namespace shakedem

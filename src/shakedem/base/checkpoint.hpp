@@ -18,6 +18,7 @@
 // ParameterError naming the file and what is wrong, never a crash.
 #pragma once
 
+#include <fmt/format.h>
 #include <zlib.h>
 
 #include <bit>
@@ -29,8 +30,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/base/error.hpp"
@@ -50,8 +49,7 @@ inline std::uint32_t crc32_of(std::string_view bytes, std::uint32_t crc = 0) {
   // zlib's crc32 takes a uInt length: feed it in pieces of at most 1 GiB.
   while (!bytes.empty()) {
     const std::size_t k = std::min<std::size_t>(bytes.size(), std::size_t{1} << 30);
-    crc = static_cast<std::uint32_t>(
-        ::crc32(crc, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(k)));
+    crc = static_cast<std::uint32_t>(::crc32(crc, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(k)));
     bytes.remove_prefix(k);
   }
   return crc;

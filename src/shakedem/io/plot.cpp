@@ -22,13 +22,14 @@ std::string arg(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) 
 void draw(const std::filesystem::path& dir, const std::string& script, const std::vector<std::string>& args,
           const std::vector<std::string>& outputs) {
   namespace fs = std::filesystem;
-  make_output_dir(dir / "plots", "--out");
+  make_subfolder(dir, "plots", "--out");
   write_file_atomically(dir / "plots" / script, plot_script(script));
-  auto clean = [&] {
+  auto clean = [&] {  // a link planted at a temporary name is removed, not followed
     std::error_code ec;
     for (const std::string& name : outputs)
       for (const char* ext : {".png", ".svg"}) fs::remove(dir / (name + ext + kTmpSuffix), ec);
   };
+  clean();
   try {
     run_gnuplot(dir, fmt::format("tmp_suffix='{}'", kTmpSuffix), fs::path("plots") / script, args);
   } catch (...) {

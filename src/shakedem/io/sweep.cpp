@@ -53,7 +53,7 @@ SweepOutcome run_sweep(const Scenario& scenario, const SweepPlan& plan, const st
     for (double a : plan.amplitudes_m)
       for (Protocol p : plan.protocols) points.push_back({n, a, p});
 
-  make_output_dir(plan.out, "--out");
+  make_result_dir(plan.out, "--out");
   const auto scenario_path = plan.out / "scenario.toml";
   const auto csv_path = plan.out / "onset.csv";
   const std::string fingerprint = scenario_fingerprint(scenario);

@@ -160,7 +160,7 @@ std::string pvd_collection(const std::vector<PvdEntry>& entries) {
 }
 
 VtkSeries::VtkSeries(std::filesystem::path dir, std::string name) : dir_(std::move(dir)), name_(std::move(name)) {
-  make_output_dir(dir_ / name_, "--out");
+  make_subfolder(dir_, name_, "--out");
 }
 
 void VtkSeries::add(const Frame& f) {
@@ -177,6 +177,44 @@ void VtkSeries::add(const Frame& f) {
   entries_.push_back({f.time_s, 0, grains});
   entries_.push_back({f.time_s, 1, walls});
   ++frames_;
+}
+
+void VtkSeries::save(CheckpointWriter& w) const {
+  w.put_int("vtk.frames", frames_);
+  w.put_int("vtk.have_box", have_box_);
+  w.put("vtk.box_m", std::vector<double>{box_.lo[0], box_.lo[1], box_.lo[2], box_.hi[0], box_.hi[1], box_.hi[2]});
+  std::vector<double> times;
+  std::vector<std::int64_t> parts;
+  std::string files;
+  for (const PvdEntry& e : entries_) {
+    times.push_back(e.time_s);
+    parts.push_back(e.part);
+    files += e.file;
+    files += '\n';
+  }
+  w.put("vtk.time_s", times);
+  w.put_int("vtk.part", parts);
+  w.put_text("vtk.file", files);
+}
+
+void VtkSeries::restore(const CheckpointReader& r) {
+  frames_ = static_cast<int>(r.i64("vtk.frames"));
+  have_box_ = r.i64("vtk.have_box") != 0;
+  const std::vector<double> b = r.f64s("vtk.box_m", 6);
+  box_ = {{b[0], b[1], b[2]}, {b[3], b[4], b[5]}};
+  const std::vector<double> times = r.f64s("vtk.time_s");
+  const std::vector<std::int64_t> parts = r.i64s("vtk.part", times.size());
+  const std::string files = r.text("vtk.file");
+  entries_.clear();
+  std::size_t at = 0;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const std::size_t end = files.find('\n', at);
+    if (end == std::string::npos) r.fail("record vtk.file has fewer names than vtk.time_s has times");
+    entries_.push_back({times[k], static_cast<int>(parts[k]), files.substr(at, end - at)});
+    at = end + 1;
+  }
+  if (frames_ < 0 || entries_.size() != 2 * static_cast<std::size_t>(frames_))
+    r.fail("records vtk.frames and vtk.time_s disagree");
 }
 
 void VtkSeries::finish() { write_file_atomically(pvd_path(), pvd_collection(entries_)); }

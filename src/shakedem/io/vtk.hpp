@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "shakedem/base/checkpoint.hpp"
 #include "shakedem/observe/frame.hpp"
 
 namespace shakedem {
@@ -49,6 +50,10 @@ class VtkSeries {
   void add(const Frame& f);
   void finish();
   int frames() const { return frames_; }
+  // The series so far, for a checkpoint (records vtk.*), and back: a resumed
+  // run adds its frames after these, with the same numbering and box.
+  void save(CheckpointWriter& w) const;
+  void restore(const CheckpointReader& r);
   std::filesystem::path pvd_path() const { return dir_ / (name_ + ".pvd"); }
 
  private:

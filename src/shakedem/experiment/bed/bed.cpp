@@ -215,6 +215,17 @@ template bool top_layer_airborne<3>(const Simulation<3>&, const std::vector<std:
 
 namespace {
 
+// A period as kPeriodValues doubles (the integers are exact), for checkpoints.
+constexpr std::size_t kPeriodValues = 10;
+void append_period(std::vector<double>& out, const BedPeriod& p) {
+  out.insert(out.end(), {static_cast<double>(p.period), p.t_start_s, p.t_end_s, p.envelope, p.com_height_m,
+                         p.expansion_m, p.temperature_m2_s2, p.airborne_fraction, p.contacts,
+                         static_cast<double>(p.samples)});
+}
+BedPeriod period_from(const double* v) {
+  return {static_cast<int>(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], static_cast<int>(v[9])};
+}
+
 template <int D>
 BedRunResult run_bed_in(const BedModel& m, const SettledBed& settled, const Drive& drive, double duration_s,
                         const BedRunOptions& opt) {
@@ -231,7 +242,9 @@ BedRunResult run_bed_in(const BedModel& m, const SettledBed& settled, const Driv
   add_container<D>(sim, m.bed, drive);
   add_grains<D>(sim, settled);
   BedRunResult res;
-  res.report = sim.initialize();
+  Checkpointer checkpoints(opt.checkpoints, m.sim.dt_s);
+  const CheckpointReader* from = checkpoints.resume();
+  res.report = from ? sim.resume(*from) : sim.initialize();
   res.settled_com_height_m = centre_of_mass_height(settled);
   const std::vector<std::size_t> top = top_layer(settled);
   std::vector<char> in_top(settled.size(), 0);
@@ -271,9 +284,34 @@ BedRunResult run_bed_in(const BedModel& m, const SettledBed& settled, const Driv
     res.periods.push_back(cur);
     if (opt.on_period) opt.on_period(cur);
   };
+  // The checkpoint's records of the periods: closed ones, and the one in progress.
+  auto save = [&](CheckpointWriter& w) {
+    std::vector<double> closed;
+    for (const BedPeriod& p : res.periods) append_period(closed, p);
+    w.put("bed.periods", closed);
+    std::vector<double> open;
+    append_period(open, cur);
+    w.put("bed.period_in_progress", open);
+    w.put("bed.sums", std::vector<double>{sum_z, sum_t, sum_c, static_cast<double>(airborne)});
+  };
   start_period(0);
-  if (frame_stride > 0 && opt.frame_sink) opt.frame_sink(capture_frame(sim));
-  const std::int64_t steps = sim.steps_for(duration_s);
+  if (from) {
+    res.periods = bed_periods_saved(*from);
+    cur = period_from(from->f64s("bed.period_in_progress", kPeriodValues).data());
+    const std::vector<double> sums = from->f64s("bed.sums", 4);
+    sum_z = sums[0];
+    sum_t = sums[1];
+    sum_c = sums[2];
+    airborne = static_cast<int>(sums[3]);
+    res.resumed_at_step = sim.step_count();
+    checkpoints.resumed_at(sim.step_count());
+  } else if (frame_stride > 0 && opt.frame_sink) {
+    opt.frame_sink(capture_frame(sim));
+  }
+  const std::int64_t total = sim.steps_for(duration_s);
+  if (total < sim.step_count())
+    parameter_fail("--duration", duration_s, "s", fmt::format("must be >= the checkpoint's time {:g} s", sim.time()));
+  const std::int64_t steps = total - sim.step_count();
   // Observed only at the steps that sample or write a frame (run_every).
   const std::int64_t every = frame_stride > 0 && opt.frame_sink ? std::gcd(stride, frame_stride) : stride;
   sim.run_every(steps, every, [&](const Simulation<D>& s) {
@@ -284,10 +322,7 @@ BedRunResult run_bed_in(const BedModel& m, const SettledBed& settled, const Driv
       const int p = static_cast<int>(std::floor(t / period));
       if (p != cur.period) {
         close_period();
-        if (opt.cancel && opt.cancel->load(std::memory_order_relaxed)) {
-          res.interrupted = true;
-          return false;
-        }
+        res.interrupted = opt.cancel && opt.cancel->load(std::memory_order_relaxed);
         start_period(p);
       }
       sum_z += centre_of_mass_height(s);
@@ -296,8 +331,12 @@ BedRunResult run_bed_in(const BedModel& m, const SettledBed& settled, const Driv
       airborne += top_layer_airborne(s, top, in_top) ? 1 : 0;
       ++cur.samples;
     }
-    return true;
+    if (res.interrupted || checkpoints.due(k)) checkpoints.write(s, save);
+    return !res.interrupted;
   });
+  // A checkpoint at the end holds the period in progress as the observer left it.
+  if (checkpoints.scheduled() && checkpoints.last_step() != sim.step_count()) checkpoints.write(sim, save);
+  res.checkpoints = checkpoints.written();
   // The last period counts only if the run covered it (the sample at its end belongs to the next).
   if (!res.interrupted && sim.time() >= cur.t_end_s - 0.5 * dt) close_period();
   res.steps = sim.step_count();
@@ -305,6 +344,14 @@ BedRunResult run_bed_in(const BedModel& m, const SettledBed& settled, const Driv
 }
 
 }  // namespace
+
+std::vector<BedPeriod> bed_periods_saved(const CheckpointReader& r) {
+  const std::vector<double> v = r.f64s("bed.periods");
+  if (v.size() % kPeriodValues != 0) r.fail("record bed.periods is not a whole number of periods");
+  std::vector<BedPeriod> out;
+  for (std::size_t k = 0; k < v.size(); k += kPeriodValues) out.push_back(period_from(v.data() + k));
+  return out;
+}
 
 BedRunResult run_bed(const BedModel& m, const SettledBed& settled, const Drive& drive, double duration_s,
                      const BedRunOptions& opt) {
@@ -326,6 +373,12 @@ BedRunResult write_bed_series(const BedModel& m, const SettledBed& settled, cons
   std::fputc('\n', f.get());
   auto user = opt.on_period;
   std::string line;
+  if (opt.checkpoints.resume)
+    for (const BedPeriod& p : bed_periods_saved(*opt.checkpoints.resume)) {
+      line = bed_csv_row(p);
+      line += '\n';
+      std::fputs(line.c_str(), f.get());
+    }
   opt.on_period = [&](const BedPeriod& p) {
     line = bed_csv_row(p);
     line += '\n';

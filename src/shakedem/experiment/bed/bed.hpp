@@ -20,6 +20,7 @@
 #include "shakedem/model/material.hpp"
 #include "shakedem/engine/simulation.hpp"
 #include "shakedem/observe/frame.hpp"
+#include "shakedem/experiment/checkpoints.hpp"
 #include "shakedem/experiment/column/onset.hpp"
 
 namespace shakedem {
@@ -188,12 +189,22 @@ struct BedRunOptions {
   std::function<void(const Frame&)> frame_sink;
   const std::atomic<bool>* cancel = nullptr;  // set -> the run stops after the period in progress is dropped
   bool report_restitution = true;          // StartupReport's restitution (theory; off in searches)
+  // Checkpoints (experiment/checkpoints.hpp): the periods so far and the one
+  // in progress go in with the Simulation's records; resumed, the run goes on
+  // from the checkpoint's step to duration_s (the total from t = 0), and the
+  // periods closed before it are in the result but not handed to on_period.
+  CheckpointPlan checkpoints{};
 };
+
+// The periods closed before a checkpoint's step (records bed.periods).
+std::vector<BedPeriod> bed_periods_saved(const CheckpointReader& r);
 
 struct BedRunResult {
   std::vector<BedPeriod> periods;
   std::int64_t steps = 0;
   bool interrupted = false;
+  std::int64_t resumed_at_step = 0;  // 0: from the start
+  int checkpoints = 0;               // written by this run
   StartupReport report{};
   double settled_com_height_m = 0;
   std::size_t top_layer_grains = 0;

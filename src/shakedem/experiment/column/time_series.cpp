@@ -21,27 +21,67 @@ constexpr auto kSeriesColumns =
 
 SeriesSummary write_time_series(const Scenario& sc, const Drive& drive, double duration_s,
                                 const std::filesystem::path& csv_path, const std::atomic<bool>* cancel,
-                                const std::vector<FrameRequest>& frames) {
+                                const std::vector<FrameRequest>& frames, const CheckpointPlan& ck) {
   require_positive("--duration", duration_s, "s");
   ColumnSpec spec = sc.model.column;
   spec.plate_drive = drive;
   Simulation<2> sim(sc.model.sim, {spec.material});
   build_column(sim, spec, column_equilibrium_overlaps(spec, sc.model.sim.gravity_m_s2));
   SeriesSummary sum;
-  sum.report = sim.initialize();
-  const auto steps = sim.steps_for(duration_s);  // refuses a run too long to count before a file is opened
+  Checkpointer checkpoints(ck, sc.model.sim.dt_s);
+  const CheckpointReader* from = checkpoints.resume();
+  sum.report = from ? sim.resume(*from) : sim.initialize();
+  const auto total = sim.steps_for(duration_s);  // refuses a run too long to count before a file is opened
+  if (total < sim.step_count())
+    parameter_fail("--duration", duration_s, "s",
+                   fmt::format("must be >= the checkpoint's time {:g} s", sim.time()));
+  const std::int64_t steps = total - sim.step_count();
 
   TempFile f = output_temp_file(csv_path, "--out");
   const auto every = std::max<std::int64_t>(1, std::llround(sc.output_interval_s / sim.dt()));
   const Sampler<2> sampler(sim, kSeriesColumns, every);
-  std::fputs(sampler.header().c_str(), f.get());
+  std::uint32_t crc = 0;  // of every byte written to f
+  std::int64_t bytes = 0;
+  auto put = [&](std::string_view text) {
+    if (std::fwrite(text.data(), 1, text.size(), f.get()) != text.size())
+      throw std::runtime_error(fmt::format("writing {} failed (disk full?)", csv_path.string()));
+    crc = crc32_of(text, crc);
+    bytes += static_cast<std::int64_t>(text.size());
+  };
+  if (from) {
+    // The rows up to the checkpoint, as they are in the table, checked.
+    sum.resumed_at_step = sim.step_count();
+    sum.rows = from->i64("column.rows");
+    const std::int64_t keep = from->i64("column.series_bytes");
+    const std::string old = read_prefix(csv_path, keep);
+    if (static_cast<std::int64_t>(old.size()) != keep || crc32_of(old) != from->i64("column.series_crc32"))
+      from->fail(fmt::format("{} does not hold the {} bytes of rows it had at the checkpoint", csv_path.string(), keep));
+    put(old);
+    const std::vector<double> sep = from->f64s("column.first_separation", 5);
+    sum.first_separation = {sep[0] != 0.0, sep[1], sep[2], sep[3], sep[4]};
+    checkpoints.resumed_at(sim.step_count());
+  } else {
+    put(sampler.header());
+  }
 
   std::string line;
   auto write_row = [&](const Simulation<2>& s) {
     line.clear();
     sampler.append_row(s, line);
-    std::fputs(line.c_str(), f.get());
+    put(line);
     ++sum.rows;
+  };
+  auto checkpoint = [&](const Simulation<2>& s) {
+    if (!checkpoints.active()) return;
+    f.publish();
+    checkpoints.write(s, [&](CheckpointWriter& w) {
+      w.put_int("column.rows", sum.rows);
+      w.put_int("column.series_bytes", bytes);
+      w.put_int("column.series_crc32", crc);
+      const Separation& p = sum.first_separation;
+      w.put("column.first_separation",
+            std::vector<double>{p.detached ? 1.0 : 0.0, p.time_s, p.frequency_hz, p.phase_rad, p.plate_acceleration_m_s2});
+    });
   };
   // Frame requests as step numbers: the step nearest to each time, and a stride.
   struct FrameSteps {
@@ -66,8 +106,10 @@ SeriesSummary write_time_series(const Scenario& sc, const Drive& drive, double d
     }
   };
 
-  write_row(sim);
-  emit_frames(sim);
+  if (!from) {
+    write_row(sim);
+    emit_frames(sim);
+  }
   sim.run(steps, [&](const Simulation<2>& s) {
     if (!sum.first_separation.detached) {
       if (top_overlap_m(s) < 0.0) {
@@ -84,12 +126,16 @@ SeriesSummary write_time_series(const Scenario& sc, const Drive& drive, double d
       write_row(s);
       if (cancel && cancel->load(std::memory_order_relaxed)) {
         sum.interrupted = true;
+        checkpoint(s);
         return false;
       }
     }
+    if (checkpoints.due(s.step_count())) checkpoint(s);
     return true;
   });
   sum.steps = sim.step_count();
+  if (checkpoints.scheduled() && checkpoints.last_step() != sim.step_count()) checkpoint(sim);
+  sum.checkpoints = checkpoints.written();
   f.commit();
   return sum;
 }

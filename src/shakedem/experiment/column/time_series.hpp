@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "shakedem/observe/frame.hpp"
+#include "shakedem/experiment/checkpoints.hpp"
 #include "shakedem/experiment/scenario.hpp"
 
 namespace shakedem {
@@ -24,6 +25,8 @@ namespace shakedem {
 struct SeriesSummary {
   std::int64_t rows = 0;
   std::int64_t steps = 0;
+  std::int64_t resumed_at_step = 0;  // 0: from the start
+  int checkpoints = 0;               // written by this run
   bool interrupted = false;
   Separation first_separation{};  // first time the top overlap went negative (the run goes on)
   StartupReport report{};
@@ -37,8 +40,15 @@ struct FrameRequest {
   std::function<void(const Frame&)> sink;
 };
 
+// With checkpoints (experiment/checkpoints.hpp) the table is renamed into
+// place at the first one and grows there, its rows up to the last checkpoint
+// safe on disk; the checkpoint holds their byte count and CRC-32, and the
+// first separation. Resumed (ck.resume), the run continues from the
+// checkpoint's step to duration_s (the total from t = 0) and the table from
+// the checkpoint's rows (the file's rows after them, written before a kill,
+// are dropped): the same bytes as a run that never stopped.
 SeriesSummary write_time_series(const Scenario& scenario, const Drive& drive, double duration_s,
                                 const std::filesystem::path& csv_path, const std::atomic<bool>* cancel,
-                                const std::vector<FrameRequest>& frames = {});
+                                const std::vector<FrameRequest>& frames = {}, const CheckpointPlan& ck = {});
 
 }  // namespace shakedem
