@@ -124,6 +124,26 @@ TEST(CliSweep, WritesCsvAndJsonAndReusesThem) {
   EXPECT_EQ(cli_test::read_file(dir / "two" / "onset.csv"), csv);
 }
 
+// Issue 21, row 1: a rerun with a smaller plan into a finished folder keeps
+// every finished row (those of the plan reused, the others left in the tables).
+TEST(CliSweep, ASmallerPlanKeepsEveryFinishedRow) {
+  ScratchDir dir;
+  const auto full = cli_test::run(sweep_args(dir / "f", "2"), dir.path());
+  ASSERT_EQ(full.code, 0) << full.err;
+  const auto before = data_rows(cli_test::read_file(dir / "f" / "onset.csv"));
+  ASSERT_EQ(before.size(), 8u);
+  const auto one = cli_test::run({"sweep", "--balls", "2", "--amplitudes", "1e-3", "--protocols", "paper",
+                                  "--tolerance", "0.5", "--fmin", "8", "--fmax", "20", "--dt", "2e-6", "--out",
+                                  (dir / "f").string()},
+                                 dir.path());
+  ASSERT_EQ(one.code, 0) << one.err;
+  EXPECT_NE(one.out.find("1 points (0 computed, 1 reused)"), std::string::npos) << one.out;
+  const auto after = data_rows(cli_test::read_file(dir / "f" / "onset.csv"));
+  ASSERT_EQ(after.size(), 8u) << cli_test::read_file(dir / "f" / "onset.csv");
+  for (const std::string& row : before) EXPECT_NE(std::find(after.begin(), after.end(), row), after.end()) << row;
+  EXPECT_EQ(cli_test::parse_json(cli_test::read_file(dir / "f" / "onset.json")).array().size(), 8u);
+}
+
 // Each point is an independent computation: one worker or three give the same rows.
 TEST(CliSweep, NumbersDoNotDependOnJobs) {
   ScratchDir dir;

@@ -58,6 +58,7 @@ SweepOutcome run_sweep(const Scenario& scenario, const SweepPlan& plan, const st
   const auto csv_path = plan.out / "onset.csv";
   const std::string fingerprint = scenario_fingerprint(scenario);
   std::vector<std::optional<OnsetRow>> done(points.size());
+  std::vector<OnsetRow> kept;  // finished rows of the folder outside this plan
   SweepOutcome outcome;
   if (std::filesystem::exists(csv_path)) {
     std::ifstream in(scenario_path);
@@ -76,9 +77,16 @@ SweepOutcome run_sweep(const Scenario& scenario, const SweepPlan& plan, const st
           "--out = {}: holds results of a different scenario ({} differs or is missing); choose another --out "
           "or remove the folder",
           plan.out.string(), scenario_path.string()));
-    for (const OnsetRow& row : read_onset_csv(csv_path))
-      for (std::size_t k = 0; k < points.size(); ++k)
-        if (!done[k] && points[k].matches(row.result)) done[k] = row, ++outcome.reused;
+    for (const OnsetRow& row : read_onset_csv(csv_path)) {
+      bool planned = false;
+      for (std::size_t k = 0; k < points.size() && !planned; ++k)
+        if (points[k].matches(row.result)) {
+          planned = true;
+          if (!done[k]) done[k] = row, ++outcome.reused;
+        }
+      // A finished point of an earlier, larger plan stays in the folder's tables.
+      if (!planned) kept.push_back(row);
+    }
   }
   write_file_atomically(scenario_path, fingerprint);
 
@@ -87,8 +95,10 @@ SweepOutcome run_sweep(const Scenario& scenario, const SweepPlan& plan, const st
     std::vector<OnsetRow> rows;
     for (const auto& d : done)
       if (d) rows.push_back(*d);
-    write_file_atomically(csv_path, onset_csv(rows));
-    write_file_atomically(plan.out / "onset.json", onset_json(rows));
+    std::vector<OnsetRow> all = rows;
+    all.insert(all.end(), kept.begin(), kept.end());
+    write_file_atomically(csv_path, onset_csv(all));
+    write_file_atomically(plan.out / "onset.json", onset_json(all));
     return rows;
   };
   {

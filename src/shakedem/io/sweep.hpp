@@ -28,7 +28,8 @@ struct SweepPlan {
 };
 
 struct SweepOutcome {
-  std::vector<OnsetRow> rows;  // every finished point, in plan order
+  std::vector<OnsetRow> rows;  // every finished point of the plan, in plan order (DIR/onset.csv also keeps
+                               // the finished rows of an earlier plan, after these)
   int computed = 0;            // points computed in this call
   int reused = 0;              // points read back from DIR/onset.csv
   bool cancelled = false;
