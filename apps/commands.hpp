@@ -63,7 +63,7 @@ struct BedOptions {
   int dimension = 2, grains = 0, threads = 1;
   double radius_m = 0, radius_max_m = 0, width_m = 0;
   std::string container;
-  std::uint64_t seed = 1;
+  std::int64_t seed = 1;  // signed: a negative --seed is refused, not wrapped to 2^64 - 1
   std::string cache_dir = "results/cache";
   double scan_step_hz = 0, airborne_threshold = 0, ramp_periods = 0, observe_periods = 0;
   double settle_energy = 0, settle_max_time_s = 0;

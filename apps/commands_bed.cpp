@@ -111,7 +111,10 @@ BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& /*so*/) con
       keyword_fail("--container", container, "must be one of box, cylinder");
     m.bed.container = container;
   }
-  if (given(o_seed)) m.bed.seed = seed;
+  if (given(o_seed)) {
+    if (seed < 0) parameter_fail("--seed", static_cast<double>(seed), "", "must be an integer >= 0");
+    m.bed.seed = static_cast<std::uint64_t>(seed);
+  }
   if (given(o_settle_energy))
     require_positive("--settle-energy", settle_energy, ""), m.bed.settle_energy_fraction = settle_energy;
   if (given(o_settle_max))

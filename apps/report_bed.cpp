@@ -2,6 +2,7 @@
 // the scenario used) and `shakedem plot DIR` for a bed folder (its figures
 // again from bed.csv or bed_onset.csv and scenario.toml, without simulating).
 #include "report_bed.hpp"
+#include "shakedem/base/parse.hpp"
 
 #include "report.hpp"
 
@@ -40,7 +41,7 @@ std::pair<double, double> onset_from_table(const fs::path& csv) {
       throw ParameterError(fmt::format("{}:{}: a row needs frequency_hz, gamma, fluidized", csv.string(), row));
     double gamma = 0;
     try {
-      gamma = std::stod(g);
+      gamma = parse_double(g);
     } catch (const std::exception&) {
       throw ParameterError(fmt::format("{}:{}: gamma = {}: not a number", csv.string(), row, g));
     }

@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     return 3;
   } catch (const ToolError& e) {
     fmt::print(stderr, "shakedem: {}\n", e.what());
-    return 4;
+    return g_interrupted.load() ? interrupted_code() : 4;  // Ctrl-C while drawing stops gnuplot too
   } catch (const Cancelled&) {
     fmt::print(stderr, "shakedem: interrupted\n");
     return interrupted_code();

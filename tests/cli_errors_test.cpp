@@ -3,7 +3,13 @@
 // NaN, fmin >= fmax, an unknown protocol, dt <= 0 and a dt too large for the
 // contact time, with exit code 2, one line on stderr naming the option or key,
 // nothing on stdout and no output folder or file.
+#include <signal.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -13,6 +19,7 @@
 namespace {
 
 using cli_test::ScratchDir;
+namespace fs = cli_test::fs;
 
 struct BadInput {
   std::string what;               // for messages
@@ -227,6 +234,91 @@ TEST(CliErrors, BoundedWork) {
     EXPECT_EQ(cli_test::count_lines(run.err), 1) << run.err;
     EXPECT_NE(run.err.find("at most 2^53"), std::string::npos) << run.err;
   }
+}
+
+}  // namespace
+
+namespace {
+
+// A small column run into `out` (0.01 s), for the tests below.
+cli_test::Result small_run(const ScratchDir& dir, const std::string& out, std::vector<std::string> extra = {}) {
+  std::vector<std::string> args{"run", "--balls", "2", "--amplitude", "1e-3", "--frequency", "20",
+                                "--duration", "0.01", "--no-figures", "--out", (dir / out).string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return cli_test::run(args, dir.path());
+}
+
+// Issue 21, row 7: a run.json whose vtk_pvd is not a plain .pvd file name in
+// the folder is refused by `plot`, so index.html never links it.
+TEST(CliErrors, RunSummaryLinksOnlyAFileOfItsFolder) {
+  ScratchDir dir;
+  ASSERT_EQ(small_run(dir, "r").code, 0);
+  const auto json = dir / "r" / "run.json";
+  std::string text = cli_test::read_file(json);
+  const std::size_t at = text.find("\"vtk_pvd\": \"\"");
+  ASSERT_NE(at, std::string::npos) << text;
+  cli_test::write_file(json, text.replace(at, 13, "\"vtk_pvd\": \"javascript:alert(10)\""));
+  cli_test::write_file(dir / "r" / "javascript:alert(10)", "");
+  const auto r = cli_test::run({"plot", (dir / "r").string()}, dir.path());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(cli_test::count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("vtk_pvd = \"javascript:alert(10)\": must be a file name"), std::string::npos) << r.err;
+  EXPECT_EQ(cli_test::read_file(dir / "r" / "index.html").find("javascript:"), std::string::npos);
+}
+
+// Issue 21, row 8: SHAKEDEM_GNUPLOT must be absolute or a name in PATH (a
+// relative path would run a program of the result folder); a gnuplot that
+// does not finish is stopped after SHAKEDEM_GNUPLOT_TIMEOUT (exit 4, tables
+// kept), or, interrupted, the command exits 130.
+TEST(CliErrors, GnuplotIsFoundSafelyAndStoppedInTime) {
+  ScratchDir dir;
+  ASSERT_EQ(small_run(dir, "r").code, 0);
+  const auto planted = dir / "r" / "gp";
+  cli_test::write_file(planted, "#!/bin/sh\ntouch ran\n");
+  fs::permissions(planted, fs::perms::owner_all);
+  ::setenv("SHAKEDEM_GNUPLOT", "./gp", 1);
+  const auto rel = cli_test::run({"plot", (dir / "r").string()}, dir.path());
+  EXPECT_EQ(rel.code, 2) << rel.err;
+  EXPECT_NE(rel.err.find("SHAKEDEM_GNUPLOT = ./gp: must be an absolute path"), std::string::npos) << rel.err;
+  EXPECT_FALSE(fs::exists(dir / "r" / "ran"));
+
+  const auto hang = dir / "hang.sh";
+  cli_test::write_file(hang, "#!/bin/sh\nexec sleep 30\n");
+  fs::permissions(hang, fs::perms::owner_all);
+  ::setenv("SHAKEDEM_GNUPLOT", hang.c_str(), 1);
+  ::setenv("SHAKEDEM_GNUPLOT_TIMEOUT", "0.5", 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto slow = cli_test::run({"plot", (dir / "r").string()}, dir.path());
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));
+  EXPECT_EQ(slow.code, 4) << slow.err;
+  EXPECT_NE(slow.err.find("did not finish"), std::string::npos) << slow.err;
+  EXPECT_TRUE(fs::exists(dir / "r" / "series.csv"));
+
+  ::setenv("SHAKEDEM_GNUPLOT_TIMEOUT", "1.5", 1);
+  const pid_t pid = cli_test::spawn({"plot", (dir / "r").string()}, dir / "o", dir / "e");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ::kill(pid, SIGINT);
+  EXPECT_EQ(cli_test::wait_for(pid), 130) << cli_test::read_file(dir / "e");
+  ::unsetenv("SHAKEDEM_GNUPLOT");
+  ::unsetenv("SHAKEDEM_GNUPLOT_TIMEOUT");
+}
+
+// Issue 21, rows 11 and 12: what shakedem writes it reads back (a subnormal
+// amplitude); a negative seed is refused, not wrapped to 2^64 - 1.
+TEST(CliErrors, EdgeNumbersReadBackAndNegativeSeedRefused) {
+  ScratchDir dir;
+  const auto tiny = cli_test::run({"run", "--balls", "2", "--amplitude", "1e-308", "--frequency", "20", "--duration",
+                                   "0.01", "--no-figures", "--out", (dir / "tiny").string()},
+                                  dir.path());
+  ASSERT_EQ(tiny.code, 0) << tiny.err;
+  const auto plot = cli_test::run({"plot", (dir / "tiny").string()}, dir.path());
+  EXPECT_NE(plot.code, 2) << plot.err;  // 0, or 4 without gnuplot: read back
+  EXPECT_EQ(cli_test::parse_json(cli_test::read_file(dir / "tiny" / "run.json"))["amplitude_m"].number(), 1e-308);
+  const auto seed = cli_test::run({"run", "--scenario", "bed", "--seed", "-1", "--duration", "0.01", "--out",
+                                   (dir / "bed").string()},
+                                  dir.path());
+  EXPECT_EQ(seed.code, 2) << seed.err;
+  EXPECT_NE(seed.err.find("--seed = -1: must be an integer >= 0"), std::string::npos) << seed.err;
 }
 
 }  // namespace

@@ -26,6 +26,19 @@ class SimulationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Text a user typed, for a message: printable ASCII as it is, every other
+// byte as \xNN, cut after 200 bytes (a message is one line, whatever the input).
+inline std::string escaped(std::string_view text) {
+  std::string out;
+  for (std::size_t k = 0; k < text.size() && k < 200; ++k) {
+    const auto c = static_cast<unsigned char>(text[k]);
+    if (c >= 0x20 && c < 0x7f) out += static_cast<char>(c);
+    else out += fmt::format("\\x{:02x}", c);
+  }
+  if (text.size() > 200) out += "...";
+  return out;
+}
+
 // "key = value unit: allowed". `unit` may be empty for dimensionless values.
 inline std::string parameter_message(std::string_view key, double value, std::string_view unit,
                                      std::string_view allowed) {
@@ -35,7 +48,7 @@ inline std::string parameter_message(std::string_view key, double value, std::st
 
 // Keyword-valued parameters: "normal = hertz_brilian: must be one of hertz_brilliantov, linear_dashpot".
 [[noreturn]] inline void keyword_fail(std::string_view key, std::string_view value, std::string_view allowed) {
-  throw ParameterError(fmt::format("{} = {}: {}", key, value, allowed));
+  throw ParameterError(fmt::format("{} = {}: {}", key, escaped(value), allowed));
 }
 
 [[noreturn]] inline void parameter_fail(std::string_view key, double value, std::string_view unit,

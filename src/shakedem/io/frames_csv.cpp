@@ -1,4 +1,5 @@
 #include "shakedem/io/frames_csv.hpp"
+#include "shakedem/base/parse.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -44,14 +45,14 @@ std::vector<FrameDigest> read_frames_csv(const std::filesystem::path& path) {
       if (out.empty() || out.back().frame != frame) {
         FrameDigest d;
         d.frame = frame;
-        d.time_s = std::stod(c[1]);
+        d.time_s = parse_double(c[1]);
         d.top_y_m = -INFINITY;
         out.push_back(d);
       }
       FrameDigest& d = out.back();
       ++d.grains;
       if (std::stoi(c[11]) == 0) ++d.in_flight;
-      d.top_y_m = std::max(d.top_y_m, std::stod(c[4]));
+      d.top_y_m = std::max(d.top_y_m, parse_double(c[4]));
     } catch (const std::exception& e) {
       throw ParameterError(fmt::format("{}:{}: unreadable row ({})", path.string(), lineno, e.what()));
     }

@@ -1,15 +1,21 @@
 #include "shakedem/io/gnuplot.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 
 #include <fmt/format.h>
+
+#include "shakedem/base/error.hpp"
 
 extern char** environ;
 
@@ -22,9 +28,11 @@ struct SpawnResult {
   int error = 0;  // errno when it did not start
   int status = -1;
   std::string output;  // stdout and stderr together
+  bool timed_out = false;
 };
 
-SpawnResult spawn_and_wait(const std::vector<std::string>& argv, const std::filesystem::path* workdir) {
+SpawnResult spawn_and_wait(const std::vector<std::string>& argv, const std::filesystem::path* workdir,
+                           double timeout_s) {
   SpawnResult r;
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) {
@@ -49,8 +57,20 @@ SpawnResult spawn_and_wait(const std::vector<std::string>& argv, const std::file
     r.error = rc;
     return r;
   }
+  // Its output until it closes the pipe, or the deadline: then it is killed.
   char buf[4096];
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   for (;;) {
+    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    pollfd p{fds[0], POLLIN, 0};
+    const int ready = left > 0 ? poll(&p, 1, static_cast<int>(std::min(left * 1000.0 + 1.0, 60000.0))) : 0;
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready == 0 && left <= 0) {
+      kill(pid, SIGKILL);
+      r.timed_out = true;
+      break;
+    }
+    if (ready <= 0) continue;
     const ssize_t k = read(fds[0], buf, sizeof buf);
     if (k > 0) r.output.append(buf, static_cast<std::size_t>(k));
     else if (k == 0 || errno != EINTR) break;
@@ -78,11 +98,29 @@ std::string missing_message() {
 
 std::string gnuplot_program() {
   const char* env = std::getenv("SHAKEDEM_GNUPLOT");
-  return env && *env ? env : "gnuplot";
+  if (!env || !*env) return "gnuplot";
+  const std::string p(env);
+  if (p.find('/') != std::string::npos && p.front() != '/')
+    throw ParameterError(fmt::format(
+        "SHAKEDEM_GNUPLOT = {}: must be an absolute path or a program name found in PATH (a relative path would "
+        "be looked up in the result folder)",
+        escaped(p)));
+  return p;
+}
+
+double gnuplot_timeout_s() {
+  const char* env = std::getenv("SHAKEDEM_GNUPLOT_TIMEOUT");
+  if (!env || !*env) return 120.0;
+  char* end = nullptr;
+  const double t = std::strtod(env, &end);
+  if (*end != '\0' || !(t > 0.0 && t <= 86400.0))
+    throw ParameterError(fmt::format("SHAKEDEM_GNUPLOT_TIMEOUT = {}: must be a number of seconds in (0, 86400]",
+                                     escaped(env)));
+  return t;
 }
 
 bool gnuplot_available() {
-  const SpawnResult r = spawn_and_wait({gnuplot_program(), "--version"}, nullptr);
+  const SpawnResult r = spawn_and_wait({gnuplot_program(), "--version"}, nullptr, gnuplot_timeout_s());
   return r.started && WIFEXITED(r.status) && WEXITSTATUS(r.status) == 0;
 }
 
@@ -93,7 +131,11 @@ void run_gnuplot(const std::filesystem::path& workdir, const std::string& prelud
   argv.push_back("-c");
   argv.push_back(script.string());
   argv.insert(argv.end(), args.begin(), args.end());
-  const SpawnResult r = spawn_and_wait(argv, &workdir);
+  const double timeout = gnuplot_timeout_s();
+  const SpawnResult r = spawn_and_wait(argv, &workdir, timeout);
+  if (r.timed_out)
+    throw ToolError(fmt::format("gnuplot ({}) did not finish {} in {:g} s and was stopped (SHAKEDEM_GNUPLOT_TIMEOUT)",
+                                gnuplot_program(), script.string(), timeout));
   if (!r.started) {
     if (r.error == ENOENT) throw ToolError(missing_message());
     throw ToolError(fmt::format("cannot start gnuplot ({}): {}", gnuplot_program(), std::strerror(r.error)));

@@ -3,7 +3,11 @@
 // child only, and file names never enter gnuplot's command language (the
 // scripts read fixed names relative to that folder; values arrive as ARG1..).
 //
-// The program is `gnuplot` on PATH, or $SHAKEDEM_GNUPLOT if set.
+// The program is `gnuplot` on PATH, or $SHAKEDEM_GNUPLOT if set: an absolute
+// path or a name looked up in PATH (a relative path would be resolved in the
+// result folder, where gnuplot runs: refused, exit 2). A gnuplot that has not
+// finished after $SHAKEDEM_GNUPLOT_TIMEOUT seconds (default 120) is killed
+// and the figures are reported as not drawn (exit 4; the tables are kept).
 #pragma once
 
 #include <filesystem>
@@ -19,8 +23,11 @@ class ToolError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The gnuplot program name or path used.
+// The gnuplot program name or path used; a ParameterError for a relative
+// SHAKEDEM_GNUPLOT.
 std::string gnuplot_program();
+// The longest a gnuplot run may take [s].
+double gnuplot_timeout_s();
 // True if gnuplot starts (`gnuplot --version` succeeds).
 bool gnuplot_available();
 

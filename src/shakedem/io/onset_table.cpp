@@ -1,4 +1,5 @@
 #include "shakedem/io/onset_table.hpp"
+#include "shakedem/base/parse.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -30,7 +31,7 @@ std::vector<std::string> split_csv(const std::string& line) {
   return cells;
 }
 
-double parse_num(const std::string& s) { return s.empty() ? kNaN : std::stod(s); }
+double parse_num(const std::string& s) { return s.empty() ? kNaN : parse_double(s); }
 
 // The table's columns, in order: the CSV header and rows and the JSON objects all come from this list
 // (read_onset_csv reads them back by position).

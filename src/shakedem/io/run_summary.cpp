@@ -1,4 +1,8 @@
 #include "shakedem/io/run_summary.hpp"
+#include "shakedem/base/parse.hpp"
+
+#include <algorithm>
+#include <cctype>
 
 #include <chrono>
 #include <cmath>
@@ -34,7 +38,7 @@ struct Fields {
     const std::string* v = find(key);
     if (!v || v->empty()) return kNaN;
     try {
-      return std::stod(*v);
+      return parse_double(*v);
     } catch (const std::exception&) {
       throw ParameterError(fmt::format("{}: {} = {}: must be a number", source, key, *v));
     }
@@ -171,6 +175,16 @@ RunSummary read_run_summary(const std::filesystem::path& path) {
   r.date_utc = f.str("date_utc");
   r.version = f.str("version");
   if (r.balls < 1) throw ParameterError(fmt::format("{}: balls missing or < 1: not a run summary", path.string()));
+  // The ParaView collection is linked from index.html: a plain file name in
+  // the folder, nothing a browser would run or leave the folder for.
+  const bool plain = !r.vtk_pvd.empty() && r.vtk_pvd.ends_with(".pvd") && r.vtk_pvd.front() != '.' &&
+                     std::all_of(r.vtk_pvd.begin(), r.vtk_pvd.end(), [](char c) {
+                       return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+                     });
+  if (!r.vtk_pvd.empty() && !plain)
+    throw ParameterError(fmt::format("{}: vtk_pvd = \"{}\": must be a file name in the folder ending in .pvd "
+                                     "(letters, digits, . _ -)",
+                                     path.string(), escaped(r.vtk_pvd)));
   return r;
 }
 
@@ -234,7 +248,7 @@ SeriesDigest read_series_digest(const std::filesystem::path& path) {
     cells.clear();
     std::stringstream ss(line);
     try {
-      for (std::string c; std::getline(ss, c, ',');) cells.push_back(std::stod(c));
+      for (std::string c; std::getline(ss, c, ',');) cells.push_back(parse_double(c));
     } catch (const std::exception&) {
       throw ParameterError(fmt::format("{}:{}: unreadable row", path.string(), lineno));
     }
