@@ -322,3 +322,23 @@ TEST(CliErrors, EdgeNumbersReadBackAndNegativeSeedRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+// Issue 21, row 4: a dissipation that would need more than 10^9 steps for
+// one collision, and a scenario file that never ends, are refused at once.
+TEST(CliErrors, BoundedInputs) {
+  ScratchDir dir;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto collide = cli_test::run({"collide", "--dissipation", "16"}, dir.path());
+  EXPECT_EQ(collide.code, 2) << collide.err;
+  EXPECT_EQ(cli_test::count_lines(collide.err), 1) << collide.err;
+  EXPECT_NE(collide.err.find("--dissipation ([contact] dissipation_s) = 16 s"), std::string::npos) << collide.err;
+  const auto zero = cli_test::run({"run", "/dev/zero", "--out", (dir / "z").string()}, dir.path());
+  EXPECT_EQ(zero.code, 2) << zero.err;
+  EXPECT_NE(zero.err.find("scenario = /dev/zero: longer than 1048576 bytes"), std::string::npos) << zero.err;
+  EXPECT_FALSE(fs::exists(dir / "z"));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(30));
+}
+
+}  // namespace

@@ -201,6 +201,11 @@ TEST(OnsetTable, ReadRefusesOtherFiles) {
   EXPECT_EQ(error_of(header + "\n" + good + "\n" + "2,0.001,rmp" + good.substr(good.find(",ramp") + 5) + "\n")
                 .rfind(path + ":3:", 0),
             0u);
+  // Issue 21, row 12: a row cut inside its quoted note is not a finished point.
+  const std::string cut = good.substr(0, good.rfind(',') + 1) + "\"cut, inside the note";
+  EXPECT_NE(error_of(header + "\n" + good + "\n" + cut + "\n").find(path + ":3: unreadable row (a quoted cell is not closed"),
+            std::string::npos)
+      << error_of(header + "\n" + good + "\n" + cut + "\n");
   EXPECT_EQ(error_of(header + "\n" + good + "\n").find("(no"), 0u);  // a good file is read
   try {
     (void)shakedem::read_onset_csv(dir / "missing.csv");

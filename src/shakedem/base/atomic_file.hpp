@@ -127,6 +127,24 @@ inline std::string read_prefix(const std::filesystem::path& path, std::int64_t m
   return out;
 }
 
+// A whole input file the user named with `what` (an option or key): a
+// ParameterError if it is missing, a folder, unreadable, or longer than
+// max_bytes (a device such as /dev/zero is refused instead of read for ever).
+inline std::string read_input_file(const std::filesystem::path& path, std::string_view what,
+                                   std::int64_t max_bytes) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec) || !std::filesystem::exists(path, ec))
+    throw ParameterError(fmt::format("{} = {}: cannot read the file (missing or not a file)", what, path.string()));
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw ParameterError(fmt::format("{} = {}: cannot read the file (missing or not a file)", what, path.string()));
+  std::fclose(f);
+  std::string text = read_prefix(path, max_bytes + 1);
+  if (static_cast<std::int64_t>(text.size()) > max_bytes)
+    throw ParameterError(fmt::format("{} = {}: longer than {} bytes, the most such a file may have", what,
+                                     path.string(), max_bytes));
+  return text;
+}
+
 // Creates DIR (and parents); a ParameterError naming the option if impossible.
 inline void make_output_dir(const std::filesystem::path& dir, std::string_view option) {
   std::error_code ec;

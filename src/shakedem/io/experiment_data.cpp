@@ -1,5 +1,7 @@
 #include "shakedem/io/experiment_data.hpp"
 
+#include "shakedem/base/atomic_file.hpp"
+
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -116,12 +118,7 @@ ExperimentData parse_experiment_csv(const std::string& text, const std::string& 
 }
 
 ExperimentData read_experiment_csv(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in || std::filesystem::is_directory(path))
-    throw ParameterError(fmt::format("--experiment = {}: cannot read the file (missing or not a file)", path.string()));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_experiment_csv(text.str(), path.string());
+  return parse_experiment_csv(read_input_file(path, "--experiment", 16 << 20), path.string());
 }
 
 std::string experiment_csv(const ExperimentData& data) {

@@ -28,6 +28,7 @@ std::vector<std::string> split_csv(const std::string& line) {
       cells.back() += c;
     }
   }
+  if (quoted) throw std::invalid_argument("a quoted cell is not closed: the row is cut short");
   return cells;
 }
 
@@ -90,8 +91,8 @@ std::vector<OnsetRow> read_onset_csv(const std::filesystem::path& path) {
   while (std::getline(in, line)) {
     ++lineno;
     if (line.empty()) continue;
-    const auto c = split_csv(line);
     try {
+      const auto c = split_csv(line);
       if (c.size() != 16) throw std::invalid_argument("wrong number of columns");
       OnsetRow row;
       OnsetResult& r = row.result;

@@ -1,5 +1,7 @@
 #include "shakedem/io/scenario.hpp"
 
+#include "shakedem/base/atomic_file.hpp"
+
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -484,12 +486,7 @@ void use_experiment_defaults(Scenario& s) {
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in || std::filesystem::is_directory(path))
-    throw ParameterError(fmt::format("scenario = {}: cannot read the file (missing or not a file)", path.string()));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scenario(text.str(), path.string());
+  return parse_scenario(read_input_file(path, "scenario", kMaxScenarioBytes), path.string());
 }
 
 namespace {

@@ -29,6 +29,8 @@ void use_experiment_defaults(Scenario& s);
 // Reads a TOML scenario on top of the defaults. Throws ParameterError for a
 // missing file, broken TOML (with line and column), a wrong type, an unknown
 // section or key, or an invalid value.
+// A scenario is a small TOML file: at most this many bytes [B].
+inline constexpr std::int64_t kMaxScenarioBytes = 1 << 20;
 Scenario load_scenario(const std::filesystem::path& path);
 Scenario parse_scenario(std::string_view toml_text, const std::string& source_name);
 

@@ -93,7 +93,15 @@ CollisionResult simulate_collision(const CollisionSpec& spec) {
   res.dt_s = opt.dt_s;
   double prev = end_indicator(sim);  // 0 at t = 0: the grains just touch
   double t_end = -1.0;
-  const long max_steps = static_cast<long>(50.0 * tc_guess / opt.dt_s) + 1000;
+  // 50 contact times, and never more than kMaxCollisionSteps: a dissipation so
+  // strong that dt must be a tiny fraction of the contact time is refused.
+  const double steps_needed = 50.0 * tc_guess / opt.dt_s + 1000.0;
+  if (!(steps_needed <= kMaxCollisionSteps))
+    throw ParameterError(fmt::format(
+        "--dissipation ([contact] dissipation_s) = {:g} s: the damping time m_eff / c = {:.3g} s needs dt = {:.3g} s, {:.3g} steps "
+        "for 50 contact times of {:.3g} s; at most {:g} steps are allowed (a smaller dissipation, or dt_s)",
+        spec.contact.dissipation_s, damping_time, opt.dt_s, steps_needed, tc_guess, kMaxCollisionSteps));
+  const long max_steps = static_cast<long>(steps_needed);
   sim.run(max_steps, [&](const Simulation<2>& s) {
     res.max_overlap_m = std::max(res.max_overlap_m, s.overlap(0, 1));
     const double g = end_indicator(s);

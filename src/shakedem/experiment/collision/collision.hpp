@@ -37,6 +37,8 @@ struct CollisionResult {
   long steps = 0;
 };
 
+// The most steps one collision may take (a ParameterError beyond).
+inline constexpr double kMaxCollisionSteps = 1e9;
 CollisionResult simulate_collision(const CollisionSpec& spec);
 
 // Two equal grains of radius R [m]: rho with R_eff = R / 2, m_eff = m / 2.
