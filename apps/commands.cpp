@@ -169,7 +169,12 @@ Scenario ScenarioOptions::load(bool column_range, bool bed) const {
   try {
     (void)check_column(s.model);
   } catch (const ParameterError& e) {
-    throw ParameterError(std::string(given(o_dt) ? "--dt: " : "integrator.dt_s: ") + e.what());
+    // Name what the user typed: the dt checks' messages by --dt or the key,
+    // the column's size by --balls; the others as they are.
+    const std::string m = e.what();
+    if (m.starts_with("dt_s")) throw ParameterError(std::string(given(o_dt) ? "--dt: " : "integrator.dt_s: ") + m);
+    if (m.starts_with("balls = ")) throw ParameterError((given(o_balls) ? "--balls" : "grains.count") + m.substr(5));
+    throw;
   }
   return s;
 }

@@ -342,3 +342,37 @@ TEST(CliErrors, BoundedInputs) {
 }
 
 }  // namespace
+
+namespace {
+
+// Issue 21, row 9: sizes no machine holds are refused before anything is
+// allocated; a broken escape in run.json is bad input, not an internal error.
+TEST(CliErrors, HugeSizesAndBrokenEscapes) {
+  ScratchDir dir;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto column = cli_test::run({"run", "--balls", "1000000000", "--amplitude", "1e-3", "--frequency", "20",
+                                     "--duration", "0.01", "--out", (dir / "big").string()},
+                                    dir.path());
+  EXPECT_EQ(column.code, 2) << column.err;
+  EXPECT_NE(column.err.find("--balls = 1e+09: must be an integer in [1, 100000]"), std::string::npos) << column.err;
+  const auto bed = cli_test::run({"run", "--scenario", "bed", "--grains", "2000000000", "--duration", "0.01", "--out",
+                                  (dir / "big").string()},
+                                 dir.path());
+  EXPECT_EQ(bed.code, 2) << bed.err;
+  EXPECT_NE(bed.err.find("bed.grains = 2e+09: must be an integer in [1, 10000000]"), std::string::npos) << bed.err;
+  EXPECT_FALSE(fs::exists(dir / "big"));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(20));
+
+  ASSERT_EQ(small_run(dir, "r").code, 0);
+  std::string json = cli_test::read_file(dir / "r" / "run.json");
+  const std::size_t at = json.find("\"ramp\"");
+  ASSERT_NE(at, std::string::npos) << json;
+  cli_test::write_file(dir / "r" / "run.json", json.replace(at, 6, "\"\\uZZZZ\""));
+  const auto r = cli_test::run({"plot", (dir / "r").string()}, dir.path());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(cli_test::count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("needs four hex digits"), std::string::npos) << r.err;
+  EXPECT_EQ(cli_test::temporary_files(dir / "r"), 0);
+}
+
+}  // namespace

@@ -77,11 +77,23 @@ std::map<std::string, std::string> parse_flat_json(const std::string& text, cons
         switch (e) {
           case 'n': c = '\n'; break;
           case 't': c = '\t'; break;
-          case 'u':
-            if (k + 4 > text.size()) fail("broken escape");
-            c = static_cast<char>(std::stoi(text.substr(k, 4), nullptr, 16));
-            k += 4;
+          case 'u': {  // four hex digits; the code point as UTF-8
+            unsigned cp = 0;
+            for (int d = 0; d < 4; ++d, ++k) {
+              const char h = k < text.size() ? text[k] : '\0';
+              if (!std::isxdigit(static_cast<unsigned char>(h))) fail("a \\u escape needs four hex digits");
+              cp = cp * 16 + static_cast<unsigned>(std::isdigit(static_cast<unsigned char>(h)) ? h - '0'
+                                                                                               : (h | 0x20) - 'a' + 10);
+            }
+            if (cp >= 0x80) {
+              if (cp >= 0x800) s += static_cast<char>(0xe0 | (cp >> 12)), s += static_cast<char>(0x80 | ((cp >> 6) & 0x3f));
+              else s += static_cast<char>(0xc0 | (cp >> 6));
+              c = static_cast<char>(0x80 | (cp & 0x3f));
+            } else {
+              c = static_cast<char>(cp);
+            }
             break;
+          }
           default: c = e;
         }
       }

@@ -36,7 +36,9 @@ double mean_radius(const SettledBed& s) {
 
 void validate(const BedSpec& b) {
   check_dimension(b.dimension);
-  if (b.grains < 1) parameter_fail("bed.grains", b.grains, "", "must be an integer >= 1");
+  if (b.grains < 1 || b.grains > kMaxBedGrains)
+    parameter_fail("bed.grains", b.grains, "",
+                   fmt::format("must be an integer in [1, {}] (a bound on memory: ~0.4 kB per grain)", kMaxBedGrains));
   require_positive("bed.radius_m", b.radius_m, "m");
   require_positive("bed.radius_max_m", b.radius_max_m, "m");
   if (b.radius_max_m < b.radius_m)

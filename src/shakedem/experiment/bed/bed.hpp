@@ -30,6 +30,9 @@ namespace shakedem {
 // pour / compaction / relax / check.)
 inline constexpr int kBedCacheFormat = 6;
 
+// The largest bed one process takes (10^7 grains: some GB; see docs for beyond).
+inline constexpr int kMaxBedGrains = 10000000;
+
 struct BedSpec {
   int dimension = 2;               // 2: discs in the x-y plane (y up); 3: spheres (z up)
   int grains = 100;                // N

@@ -15,6 +15,9 @@
 
 namespace shakedem {
 
+// The tallest column (a bound on memory and work; the paper's has 20).
+inline constexpr int kMaxColumnBalls = 100000;
+
 struct ColumnSpec {
   int balls = 2;
   double radius_m = 12.5e-3;
@@ -27,7 +30,8 @@ struct ColumnSpec {
 };
 
 inline void validate(const ColumnSpec& c) {
-  if (c.balls < 1) parameter_fail("balls", c.balls, "", "must be an integer >= 1");
+  if (c.balls < 1 || c.balls > kMaxColumnBalls)
+    parameter_fail("balls", c.balls, "", fmt::format("must be an integer in [1, {}]", kMaxColumnBalls));
   require_positive("radius_m", c.radius_m, "m");
   c.material.validate();
   require_finite("plate_height_m", c.plate_height_m, "m");
