@@ -361,7 +361,13 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
   // Everything this run uses, rereadable: `shakedem run DIR/scenario.toml --out DIR2` runs it again.
   Scenario used = bed_scenario_used(s, m, o);
   used.bed_run.frequency_hz = f;
-  write_file_atomically(dir / "scenario.toml", to_toml(used));
+  // scenario.toml with the tables (first checkpoint or the end): a run that
+  // fails leaves the folder's earlier run as it was.
+  bool scenario_written = false;
+  const auto write_scenario = [&] {
+    if (!scenario_written) write_file_atomically(dir / "scenario.toml", to_toml(used));
+    scenario_written = true;
+  };
   const SettledBed b = settled_bed_logged(m, &interrupted_);
   std::optional<VtkSeries> vtk;
   BedRunOptions ro;
@@ -385,6 +391,7 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
     ro.frame_sink = [&](const Frame& f) { vtk->add(f); };
   }
   plan.add_records = [&](CheckpointWriter& w) {
+    write_scenario();
     put_run_records(w, kExperimentBed, used, plan.interval_s);
     w.put("run.vtk_interval_s", vtk_interval);
     if (vtk) vtk->save(w);
@@ -393,6 +400,7 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
   const auto t0 = std::chrono::steady_clock::now();
   const BedRunResult r = write_bed_series(m, b, pr.drive, duration, dir / "bed.csv", ro);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_scenario();
   if (vtk) vtk->finish();
   if (plan.interval_s == 0.0 && !r.interrupted) {
     std::error_code ec;  // a finished run without a schedule keeps no checkpoint (it would be stale)

@@ -31,7 +31,13 @@ ColumnRun run_column(const Scenario& s, double frequency_hz, const std::filesyst
                      const std::atomic<bool>* interrupted, CheckpointPlan ck) {
   const ProtocolRun pr = protocol_run(s.onset, s.amplitude_m, frequency_hz);
   make_result_dir(dir, "--out");
-  write_file_atomically(dir / "scenario.toml", to_toml(s));
+  // scenario.toml with the tables: at the first checkpoint or at the end, so
+  // that a run that fails leaves the folder's earlier run as it was.
+  bool scenario_written = false;
+  const auto write_scenario = [&] {
+    if (!scenario_written) write_file_atomically(dir / "scenario.toml", to_toml(s));
+    scenario_written = true;
+  };
   std::string frames_text = std::string(kFramesCsvHeader) + "\n";
   int frame_count = 0;
   std::vector<FrameRequest> requests;
@@ -48,6 +54,7 @@ ColumnRun run_column(const Scenario& s, double frequency_hz, const std::filesyst
     if (vtk) vtk->restore(*ck.resume);
   }
   ck.add_records = [&, user = ck.add_records](CheckpointWriter& w) {
+    write_scenario();
     put_run_records(w, kExperimentColumn, s, ck.interval_s);
     w.put("run.frequency_hz", frequency_hz);
     w.put("run.snapshots_s", snapshots_s);
@@ -61,6 +68,7 @@ ColumnRun run_column(const Scenario& s, double frequency_hz, const std::filesyst
   ColumnRun out;
   out.series = write_time_series(s, pr.drive, s.onset.duration_s, dir / "series.csv", interrupted, requests, ck);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_scenario();
   if (!snapshots_s.empty()) write_file_atomically(dir / "frames.csv", frames_text);
   if (vtk) vtk->finish();
   if (ck.active() && ck.interval_s == 0.0 && !out.series.interrupted) {

@@ -125,4 +125,26 @@ TEST(CliFolders, NoLinkInsideAFolderIsFollowed) {
   EXPECT_TRUE(fs::is_empty(dir / "elsewhere"));
 }
 
+// Issue 21, row 10: a run that fails leaves the folder's earlier run as it
+// was (scenario.toml is written with the tables, not before the run).
+TEST(CliFolders, AFailedRunLeavesTheEarlierRunAsItWas) {
+  ScratchDir dir;
+  const fs::path out = dir / "mix";
+  ASSERT_EQ(cli_test::run({"run", "--balls", "2", "--amplitude", "1e-3", "--frequency", "20", "--duration", "0.01",
+                           "--no-figures", "--out", out.string()},
+                          dir.path())
+                .code,
+            0);
+  std::vector<std::string> before;
+  for (const char* f : {"scenario.toml", "series.csv", "frames.csv", "run.json"}) before.push_back(read_file(out / f));
+  const auto bad = cli_test::run({"run", "--balls", "7", "--amplitude", "1e308", "--frequency", "20", "--duration",
+                                  "0.01", "--no-figures", "--out", out.string()},
+                                 dir.path());
+  EXPECT_EQ(bad.code, 3) << bad.err;
+  std::size_t k = 0;
+  for (const char* f : {"scenario.toml", "series.csv", "frames.csv", "run.json"})
+    EXPECT_TRUE(read_file(out / f) == before[k++]) << f << " changed";
+  EXPECT_EQ(cli_test::temporary_files(out), 0);
+}
+
 }  // namespace
