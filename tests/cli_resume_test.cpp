@@ -93,7 +93,12 @@ void interrupt_then_resume(int sig, int code) {
   const pid_t pid =
       cli_test::spawn(with(kColumn, {"--duration", "60", "--out", cut.string()}), dir / "stdout", dir / "stderr");
   ASSERT_GT(pid, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  // Once it holds its folder its handlers are installed; then let it step a while.
+  const auto t0 = std::chrono::steady_clock::now();
+  while (read_file(cut / ".shakedem.lock").find("pid") == std::string::npos &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(::kill(pid, sig), 0);
   EXPECT_EQ(cli_test::wait_for(pid), code) << read_file(dir / "stderr");
   ASSERT_TRUE(fs::exists(cut / "checkpoint")) << read_file(dir / "stderr");
@@ -116,7 +121,8 @@ void interrupt_then_resume(int sig, int code) {
 TEST(CliResume, SigtermWritesACheckpointAndExits143) { interrupt_then_resume(SIGTERM, 143); }
 TEST(CliResume, SigintWritesACheckpointAndExits130) { interrupt_then_resume(SIGINT, 130); }
 
-TEST(CliResume, BedIn3DSplitAndResumedEqualsOneRunAcrossThreadCounts) {
+// Slow (settles a 3D bed: 5 s in Release): left out of the sanitizer run.
+TEST(SlowCliResume, BedIn3DSplitAndResumedEqualsOneRunAcrossThreadCounts) {
   ScratchDir dir;
   const std::vector<std::string> bed{"run",
                                      "--scenario",
