@@ -63,6 +63,20 @@ TEST(CheckpointFile, RefusesDamageNamingWhat) {
   std::string v = sample_bytes();
   v[shakedem::kCheckpointMagic.size()] = 9;  // format 9
   EXPECT_NE(failure_of(v).find("format 9"), std::string::npos) << failure_of(v);
+  // Forged with a valid checksum: more records than there are, or a count past the end.
+  const auto resealed = [](std::string b) {
+    b.resize(b.size() - 4);
+    const std::uint32_t crc = shakedem::crc32_of(b);
+    b.append(reinterpret_cast<const char*>(&crc), 4);
+    return b;
+  };
+  std::string more = sample_bytes();
+  more[shakedem::kCheckpointMagic.size() + 4] = 9;  // 9 records
+  EXPECT_NE(failure_of(resealed(more)).find("cut short"), std::string::npos) << failure_of(resealed(more));
+  std::string huge = sample_bytes();
+  const std::size_t count_at = shakedem::kCheckpointMagic.size() + 12 + 4 + 6 + 1;  // "values": its element count
+  huge[count_at + 7] = 0x20;                                                        // 2^61 + 4 elements
+  EXPECT_NE(failure_of(resealed(huge)).find("runs past the end"), std::string::npos) << failure_of(resealed(huge));
   const CheckpointReader r(sample_bytes(), "test");
   EXPECT_THROW((void)r.f64s("values", 5), ParameterError);
   EXPECT_THROW((void)r.i64("values"), ParameterError);

@@ -157,7 +157,7 @@ class CheckpointReader {
   }
   template <class T>
   T take(std::size_t& at, std::string_view what) const {
-    if (bytes_.size() - at < sizeof(T)) fail(fmt::format("cut short in {}", what));
+    if (at > end_ || end_ - at < sizeof(T)) fail(fmt::format("cut short in {}", what));
     T x;
     std::memcpy(&x, bytes_.data() + at, sizeof(T));
     at += sizeof(T);
@@ -167,6 +167,7 @@ class CheckpointReader {
     if (bytes_.size() < kCheckpointMagic.size() + 16 || bytes_.compare(0, kCheckpointMagic.size(), kCheckpointMagic))
       fail("not a shakedem checkpoint");
     const std::size_t body_end = bytes_.size() - 4;
+    end_ = body_end;  // every read stays before the checksum: at <= body_end throughout
     std::uint32_t stored;
     std::memcpy(&stored, bytes_.data() + body_end, 4);
     std::size_t at = kCheckpointMagic.size();
@@ -192,6 +193,7 @@ class CheckpointReader {
     if (at != body_end) fail("bytes after the last record");
   }
   std::string bytes_, origin_;
+  std::size_t end_ = 0;  // the records end here (the checksum follows)
   std::map<std::string, Entry, std::less<>> index_;
 };
 
