@@ -108,10 +108,14 @@ target_link_libraries(shakedem_io PUBLIC shakedem_experiment PRIVATE tomlplusplu
 add_library(shakedem INTERFACE)
 target_link_libraries(shakedem INTERFACE shakedem_io)
 
-add_executable(shakedem_cli apps/shakedem.cpp apps/commands.cpp apps/commands_run.cpp apps/commands_bed.cpp
-                            apps/commands_collision.cpp apps/report.cpp apps/report_bed.cpp apps/report_collision.cpp)
+# apps: the subcommands (a library, for the program and the command-line fuzz target).
+add_library(shakedem_apps STATIC apps/entry.cpp apps/commands.cpp apps/commands_run.cpp apps/commands_bed.cpp
+                                 apps/commands_collision.cpp apps/report.cpp apps/report_bed.cpp
+                                 apps/report_collision.cpp)
+target_link_libraries(shakedem_apps PUBLIC shakedem CLI11::CLI11 PRIVATE shakedem_warnings)
+add_executable(shakedem_cli apps/shakedem.cpp)
 set_target_properties(shakedem_cli PROPERTIES OUTPUT_NAME shakedem)
-target_link_libraries(shakedem_cli PRIVATE shakedem CLI11::CLI11 shakedem_warnings)
+target_link_libraries(shakedem_cli PRIVATE shakedem_apps shakedem_warnings)
 
 if(SHAKEDEM_BUILD_TESTS)
   enable_testing()

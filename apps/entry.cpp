@@ -1,0 +1,59 @@
+#include "entry.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "shakedem/base/error.hpp"
+#include "shakedem/io/gnuplot.hpp"
+
+namespace shakedem::cli {
+
+int run_program(int argc, const char* const* argv, const std::atomic<bool>& interrupted, int (*interrupted_code)(),
+                void (*after_parse)()) {
+  CLI::App app{"shakedem: discrete element laboratory for vibrated granular matter (SI units throughout)"};
+  app.set_version_flag("--version", std::string(SHAKEDEM_VERSION) + " (" + SHAKEDEM_GIT_DESCRIBE + ")");
+  app.require_subcommand(1);
+  Commands commands(app, interrupted);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    fmt::print(stderr, "shakedem: {}\n", e.what());
+    return 2;
+  }
+
+  if (after_parse) after_parse();
+  try {
+    const int code = commands.run();
+    return code == 130 ? interrupted_code() : code;
+  } catch (const ParameterError& e) {
+    fmt::print(stderr, "shakedem: {}\n", e.what());
+    return 2;
+  } catch (const SimulationError& e) {
+    fmt::print(stderr, "shakedem: simulation stopped: {}\n", e.what());
+    return 3;
+  } catch (const ToolError& e) {
+    fmt::print(stderr, "shakedem: {}\n", e.what());
+    return interrupted.load() ? interrupted_code() : 4;  // Ctrl-C while drawing stops gnuplot too
+  } catch (const Cancelled&) {
+    fmt::print(stderr, "shakedem: interrupted\n");
+    return interrupted_code();
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "shakedem: internal error: {}\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace shakedem::cli
