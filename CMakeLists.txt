@@ -109,8 +109,8 @@ add_library(shakedem INTERFACE)
 target_link_libraries(shakedem INTERFACE shakedem_io)
 
 # apps: the subcommands (a library, for the program and the command-line fuzz target).
-add_library(shakedem_apps STATIC apps/entry.cpp apps/commands.cpp apps/commands_run.cpp apps/commands_bed.cpp
-                                 apps/commands_collision.cpp apps/report.cpp apps/report_bed.cpp
+add_library(shakedem_apps STATIC apps/entry.cpp apps/option_errors.cpp apps/commands.cpp apps/commands_run.cpp
+                                 apps/commands_bed.cpp apps/commands_collision.cpp apps/report.cpp apps/report_bed.cpp
                                  apps/report_collision.cpp)
 target_link_libraries(shakedem_apps PUBLIC shakedem CLI11::CLI11 PRIVATE shakedem_warnings)
 add_executable(shakedem_cli apps/shakedem.cpp)

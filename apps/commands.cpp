@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -70,6 +71,22 @@ struct IllustrativeRun {
 std::vector<double> paper_snapshot_times() { return {0.0, 0.2, 0.35, 0.5}; }
 
 // The material as given by --young, --poisson, --density (messages name the options).
+void rethrow_named(const ParameterError& e, std::initializer_list<KeyOption> keys) {
+  std::string m = e.what();
+  for (const KeyOption& k : keys) {
+    if (!k.option || k.option->count() == 0) continue;
+    const std::string name = k.option->get_name();
+    std::size_t at = m.find(k.key);
+    while (at != std::string::npos) {
+      const std::size_t end = at + k.key.size();
+      const bool whole = end == m.size() || !(std::isalnum(static_cast<unsigned char>(m[end])) || m[end] == '_');
+      if (whole) m.replace(at, k.key.size(), name);
+      at = m.find(k.key, at + (whole ? name.size() : k.key.size()));
+    }
+  }
+  throw ParameterError(m);
+}
+
 void validate_material_options(const Material& m) {
   require_positive("--young", m.young_pa, "Pa");
   if (!(m.poisson > -1.0 && m.poisson < 0.5))
@@ -148,8 +165,9 @@ Scenario ScenarioOptions::load(bool column_range, bool bed) const {
   if (given(o_fmin) && column_range) require_positive("--fmin", fmin_hz, "Hz"), s.onset.fmin_hz = fmin_hz;
   if (given(o_fmax) && column_range) require_positive("--fmax", fmax_hz, "Hz"), s.onset.fmax_hz = fmax_hz;
   if (column_range && !(s.onset.fmin_hz < s.onset.fmax_hz))
-    throw ParameterError(fmt::format("--fmin = {:g} Hz, --fmax = {:g} Hz: fmin must be < fmax", s.onset.fmin_hz,
-                                     s.onset.fmax_hz));
+    throw ParameterError(fmt::format("{} = {:g} Hz, {} = {:g} Hz: fmin must be < fmax",
+                                     given(o_fmin) ? "--fmin" : "onset.fmin_hz", s.onset.fmin_hz,
+                                     given(o_fmax) ? "--fmax" : "onset.fmax_hz", s.onset.fmax_hz));
   if (given(o_tol)) require_positive("--tolerance", tolerance_hz, "Hz"), s.onset.tolerance_hz = tolerance_hz;
   if (given(o_chirp)) require_positive("--chirp-rate", chirp_rate_hz_s, "Hz/s"), s.onset.chirp_rate_hz_s = chirp_rate_hz_s;
   if (given(o_ramp)) require_positive("--ramp-time", ramp_time_s, "s"), s.onset.ramp_time_s = ramp_time_s;
@@ -163,7 +181,13 @@ Scenario ScenarioOptions::load(bool column_range, bool bed) const {
     s.restitution = 0.0;
   }
   if (given(o_dt)) require_positive("--dt", dt_s, "s"), s.model.sim.dt_s = dt_s, s.dt_given = true;
-  finalize(s);
+  try {
+    finalize(s);
+  } catch (const ParameterError& e) {
+    rethrow_named(e, {{"onset.fmin_hz", o_fmin}, {"onset.fmax_hz", o_fmax}, {"onset.tolerance_hz", o_tol},
+                      {"onset.chirp_rate_hz_s", o_chirp}, {"onset.ramp_time_s", o_ramp},
+                      {"onset.duration_s", bed ? nullptr : o_duration}});
+  }
   if (bed) return s;
   // dt against the contact time now, so that nothing is written for a bad dt.
   try {

@@ -4,8 +4,10 @@
 
 #include <atomic>
 #include <filesystem>
+#include <initializer_list>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -88,6 +90,16 @@ struct BedOptions {
   BedModel model(const Scenario& s, const ScenarioOptions& so) const;
   BedOnsetOptions onset(const Scenario& s, const ScenarioOptions& so) const;
 };
+
+// A key of the scenario file and the option that sets it on the command line.
+struct KeyOption {
+  std::string_view key;
+  const CLI::Option* option;
+};
+// `e` (a check of the scenario's keys, e.g. "onset.fmin_hz = ...") with every key
+// whose option was given named by that option ("--fmin = ..."): a message names
+// what the user typed.
+[[noreturn]] void rethrow_named(const ParameterError& e, std::initializer_list<KeyOption> keys);
 
 // The material as given by --young, --poisson, --density (messages name the options).
 void validate_material_options(const Material& m);

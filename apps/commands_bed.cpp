@@ -137,7 +137,11 @@ BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& /*so*/) con
   try {
     shakedem::validate(m.bed);
   } catch (const ParameterError& e) {
-    throw ParameterError(std::string("--scenario bed: ") + e.what());
+    rethrow_named(e, {{"bed.grains", o_grains}, {"bed.radius_m", o_radius}, {"bed.radius_max_m", o_radius_max},
+                      {"bed.width_m", o_width}, {"bed.container", o_container}, {"bed.dimension", o_dimension},
+                      {"bed.settle_energy_fraction", o_settle_energy}, {"bed.settle_max_time_s", o_settle_max},
+                      {"bed.compaction_periods", o_compaction_periods}, {"bed.compaction_gamma", o_compaction_gamma},
+                      {"bed.compaction_amplitude_m", o_compaction_amplitude}});
   }
   return m;
 }
@@ -153,7 +157,13 @@ BedOnsetOptions BedOptions::onset(const Scenario& s, const ScenarioOptions& so) 
   if (given(o_ramp_periods)) require_positive("--ramp-periods", ramp_periods, "periods"), o.ramp_periods = ramp_periods;
   if (given(o_observe))
     require_positive("--observe-periods", observe_periods, "periods"), o.observe_periods = observe_periods;
-  o.validate();
+  try {
+    o.validate();
+  } catch (const ParameterError& e) {
+    rethrow_named(e, {{"bed_onset.fmin_hz", so.o_fmin}, {"bed_onset.fmax_hz", so.o_fmax},
+                      {"bed_onset.tolerance_hz", so.o_tol}, {"bed_onset.scan_step_hz", o_scan},
+                      {"bed_onset.airborne_threshold", o_airborne}});
+  }
   return o;
 }
 

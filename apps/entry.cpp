@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "option_errors.hpp"
 #include "shakedem/base/error.hpp"
 #include "shakedem/io/gnuplot.hpp"
 
@@ -30,7 +31,7 @@ int run_program(int argc, const char* const* argv, const std::atomic<bool>& inte
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "shakedem: {}\n", e.what());
+    fmt::print(stderr, "shakedem: {}\n", explain_parse_error(app, e, argc > 1 ? argv[1] : ""));
     return 2;
   }
 

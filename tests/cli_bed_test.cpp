@@ -45,7 +45,7 @@ TEST(CliBed, BadInputExits2NamingTheOption) {
   expect_exit2_naming({"--grains", "-3"}, "--grains");
   expect_exit2_naming({"--radius-max", "0.004"}, "--radius-max");
   expect_exit2_naming({"--width", "0.005"}, "--width");
-  expect_exit2_naming({"--dimension", "4"}, "bed.dimension");
+  expect_exit2_naming({"--dimension", "4"}, "--dimension = 4");
   expect_exit2_naming({"--compaction-periods", "-1"}, "--compaction-periods");
   expect_exit2_naming({"--compaction-gamma", "0"}, "--compaction-gamma");
   expect_exit2_naming({"--compaction-amplitude", "-1e-3"}, "--compaction-amplitude");

@@ -359,7 +359,7 @@ TEST(CliErrors, HugeSizesAndBrokenEscapes) {
                                   (dir / "big").string()},
                                  dir.path());
   EXPECT_EQ(bed.code, 2) << bed.err;
-  EXPECT_NE(bed.err.find("bed.grains = 2e+09: must be an integer in [1, 10000000]"), std::string::npos) << bed.err;
+  EXPECT_NE(bed.err.find("--grains = 2e+09: must be an integer in [1, 10000000]"), std::string::npos) << bed.err;
   EXPECT_FALSE(fs::exists(dir / "big"));
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(20));
 
@@ -373,6 +373,62 @@ TEST(CliErrors, HugeSizesAndBrokenEscapes) {
   EXPECT_EQ(cli_test::count_lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("needs four hex digits"), std::string::npos) << r.err;
   EXPECT_EQ(cli_test::temporary_files(dir / "r"), 0);
+}
+
+}  // namespace
+
+namespace {
+
+// The option parser's refusals (issue 21, row 13): the option as typed, the
+// value escaped, what is allowed and the option's help text with its unit,
+// never CLI11's own wording; scenario keys and options each named as given.
+TEST(CliErrors, ParserErrorsNameTheOptionValueAndUnit) {
+  ScratchDir dir;
+  cli_test::write_file(dir / "f.toml", "[onset]\nfmin_hz = 30\n");
+  const std::string out = (dir / "o").string();
+  const std::string toml = (dir / "f.toml").string();
+  struct Case {
+    std::vector<std::string> args;
+    std::vector<std::string> says;
+  };
+  const std::vector<Case> cases{
+      {{"sweep", "--jobs", "nan", "--amplitudes", "1e-3", "--out", out},
+       {"sweep: --jobs = nan: must be a whole number", "worker threads"}},
+      {{"run", "--amplitude", "abc", "--out", out}, {"--amplitude = abc: must be a number", "[m]"}},
+      {{"run", "--balls", "99999999999", "--out", out}, {"--balls = 99999999999: too large", "number of grains"}},
+      {{"run", "--balls", "2.5", "--out", out}, {"--balls = 2.5: must be a whole number"}},
+      {{"run", "--out", out, "--amplitude"}, {"--amplitude: the value is missing", "[m]"}},
+      {{"sweep", "--amplitudes", "1e-3,x", "--out", out}, {"--amplitudes = 1e-3,x: must be numbers separated by commas", "[m]"}},
+      {{"collide", "--speeds", "0.1,zz"}, {"--speeds = 0.1,zz", "[m/s]"}},
+      {{"run", "--out", out, "--out", out}, {"--out: given 2 times, allowed once"}},
+      {{"run", "--frob", "1", "--out", out}, {"run: --frob: not an option or argument of run", "shakedem run --help"}},
+      {{"bogus"}, {"bogus: not a command; the commands are collide, calibrate, onset, run"}},
+      {{}, {"a command is required: collide, calibrate"}},
+      {{"sweep", "--out", out}, {"--amplitudes: required", "[m]"}},
+      {{"run", "--amplitude", "\x01\x02\xff", "--out", out}, {"--amplitude = \\x01\\x02\\xff: must be a number"}},
+      {{"onset", toml, "--fmax", "25"}, {"onset.fmin_hz = 30 Hz, --fmax = 25 Hz: fmin must be < fmax"}},
+      {{"onset", toml}, {"onset.fmin_hz = 30 Hz, onset.fmax_hz = 22 Hz"}},
+      {{"onset", "--scenario", "bed", "--fmin", "30"}, {"--fmin = 30 Hz, bed_onset.fmax_hz = 30 Hz"}},
+      {{"onset", "--duration", "0.1", "--ramp-time", "0.2"}, {"--duration = 0.1 s: must be > --ramp-time = 0.2 s"}},
+  };
+  for (const Case& c : cases) {
+    const auto r = cli_test::run(c.args, dir.path());
+    std::string line;
+    for (const auto& a : c.args) line += a + " ";
+    SCOPED_TRACE(line);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(cli_test::count_lines(r.err), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("shakedem: ", 0), 0u) << r.err;
+    for (const std::string& s : c.says) EXPECT_NE(r.err.find(s), std::string::npos) << "missing '" << s << "': " << r.err;
+    for (const char* cli11 : {"Could not convert", "At Most", "required FLOAT", "required INT", "not expected",
+                              "A subcommand"}) {
+      EXPECT_EQ(r.err.find(cli11), std::string::npos) << r.err;
+    }
+    for (const char ch : r.err) {
+      EXPECT_TRUE(ch == '\n' || (ch >= 0x20 && ch < 0x7f)) << "raw byte in: " << r.err;
+    }
+    EXPECT_FALSE(fs::exists(dir / "o"));
+  }
 }
 
 }  // namespace

@@ -396,18 +396,21 @@ BedRunResult write_bed_series(const BedModel& m, const SettledBed& settled, cons
 // --- onset -----------------------------------------------------------------------
 
 void BedOnsetOptions::validate() const {
-  require_positive("--fmin", fmin_hz, "Hz");
-  require_positive("--fmax", fmax_hz, "Hz");
+  // Named by their scenario keys ([bed_onset]); the command line renames the ones given as options.
+  require_positive("bed_onset.fmin_hz", fmin_hz, "Hz");
+  require_positive("bed_onset.fmax_hz", fmax_hz, "Hz");
   if (!(fmin_hz < fmax_hz))
-    throw ParameterError(fmt::format("--fmin = {:g} Hz, --fmax = {:g} Hz: fmin must be < fmax", fmin_hz, fmax_hz));
-  require_positive("--scan-step", scan_step_hz, "Hz");
-  require_bounded_scan(fmin_hz, fmax_hz, scan_step_hz, "--scan-step");
-  require_positive("--tolerance", tolerance_hz, "Hz");
-  require_positive("ramp_periods", ramp_periods, "periods");
-  require_positive("observe_periods", observe_periods, "periods");
+    throw ParameterError(fmt::format("bed_onset.fmin_hz = {:g} Hz, bed_onset.fmax_hz = {:g} Hz: fmin must be < fmax",
+                                     fmin_hz, fmax_hz));
+  require_positive("bed_onset.scan_step_hz", scan_step_hz, "Hz");
+  require_bounded_scan(fmin_hz, fmax_hz, scan_step_hz, "bed_onset.scan_step_hz");
+  require_positive("bed_onset.tolerance_hz", tolerance_hz, "Hz");
+  require_positive("bed_onset.ramp_periods", ramp_periods, "periods");
+  require_positive("bed_onset.observe_periods", observe_periods, "periods");
   if (!(airborne_threshold >= 0.0 && airborne_threshold < 1.0))
-    parameter_fail("--airborne-threshold", airborne_threshold, "", "must be in [0, 1)");
-  if (samples_per_period < 1) parameter_fail("samples_per_period", samples_per_period, "", "must be an integer >= 1");
+    parameter_fail("bed_onset.airborne_threshold", airborne_threshold, "", "must be in [0, 1)");
+  if (samples_per_period < 1)
+    parameter_fail("bed_onset.samples_per_period", samples_per_period, "", "must be an integer >= 1");
 }
 
 ProtocolRun bed_protocol_run(const BedOnsetOptions& opt, double amplitude_m, double f) {

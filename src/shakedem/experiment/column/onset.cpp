@@ -26,24 +26,27 @@ std::string_view keyword(Protocol p) {
 }
 
 void OnsetOptions::validate() const {
-  require_positive("fmin_hz", fmin_hz, "Hz");
-  require_positive("fmax_hz", fmax_hz, "Hz");
+  // Named by their scenario keys ([onset]); the command line renames the ones given as options.
+  require_positive("onset.fmin_hz", fmin_hz, "Hz");
+  require_positive("onset.fmax_hz", fmax_hz, "Hz");
   if (!(fmin_hz < fmax_hz))
-    throw ParameterError(fmt::format("fmin_hz = {:g} Hz, fmax_hz = {:g} Hz: fmin must be < fmax", fmin_hz, fmax_hz));
-  require_positive("tolerance_hz", tolerance_hz, "Hz");
-  require_positive("ramp_periods", ramp_periods, "periods");
-  require_non_negative("hold_periods", hold_periods, "periods");
-  require_positive("abrupt_periods", abrupt_periods, "periods");
-  require_open_range("chirp_start_gamma", chirp_start_gamma, "", 0.0, 1.0);
-  require_non_negative("ramp_time_s", ramp_time_s, "s");
-  require_non_negative("duration_s", duration_s, "s");
-  require_positive("scan_step_hz", scan_step_hz, "Hz");
+    throw ParameterError(
+        fmt::format("onset.fmin_hz = {:g} Hz, onset.fmax_hz = {:g} Hz: fmin must be < fmax", fmin_hz, fmax_hz));
+  require_positive("onset.tolerance_hz", tolerance_hz, "Hz");
+  require_positive("onset.ramp_periods", ramp_periods, "periods");
+  require_non_negative("onset.hold_periods", hold_periods, "periods");
+  require_positive("onset.abrupt_periods", abrupt_periods, "periods");
+  require_open_range("onset.chirp_start_gamma", chirp_start_gamma, "", 0.0, 1.0);
+  require_non_negative("onset.ramp_time_s", ramp_time_s, "s");
+  require_non_negative("onset.duration_s", duration_s, "s");
+  require_positive("onset.scan_step_hz", scan_step_hz, "Hz");
   if (protocol == Protocol::paper || protocol == Protocol::wiggle)
-    require_bounded_scan(fmin_hz, fmax_hz, scan_step_hz, "scan_step_hz");
-  require_positive("chirp_rate_hz_s", chirp_rate_hz_s, "Hz/s");
+    require_bounded_scan(fmin_hz, fmax_hz, scan_step_hz, "onset.scan_step_hz");
+  require_positive("onset.chirp_rate_hz_s", chirp_rate_hz_s, "Hz/s");
   if (duration_s > 0.0 && ramp_time_s > 0.0 && protocol == Protocol::ramp && !(duration_s > ramp_time_s))
-    throw ParameterError(fmt::format("duration_s = {:g} s: must be > ramp_time_s = {:g} s (the ramp is included)",
-                                     duration_s, ramp_time_s));
+    throw ParameterError(
+        fmt::format("onset.duration_s = {:g} s: must be > onset.ramp_time_s = {:g} s (the ramp is included)",
+                    duration_s, ramp_time_s));
 }
 
 void check_search_duration(const OnsetOptions& opt) {
