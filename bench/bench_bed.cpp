@@ -30,6 +30,7 @@
 // compile time below); otherwise --threads > 1 and --pair-search cell_list are
 // refused with a message, and the pair search is all_pairs (O(N^2) per rebuild).
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -43,6 +44,7 @@
 #include <ctime>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "shakedem/engine/simulation.hpp"
@@ -59,6 +61,8 @@ using V = Vec<D>;
 // Features of other branches, detected so that this file compiles before and after they land.
 template <class O>
 concept HasThreads = requires(O o) { o.threads = 2; };
+template <class O>
+concept HasAdaptiveThreads = requires(O o) { o.adaptive_threads = true; };
 template <class S>
 concept HasRebuildCount = requires(const S& s) { s.rebuild_count(); };
 template <class O>
@@ -81,6 +85,8 @@ struct Args {
   std::string pair_search;  // empty: cell_list if the build has it, else all_pairs
   std::string drive = "wiggle";
   std::string read_data, write_data, write_final;
+  int busy = 0;       // threads spinning beside the timed steps (another process taking cores)
+  int adaptive = -1;  // SimulationOptions::adaptive_threads: 1 on, 0 off, -1 the build's default
 };
 
 [[noreturn]] void usage_fail(const std::string& msg) {
@@ -90,6 +96,7 @@ struct Args {
                "                 [--integrator gear5|velocity_verlet] [--pair-search cell_list|all_pairs]\n"
                "                 [--typical-speed M_S] [--friction MU] [--tangential-damping KG_S]\n"
                "                 [--read-lammps-data FILE] [--write-lammps-data FILE]\n"
+               "                 [--busy K] [--adaptive 0|1]\n"
                "                 [--write-final-data FILE]\n";
   std::exit(2);
 }
@@ -117,6 +124,8 @@ Args parse(int argc, char** argv) {
       else if (opt == "--friction") a.friction = std::stod(val, &used), whole(used);
       else if (opt == "--tangential-damping") a.tangential_damping = std::stod(val, &used), whole(used);
       else if (opt == "--seed") a.seed = std::stoull(val, &used), whole(used);
+      else if (opt == "--busy") a.busy = std::stoi(val, &used), whole(used);
+      else if (opt == "--adaptive") a.adaptive = std::stoi(val, &used), whole(used);
       else if (opt == "--integrator") a.integrator = val;
       else if (opt == "--pair-search") a.pair_search = val;
       else if (opt == "--drive") a.drive = val;
@@ -132,6 +141,8 @@ Args parse(int argc, char** argv) {
   if (a.threads < 1) usage_fail("--threads must be >= 1");
   if (a.settle_steps < 0 || a.steps < 0) usage_fail("--settle-steps and --steps must be >= 0");
   if (!(a.dt > 0)) usage_fail("--dt must be > 0");
+  if (a.busy < 0 || a.busy > 64) usage_fail("--busy must be in [0, 64]");
+  if (a.adaptive < -1 || a.adaptive > 1) usage_fail("--adaptive must be 0 or 1");
   return a;
 }
 
@@ -301,6 +312,11 @@ std::string apply_engine_options(O& opt, const Args& a) {
   } else if (a.threads != 1) {
     usage_fail("--threads " + std::to_string(a.threads) + ": this build's SimulationOptions has no threads (1 only)");
   }
+  if constexpr (HasAdaptiveThreads<O>) {
+    if (a.adaptive >= 0) opt.adaptive_threads = a.adaptive == 1;
+  } else if (a.adaptive == 1) {
+    usage_fail("--adaptive 1: this build's SimulationOptions has no adaptive_threads");
+  }
   return search;
 }
 
@@ -362,11 +378,30 @@ int main(int argc, char** argv) try {
     else return -1;
   };
   const long rebuilds0 = rebuilds();
+  // --busy: threads that only compute, as another process taking cores would.
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> spinners;
+  for (int k = 0; k < a.busy; ++k)
+    spinners.emplace_back([&stop] {
+      volatile double x = 1.0;
+      while (!stop.load(std::memory_order_relaxed)) x = x * 1.0000001 + 1e-9;
+    });
   const double cpu0 = process_cpu_s();
   const auto t0 = std::chrono::steady_clock::now();
   sim.run(a.steps);
   const double timed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu_s = process_cpu_s() - cpu0;
+  stop = true;
+  for (auto& t : spinners) t.join();
+  const auto in_use = [&sim]() -> int {
+    if constexpr (HasAdaptiveThreads<SimulationOptions>) return sim.threads_in_use() ? sim.threads() : 1;
+    else return sim.threads();
+  };
+  long probes = -1, windows = -1;  // the thread governor's, over the whole run
+  if constexpr (HasAdaptiveThreads<SimulationOptions>) {
+    probes = static_cast<long>(sim.thread_governor().probes());
+    windows = static_cast<long>(sim.thread_governor().windows());
+  }
   const long rss1 = rss_bytes();
   if (!a.write_final.empty()) write_lammps(a.write_final, bed, &sim, a, steel.density_kg_m3, order);
 
@@ -385,7 +420,7 @@ int main(int argc, char** argv) try {
   }
   shares += "]";
   std::printf(
-      "{\"grains\":%zu,\"threads\":%d,\"steps\":%ld,\"settle_steps\":%ld,\"dt_s\":%g,\"ns_per_particle_step\":%.2f,"
+      "{\"grains\":%zu,\"threads\":%d,\"threads_in_use_at_end\":%d,\"busy\":%d,\"adaptive\":%d,\"governor_probes\":%ld,\"governor_windows\":%ld,\"steps\":%ld,\"settle_steps\":%ld,\"dt_s\":%g,\"ns_per_particle_step\":%.2f,"
       "\"cpu_ns_per_particle_step\":%.2f,"
       "\"contacts\":%zu,\"contacts_per_particle\":%.3f,\"boundary_pairs\":%zu,\"block_shares\":%s,\"rebuilds_timed\":%ld,\"bytes_per_particle\":%.0f,\"pair_search\":\"%s\","
       "\"integrator\":\"%s\",\"box_side_m\":%.6g,\"packing_fraction\":%.4f,\"z_min_m\":%.6g,\"z_max_m\":%.6g,"
@@ -394,7 +429,7 @@ int main(int argc, char** argv) try {
       "\"radius_m\":%.17g,\"density_kg_m3\":%.17g,\"young_pa\":%.17g,\"poisson\":%.17g,\"dissipation_s\":%.17g,"
       "\"tangential_damping_kg_s\":%.17g,\"friction\":%.17g,\"gravity_m_s2\":%.17g,\"drive\":\"%s\","
       "\"amplitude_m\":%.17g,\"frequency_hz\":%.17g,\"skin_m\":%.17g}\n",
-      sim.size(), a.threads, a.steps, a.settle_steps, a.dt,
+      sim.size(), a.threads, in_use(), a.busy, a.adaptive, probes, windows, a.steps, a.settle_steps, a.dt,
       a.steps > 0 ? timed_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0,
       a.steps > 0 ? cpu_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0, sim.contact_count(),
       static_cast<double>(sim.contact_count()) / n, sim.boundary_pairs(), shares.c_str(), rebuilds() - rebuilds0, static_cast<double>(rss1 - rss0) / n, search.c_str(),

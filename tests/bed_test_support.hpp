@@ -19,6 +19,7 @@ inline void expect_threads_agree(BedModel m, const SettledBed& bed) {
   for (int threads : {1, 2}) {
     m.sim.threads = threads;
     m.sim.parallel_min_grains = 1;
+    m.sim.adaptive_threads = false;  // the threaded loop, whatever the machine's load
     DriveSpec d;
     d.amplitude_m = 20e-6;
     d.frequency_hz = 400.0;

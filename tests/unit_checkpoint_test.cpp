@@ -216,6 +216,7 @@ shakedem::SimulationOptions box_options(int threads, const std::string& tangenti
   opt.typical_speed_m_s = 4.0;
   opt.threads = threads;
   opt.parallel_min_grains = 50;  // small boxes run the threaded loop too
+  opt.adaptive_threads = false;   // ... all the time
   opt.contact.tangential = tangential;
   return opt;
 }

@@ -39,6 +39,7 @@ shakedem::SimulationOptions box_options(int threads) {
   opt.dt_s = 1e-6;
   opt.typical_speed_m_s = 4.0;
   opt.threads = threads;
+  opt.adaptive_threads = false;  // the threaded loop itself is under test (not the governor's choice)
   return opt;
 }
 

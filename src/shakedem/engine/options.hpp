@@ -64,6 +64,13 @@ struct SimulationOptions {
   // instead of waiting for the slower one. 0: shares fixed at 1 / threads.
   // Speed only: the bits do not depend on where the blocks are cut.
   int rebalance_every = 50;
+  // A parallel run of the general loop times itself and falls back to one
+  // thread while that is faster (a core slow or taken by another process),
+  // probing the threads again now and then (engine/loops/thread_governor.hpp).
+  // false: always threads. Speed only: the same bits either way.
+  bool adaptive_threads = true;
+  // The governor's clock [s]; nullptr: omp_get_wtime (tests give a fake one).
+  double (*thread_clock)() = nullptr;
   // Verlet-list builder: auto (all_pairs below kPairSearchCrossover grains,
   // cell_list from it on), all_pairs, cell_list. Same pairs, same order, same
   // results; only the cost of a rebuild differs.

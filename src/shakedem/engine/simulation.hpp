@@ -27,6 +27,7 @@
 #include "shakedem/base/checkpoint.hpp"
 #include "shakedem/base/error.hpp"
 #include "shakedem/engine/state.hpp"
+#include "shakedem/engine/loops/thread_governor.hpp"
 #include "shakedem/base/vec.hpp"
 #include "shakedem/engine/loops/chain.hpp"
 #include "shakedem/engine/neighbor/pair_search.hpp"
@@ -252,8 +253,13 @@ class Simulation {
   std::size_t boundary_pairs() const { return bnd_.size(); }
   // Threads resolved from SimulationOptions::threads (0 -> the core count).
   int threads() const { return threads_; }
-  // Whether the general contact loop and the integrator run on threads_ threads.
-  bool runs_parallel() const { return parallel_; }
+  // Whether the general contact loop and the integrator are set up to run on
+  // threads_ threads (from parallel_min_grains grains on, with 2+ threads).
+  bool runs_parallel() const { return can_thread_; }
+  // Whether they use them now (SimulationOptions::adaptive_threads may have
+  // fallen back to one: engine/loops/thread_governor.hpp).
+  bool threads_in_use() const { return parallel_; }
+  const ThreadGovernor& thread_governor() const { return governor_; }
   // Whether every grain has the same radius, mass and material (the pair
   // coefficients are then kept once, not per listed pair).
   bool identical_grains() const { return uniform_pairs_; }
@@ -288,6 +294,7 @@ class Simulation {
       for_each_block(*this, parallel_threads(), s_.n, after_block);
       return;
     }
+    if (governed()) govern();
     if (needs_rebuild()) rebuild_pairs();
     if (axial_) {
       std::visit([this](const auto& nl) { axial_contact_loop(nl); }, normal_);
@@ -570,7 +577,11 @@ class Simulation {
   std::vector<std::size_t> incoming_fill_;   // threads, scratch of the build
   std::vector<std::size_t> wall_part_;       // [w * (threads + 1) + t]: wall w's candidates of block t start here
   int threads_ = 1;
-  bool parallel_ = false;
+  bool can_thread_ = false;  // set up for threads_ threads (startup)
+  bool parallel_ = false;    // using them now (the governor may switch it off and on)
+  ThreadGovernor governor_;
+  bool governed() const { return can_thread_ && !axial_ && opt_.adaptive_threads; }
+  void govern();
   // Values each thread writes every step sit one cache line apart: element
   // t * kLineDoubles is block t's.
   static constexpr std::size_t kLineDoubles = 64 / sizeof(double);

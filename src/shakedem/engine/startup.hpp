@@ -60,7 +60,8 @@ inline void Simulation<D>::layout() {
     for (auto* v : {&wall_hist_, &old_wall_hist_}) v->reserve(walls_.size() * n);
     old_wall_cand_.reserve(walls_.size() * n);
   }
-  parallel_ = threads_ > 1 && n >= opt_.parallel_min_grains;
+  parallel_ = can_thread_ = threads_ > 1 && n >= opt_.parallel_min_grains;
+  governor_ = ThreadGovernor{};
   if (parallel_) {
     bnd_.reserve(n);
     bnd_out_.reserve(n * kPairSlot);

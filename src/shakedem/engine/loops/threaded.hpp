@@ -70,6 +70,22 @@ inline void Simulation<D>::threaded_contact_loop(const NL& nl, const TL& tl, Aft
   threaded_finite_check_ = finite;
 }
 
+// One step of the governor (SimulationOptions::adaptive_threads): at the
+// end of its window it may switch the threads off (the serial loop) or on
+// again (the blocks cut anew for the current list). Either way needs_rebuild
+// measures the displacements itself (the same max: the same rebuilds).
+template <int D>
+inline void Simulation<D>::govern() {
+  if (!governor_.tick([this] { return opt_.thread_clock ? opt_.thread_clock() : omp_get_wtime(); })) return;
+  parallel_ = governor_.threaded();
+  moved_known_ = false;
+  if (parallel_) {
+    steps_since_balance_ = 0;
+    for (std::size_t t = 0; t < static_cast<std::size_t>(threads_); ++t) block_time_s_[t * kLineDoubles] = 0.0;
+    build_parts();
+  }
+}
+
 // The blocks cut again by measured speed (SimulationOptions::rebalance_every):
 // block t did share_[t] of the estimated work in block_time_s_[t] seconds,
 // so its thread's speed is share / time; the new shares are the speeds
@@ -178,7 +194,7 @@ inline bool Simulation<D>::pair_touches(std::size_t k) const {
 
 template <int D>
 inline void Simulation<D>::set_block_shares(const std::vector<double>& shares) {
-  if (!parallel_) return;
+  if (!can_thread_) return;
   if (shares.size() != static_cast<std::size_t>(threads_))
     throw std::invalid_argument("set_block_shares: one share per thread");
   double sum = 0.0;
@@ -187,7 +203,7 @@ inline void Simulation<D>::set_block_shares(const std::vector<double>& shares) {
     sum += x;
   }
   for (std::size_t t = 0; t < shares.size(); ++t) share_[t] = shares[t] / sum;
-  build_parts();
+  if (parallel_) build_parts();  // else when the governor turns the threads on again
 }
 
 }  // namespace shakedem
