@@ -34,6 +34,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <fstream>
+#include <iterator>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -41,6 +43,7 @@
 #include <vector>
 
 #include "bed_test_support.hpp"
+#include "shakedem/base/checkpoint.hpp"
 #include "shakedem/experiment/bed/bed.hpp"
 #include "shakedem/experiment/bed/rigid_bed.hpp"
 
@@ -172,7 +175,48 @@ TEST(Bed, SecondSettleLoadsTheCacheBitIdentical) {
   for (std::size_t k = 0; k < first.radius.size(); ++k) ASSERT_EQ(again.radius[k], first.radius[k]) << k;
   EXPECT_EQ(again.settle_time_s, first.settle_time_s);
   EXPECT_EQ(again.max_speed_m_s, first.max_speed_m_s);
+  // The state is complete: velocities and spins in bed order, as settled.
+  EXPECT_EQ(again.vel, first.vel);
+  EXPECT_EQ(again.angvel, first.angvel);
+  ASSERT_EQ(first.vel.size(), first.pos.size());
+  double vmax = 0.0;
+  const std::size_t n = first.size();
+  for (std::size_t i = 0; i < n; ++i) vmax = std::max(vmax, std::hypot(first.vel[i], first.vel[n + i]));
+  EXPECT_EQ(vmax, first.max_speed_m_s) << "the velocities are the settled bed's";
+  // A checkpoint file (docs/checkpoint.md): the bed's records and the check
+  // phase's Simulation, springs and integrator included.
+  const shakedem::CheckpointReader r = shakedem::CheckpointReader::load(first.cache_file);
+  EXPECT_EQ(r.text("experiment"), "settled_bed");
+  EXPECT_TRUE(r.has("sim.step") && r.has("sim.velocity_m_s") && r.has("sim.position_at_build_m"));
   EXPECT_LT(wall, 0.5);  // a file read, not a settling
+}
+
+// A cache file damaged on disk (one flipped byte) is not used: the bed is
+// settled again, to the same bits, and the file replaced.
+TEST(Bed, ADamagedCacheIsSettledAgain) {
+  BedModel m = shakedem::default_bed_model();
+  m.bed.grains = 30;
+  m.bed.compaction_periods = 0;
+  m.cache_dir = test_cache("damaged");
+  std::filesystem::remove_all(m.cache_dir);
+  const SettledBed first = shakedem::settle_bed(m);
+  ASSERT_FALSE(first.from_cache);
+  std::string bytes;
+  {
+    std::ifstream in(first.cache_file, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(bytes.size(), 1000u);
+  bytes[bytes.size() / 2] ^= 0x10;
+  {
+    std::ofstream out(first.cache_file, std::ios::binary | std::ios::trunc);
+    out << bytes;
+  }
+  const SettledBed again = shakedem::settle_bed(m);
+  EXPECT_FALSE(again.from_cache) << "a damaged cache must not be loaded";
+  EXPECT_EQ(again.pos, first.pos);
+  EXPECT_EQ(again.vel, first.vel);
+  EXPECT_TRUE(shakedem::settle_bed(m).from_cache) << "the file was replaced by a good one";
 }
 
 // Spheres: a monodisperse 3D bed, W = 6 diameters, about 10 layers, settled

@@ -95,6 +95,10 @@ struct SettledBed {
   int dimension = 2;
   std::vector<double> pos;     // component-major, pos[d * n + i] [m]
   std::vector<double> radius;  // [m]
+  // Velocities [m/s] and spins [rad/s] at the end of settling (component-major
+  // as pos; spins: 1 per grain in 2D, 3 in 3D), kept in the cache. A driven
+  // run starts from the positions at rest (docs/model.md, section 16.1).
+  std::vector<double> vel, angvel;
   double settle_time_s = 0;            // simulated settling time [s] (as when it was settled)
   double kinetic_energy_per_grain_j = 0;  // translational, at the end of settling [J]
   double max_speed_m_s = 0;            // largest grain speed at the end of settling [m/s]

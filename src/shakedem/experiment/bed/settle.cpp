@@ -5,14 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <memory>
 #include <numbers>
 #include <numeric>
 #include <random>
-#include <sstream>
 
 #include "shakedem/base/atomic_file.hpp"
+#include "shakedem/base/checkpoint.hpp"
 #include "shakedem/engine/neighbor/spatial_order.hpp"
 #include "shakedem/experiment/bed/bed.hpp"
 #include "shakedem/experiment/bed/box.hpp"
@@ -43,11 +42,13 @@ std::vector<double> permuted(const std::vector<double>& a, const std::vector<std
   return out;
 }
 
-// The grains of `s` (positions and radii) renumbered in bed_order.
+// The grains of `s` (positions, radii and, when present, velocities and spins) renumbered in bed_order.
 void order_spatially(SettledBed& s, const BedSpec& b) {
   const std::vector<std::size_t> order = bed_order(s.dimension, s.pos, b);
   s.pos = permuted(s.pos, order);
   s.radius = permuted(s.radius, order);
+  if (!s.vel.empty()) s.vel = permuted(s.vel, order);
+  if (!s.angvel.empty()) s.angvel = permuted(s.angvel, order);
 }
 
 double grain_mass(double r, double density) { return 4.0 / 3.0 * std::numbers::pi * r * r * r * density; }
@@ -146,69 +147,62 @@ std::string bed_cache_key(const BedModel& m) {
 }
 
 std::filesystem::path bed_cache_path(const BedModel& m) {
-  return m.cache_dir / fmt::format("bed_{}d_{}_{}.txt", m.bed.dimension, m.bed.grains, bed_cache_key(m));
+  return m.cache_dir / fmt::format("bed_{}d_{}_{}.ckpt", m.bed.dimension, m.bed.grains, bed_cache_key(m));
 }
 
 namespace {
 
-std::string cache_text(const SettledBed& s, const std::string& key) {
-  const std::size_t n = s.size();
-  std::string out = fmt::format(
-      "# shakedem settled bed (positions [m] and radius [m] per grain, hex floats: exact bits)\n"
-      "format {}\nkey {}\ndimension {}\ngrains {}\nsettle_time_s {:a}\nkinetic_energy_per_grain_j {:a}\n"
-      "max_speed_m_s {:a}\n",
-      kBedCacheFormat, key, s.dimension, n, s.settle_time_s, s.kinetic_energy_per_grain_j, s.max_speed_m_s);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int d = 0; d < s.dimension; ++d)
-      fmt::format_to(std::back_inserter(out), "{:a} ", s.pos[static_cast<std::size_t>(d) * n + i]);
-    fmt::format_to(std::back_inserter(out), "{:a}\n", s.radius[i]);
-  }
-  return out;
+// The cache file (a checkpoint file, docs/checkpoint.md): the settled bed in
+// bed order and the check phase's Simulation records (`state`).
+CheckpointWriter cache_records(const SettledBed& s, const std::string& key, CheckpointWriter state) {
+  state.put_text("experiment", "settled_bed");
+  state.put_int("bed.cache_format", kBedCacheFormat);
+  state.put_text("bed.key", key);
+  state.put_int("bed.dimension", s.dimension);
+  state.put_int("bed.grains", static_cast<std::int64_t>(s.size()));
+  state.put("bed.position_m", s.pos);
+  state.put("bed.radius_m", s.radius);
+  state.put("bed.velocity_m_s", s.vel);
+  state.put("bed.angular_velocity_rad_s", s.angvel);
+  state.put("bed.settle_time_s", s.settle_time_s);
+  state.put("bed.kinetic_energy_per_grain_j", s.kinetic_energy_per_grain_j);
+  state.put("bed.max_speed_m_s", s.max_speed_m_s);
+  return state;
 }
 
-// Reads a cache file; false if it is missing, from another format or key, or broken.
+// Reads a cache file; false if it is missing, from another format or key, or
+// damaged (its checksum or a record does not check out): then the bed is
+// settled again and the file replaced.
 bool read_cache(const std::filesystem::path& path, const BedModel& m, const std::string& key, SettledBed& s) {
-  std::ifstream in(path);
-  if (!in) return false;
-  std::string line, word;
-  std::getline(in, line);  // comment
-  auto field = [&](const char* name) -> std::string {
-    if (!std::getline(in, line)) return {};
-    std::istringstream ls(line);
-    std::string k, v;
-    ls >> k >> v;
-    return k == name ? v : std::string{};
-  };
-  if (field("format") != std::to_string(kBedCacheFormat)) return false;
-  if (field("key") != key) return false;
-  if (field("dimension") != std::to_string(m.bed.dimension)) return false;
-  if (field("grains") != std::to_string(m.bed.grains)) return false;
-  const std::string ts = field("settle_time_s"), ke = field("kinetic_energy_per_grain_j");
-  const std::string vmax = field("max_speed_m_s");
-  if (ts.empty() || ke.empty() || vmax.empty()) return false;
-  const int dim = m.bed.dimension;
-  const std::size_t n = static_cast<std::size_t>(m.bed.grains);
-  SettledBed out;
-  out.dimension = dim;
-  out.settle_time_s = std::strtod(ts.c_str(), nullptr);
-  out.kinetic_energy_per_grain_j = std::strtod(ke.c_str(), nullptr);
-  out.max_speed_m_s = std::strtod(vmax.c_str(), nullptr);
-  out.pos.assign(static_cast<std::size_t>(dim) * n, 0.0);
-  out.radius.assign(n, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int d = 0; d <= dim; ++d) {
-      if (!(in >> word)) return false;
-      char* end = nullptr;
-      const double v = std::strtod(word.c_str(), &end);  // parses hex floats
-      if (end == word.c_str() || !std::isfinite(v)) return false;
-      if (d < dim)
-        out.pos[static_cast<std::size_t>(d) * n + i] = v;
-      else
-        out.radius[i] = v;
-    }
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  try {
+    const CheckpointReader r = CheckpointReader::load(path);
+    if (r.text("experiment") != "settled_bed" || r.i64("bed.cache_format") != kBedCacheFormat ||
+        r.text("bed.key") != key || r.i64("bed.dimension") != m.bed.dimension || r.i64("bed.grains") != m.bed.grains)
+      return false;
+    const int dim = m.bed.dimension;
+    const std::size_t n = static_cast<std::size_t>(m.bed.grains);
+    const int spins = dim == 3 ? 3 : 1;
+    SettledBed out;
+    out.dimension = dim;
+    out.pos = r.f64s("bed.position_m", static_cast<std::size_t>(dim) * n);
+    out.radius = r.f64s("bed.radius_m", n);
+    out.vel = r.f64s("bed.velocity_m_s", static_cast<std::size_t>(dim) * n);
+    out.angvel = r.f64s("bed.angular_velocity_rad_s", static_cast<std::size_t>(spins) * n);
+    out.settle_time_s = r.f64("bed.settle_time_s");
+    out.kinetic_energy_per_grain_j = r.f64("bed.kinetic_energy_per_grain_j");
+    out.max_speed_m_s = r.f64("bed.max_speed_m_s");
+    for (const auto* v : {&out.pos, &out.radius, &out.vel, &out.angvel})
+      for (const double x : *v)
+        if (!std::isfinite(x)) return false;
+    for (const double x : out.radius)
+      if (!(x > 0.0)) return false;
+    s = std::move(out);
+    return true;
+  } catch (const ParameterError&) {
+    return false;
   }
-  s = std::move(out);
-  return true;
 }
 
 // Translation only: a sphere spinning about its contact normal (a "drilling"
@@ -339,8 +333,11 @@ std::unique_ptr<Simulation<D>> continue_in(const Simulation<D>& from, const BedM
   return to;
 }
 
+// The settled bed; `state` gets the check phase's Simulation as it stopped
+// (Simulation::save: velocities, spins, tangential springs, the integrator's
+// derivatives), in that Simulation's numbering.
 template <int D>
-SettledBed settle_in(const BedModel& m, SettledBed fill, const SettleReporter& reporter) {
+SettledBed settle_in(const BedModel& m, SettledBed fill, const SettleReporter& reporter, CheckpointWriter& state) {
   const BedSpec& b = m.bed;
   SimulationOptions so = m.sim;  // the scenario's law: the compaction and the check
   so.report_restitution = false;
@@ -404,10 +401,13 @@ SettledBed settle_in(const BedModel& m, SettledBed fill, const SettleReporter& r
   if (!run_until_at_rest(*sim, b, threshold, b.check_time_s, ke, progress))
     not_settled(*sim, b, threshold, ke, "the check without damping");
   settle_time += sim->time();
+  sim->save(state);
   SettledBed out;
   out.dimension = D;
   out.pos = sim->state().pos;
   out.radius = sim->state().radius;
+  out.vel = sim->state().vel;
+  out.angvel = sim->state().angvel;
   order_spatially(out, b);
   out.settle_time_s = settle_time;
   out.kinetic_energy_per_grain_j = ke;
@@ -430,9 +430,11 @@ SettledBed settle_bed(const BedModel& m, const SettleReporter& progress) {
     return s;
   }
   SettledBed fill = random_fill(m.bed);
-  s = m.bed.dimension == 3 ? settle_in<3>(m, std::move(fill), progress) : settle_in<2>(m, std::move(fill), progress);
+  CheckpointWriter state;
+  s = m.bed.dimension == 3 ? settle_in<3>(m, std::move(fill), progress, state)
+                           : settle_in<2>(m, std::move(fill), progress, state);
   make_output_dir(m.cache_dir, "--cache-dir");
-  write_file_atomically(path, cache_text(s, key));
+  cache_records(s, key, std::move(state)).save(path);
   s.cache_file = path;
   s.from_cache = false;
   return s;
