@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -85,6 +86,30 @@ void rethrow_named(const ParameterError& e, std::initializer_list<KeyOption> key
     }
   }
   throw ParameterError(m);
+}
+
+void ScenarioFile::write() {
+  if (!written_) write_file_atomically(dir_ / "scenario.toml", to_toml(s_));
+  written_ = true;
+}
+
+void drop_unscheduled_checkpoint(const CheckpointPlan& plan, bool interrupted) {
+  if (!plan.active() || plan.interval_s != 0.0 || interrupted) return;
+  std::error_code ec;
+  std::filesystem::remove(plan.file, ec);
+}
+
+void remove_earlier_outputs(const std::filesystem::path& dir, const std::vector<std::string>& kept) {
+  // What column and bed runs write into their folder (apps/commands_run.cpp, commands_bed.cpp).
+  static const char* const kRunOutputs[] = {
+      "scenario.toml", "series.csv",  "frames.csv",      "run.json",        "column.pvd",    "column",
+      "bed.csv",       "bed.pvd",     "bed",             "checkpoint",      "index.html",    "plots",
+      "run_heights.png", "run_heights.svg", "snapshots.png", "snapshots.svg", "bed_periods.png", "bed_periods.svg"};
+  for (const char* name : kRunOutputs) {
+    if (std::find(kept.begin(), kept.end(), name) != kept.end()) continue;
+    std::error_code ec;
+    std::filesystem::remove_all(dir / name, ec);  // a link is removed, never followed
+  }
 }
 
 void validate_material_options(const Material& m) {

@@ -101,6 +101,29 @@ struct KeyOption {
 // what the user typed.
 [[noreturn]] void rethrow_named(const ParameterError& e, std::initializer_list<KeyOption> keys);
 
+// A run's scenario.toml, written with its tables (at the first checkpoint or
+// at the end, whichever comes first), so that a run that fails leaves the
+// folder's earlier run as it was.
+class ScenarioFile {
+ public:
+  ScenarioFile(std::filesystem::path dir, const Scenario& s) : dir_(std::move(dir)), s_(s) {}
+  void write();
+
+ private:
+  std::filesystem::path dir_;
+  const Scenario& s_;
+  bool written_ = false;
+};
+// At the end of a run: a run that finished without a checkpoint schedule
+// keeps no checkpoint (an earlier one would be stale).
+void drop_unscheduled_checkpoint(const CheckpointPlan& plan, bool interrupted);
+
+// A run folder holds one run: once this run's tables are in place, the files
+// an earlier column or bed run left in DIR that this one does not write
+// (its ParaView series, frames.csv, other figures, ...) are removed. `kept`:
+// the names (files or folders in DIR) this run wrote or will write.
+void remove_earlier_outputs(const std::filesystem::path& dir, const std::vector<std::string>& kept);
+
 // The material as given by --young, --poisson, --density (messages name the options).
 void validate_material_options(const Material& m);
 

@@ -371,13 +371,7 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
   // Everything this run uses, rereadable: `shakedem run DIR/scenario.toml --out DIR2` runs it again.
   Scenario used = bed_scenario_used(s, m, o);
   used.bed_run.frequency_hz = f;
-  // scenario.toml with the tables (first checkpoint or the end): a run that
-  // fails leaves the folder's earlier run as it was.
-  bool scenario_written = false;
-  const auto write_scenario = [&] {
-    if (!scenario_written) write_file_atomically(dir / "scenario.toml", to_toml(used));
-    scenario_written = true;
-  };
+  ScenarioFile scenario(dir, used);
   const SettledBed b = settled_bed_logged(m, &interrupted_);
   std::optional<VtkSeries> vtk;
   BedRunOptions ro;
@@ -401,7 +395,7 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
     ro.frame_sink = [&](const Frame& f) { vtk->add(f); };
   }
   plan.add_records = [&](CheckpointWriter& w) {
-    write_scenario();
+    scenario.write();
     put_run_records(w, kExperimentBed, used, plan.interval_s);
     w.put("run.vtk_interval_s", vtk_interval);
     if (vtk) vtk->save(w);
@@ -410,12 +404,9 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
   const auto t0 = std::chrono::steady_clock::now();
   const BedRunResult r = write_bed_series(m, b, pr.drive, duration, dir / "bed.csv", ro);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_scenario();
+  scenario.write();
   if (vtk) vtk->finish();
-  if (plan.interval_s == 0.0 && !r.interrupted) {
-    std::error_code ec;  // a finished run without a schedule keeps no checkpoint (it would be stale)
-    std::filesystem::remove(plan.file, ec);
-  }
+  drop_unscheduled_checkpoint(plan, r.interrupted);
   print_startup(r.report, m.sim.dt_s);
   if (r.resumed_at_step > 0)
     fmt::print("resumed at step {} (t = {:.9g} s)\n", r.resumed_at_step, static_cast<double>(r.resumed_at_step) * m.sim.dt_s);
@@ -448,6 +439,11 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
       .str("scenario", "scenario.toml")
       .str("table", "bed.csv");
   write_file_atomically(dir / "run.json", info.str() + "\n");
+  std::vector<std::string> kept{"scenario.toml", "bed.csv", "run.json", "checkpoint", "index.html"};
+  if (vtk) kept.insert(kept.end(), {"bed.pvd", "bed"});
+  if (!run_no_figures_ && !r.periods.empty() && !r.interrupted)
+    kept.insert(kept.end(), {"plots", "bed_periods.png", "bed_periods.svg"});
+  remove_earlier_outputs(dir, kept);
   const std::string title = fmt::format("A driven bed: {} grains ({}D), f = {:g} Hz, A = {:g} m", m.bed.grains,
                                         m.bed.dimension, f, s.amplitude_m);
   write_bed_index(dir, title, {});

@@ -31,13 +31,7 @@ ColumnRun run_column(const Scenario& s, double frequency_hz, const std::filesyst
                      const std::atomic<bool>* interrupted, CheckpointPlan ck) {
   const ProtocolRun pr = protocol_run(s.onset, s.amplitude_m, frequency_hz);
   make_result_dir(dir, "--out");
-  // scenario.toml with the tables: at the first checkpoint or at the end, so
-  // that a run that fails leaves the folder's earlier run as it was.
-  bool scenario_written = false;
-  const auto write_scenario = [&] {
-    if (!scenario_written) write_file_atomically(dir / "scenario.toml", to_toml(s));
-    scenario_written = true;
-  };
+  ScenarioFile scenario(dir, s);
   std::string frames_text = std::string(kFramesCsvHeader) + "\n";
   int frame_count = 0;
   std::vector<FrameRequest> requests;
@@ -54,7 +48,7 @@ ColumnRun run_column(const Scenario& s, double frequency_hz, const std::filesyst
     if (vtk) vtk->restore(*ck.resume);
   }
   ck.add_records = [&, user = ck.add_records](CheckpointWriter& w) {
-    write_scenario();
+    scenario.write();
     put_run_records(w, kExperimentColumn, s, ck.interval_s);
     w.put("run.frequency_hz", frequency_hz);
     w.put("run.snapshots_s", snapshots_s);
@@ -68,13 +62,10 @@ ColumnRun run_column(const Scenario& s, double frequency_hz, const std::filesyst
   ColumnRun out;
   out.series = write_time_series(s, pr.drive, s.onset.duration_s, dir / "series.csv", interrupted, requests, ck);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_scenario();
+  scenario.write();
   if (!snapshots_s.empty()) write_file_atomically(dir / "frames.csv", frames_text);
   if (vtk) vtk->finish();
-  if (ck.active() && ck.interval_s == 0.0 && !out.series.interrupted) {
-    std::error_code ec;  // a finished run without a schedule keeps no checkpoint (it would be stale)
-    std::filesystem::remove(ck.file, ec);
-  }
+  drop_unscheduled_checkpoint(ck, out.series.interrupted);
   RunSummary& r = out.summary;
   r.balls = s.model.column.balls;
   r.amplitude_m = s.amplitude_m;
@@ -103,6 +94,14 @@ namespace {
 // What `run` prints after a column run, and its exit code.
 int finish_column(const ColumnRun& run, const std::filesystem::path& dir, double dt_s, bool figures) {
   const SeriesSummary& sum = run.series;
+  std::vector<std::string> kept{"scenario.toml", "series.csv", "run.json", "checkpoint", "index.html"};
+  if (run.summary.snapshot_frames > 0) kept.push_back("frames.csv");
+  if (!run.summary.vtk_pvd.empty()) kept.insert(kept.end(), {"column.pvd", "column"});
+  if (figures && !sum.interrupted) {
+    kept.insert(kept.end(), {"plots", "run_heights.png", "run_heights.svg"});
+    if (run.summary.snapshot_frames > 0) kept.insert(kept.end(), {"snapshots.png", "snapshots.svg"});
+  }
+  remove_earlier_outputs(dir, kept);
   print_startup(sum.report, dt_s);
   if (sum.resumed_at_step > 0)
     fmt::print("resumed at step {} (t = {:.9g} s)\n", sum.resumed_at_step,

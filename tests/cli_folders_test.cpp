@@ -147,4 +147,37 @@ TEST(CliFolders, AFailedRunLeavesTheEarlierRunAsItWas) {
   EXPECT_EQ(cli_test::temporary_files(out), 0);
 }
 
+// A second run that succeeds leaves nothing of the first one behind (issue
+// 21, row 10): a column run with ParaView frames, a checkpoint and figures,
+// then one without them; then a bed run into the same folder.
+TEST(CliFolders, ASecondRunLeavesNothingOfTheFirst) {
+  ScratchDir dir;
+  const fs::path out = dir / "mix";
+  const auto first = cli_test::run({"run", "--balls", "2", "--amplitude", "1e-3", "--frequency", "20", "--duration",
+                                    "0.01", "--vtk", "--vtk-interval", "0.005", "--checkpoint-interval", "0.005",
+                                    "--out", out.string()},
+                                   dir.path());
+  ASSERT_TRUE(first.code == 0 || first.code == 4) << first.err;  // 4: no gnuplot here, the tables kept
+  ASSERT_TRUE(fs::exists(out / "column.pvd") && fs::is_directory(out / "column") && fs::exists(out / "checkpoint"));
+  cli_test::write_file(out / "snapshots.png", "a figure of the first run");  // as gnuplot would have drawn
+  cli_test::write_file(out / "notes.txt", "the user's own file\n");
+  const auto second = cli_test::run({"run", "--balls", "3", "--amplitude", "1e-3", "--frequency", "20", "--duration",
+                                     "0.01", "--no-figures", "--out", out.string()},
+                                    dir.path());
+  ASSERT_EQ(second.code, 0) << second.err;
+  for (const char* stale : {"column.pvd", "column", "checkpoint", "snapshots.png", "plots"})
+    EXPECT_FALSE(fs::exists(out / stale)) << stale << " of the first run is still there";
+  EXPECT_NE(read_file(out / "run.json").find("\"balls\": 3"), std::string::npos) << read_file(out / "run.json");
+  EXPECT_EQ(read_file(out / "notes.txt"), "the user's own file\n") << "only the program's own outputs are removed";
+  const auto bed = cli_test::run({"run", "--scenario", "bed", "--grains", "20", "--frequency", "20", "--duration",
+                                  "0.02", "--no-figures", "--cache-dir", (dir / "cache").string(), "--out",
+                                  out.string()},
+                                 dir.path());
+  ASSERT_EQ(bed.code, 0) << bed.err;
+  for (const char* stale : {"series.csv", "frames.csv"}) EXPECT_FALSE(fs::exists(out / stale)) << stale;
+  EXPECT_EQ(read_file(out / "index.html").find("series.csv"), std::string::npos) << "the report is the bed's";
+  EXPECT_TRUE(fs::exists(out / "bed.csv"));
+  EXPECT_EQ(cli_test::temporary_files(out), 0);
+}
+
 }  // namespace

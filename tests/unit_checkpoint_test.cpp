@@ -215,8 +215,8 @@ shakedem::SimulationOptions box_options(int threads, const std::string& tangenti
   opt.dt_s = 1e-6;
   opt.typical_speed_m_s = 4.0;
   opt.threads = threads;
-  opt.parallel_min_grains = 50;  // small boxes run the threaded loop too
-  opt.adaptive_threads = false;   // ... all the time
+  opt.parallel_min_grains = 50;  // small boxes run the threaded loop too (while it is the faster:
+                                 // the governor's switches keep the bits as well)
   opt.contact.tangential = tangential;
   return opt;
 }
