@@ -42,6 +42,9 @@ int run_program(int argc, const char* const* argv, const std::atomic<bool>& inte
   } catch (const ParameterError& e) {
     fmt::print(stderr, "shakedem: {}\n", e.what());
     return 2;
+  } catch (const OutputError& e) {
+    fmt::print(stderr, "shakedem: {}\n", e.what());
+    return 2;
   } catch (const SimulationError& e) {
     fmt::print(stderr, "shakedem: simulation stopped: {}\n", e.what());
     return 3;

@@ -432,3 +432,38 @@ TEST(CliErrors, ParserErrorsNameTheOptionValueAndUnit) {
 }
 
 }  // namespace
+
+namespace {
+
+// A full disk (here: files limited to 8 kB, as a full disk or a quota would
+// stop them): exit 2, one line naming the file and the system's reason, no
+// temporary file left; a sweep keeps the finished folder of an earlier run.
+TEST(CliErrors, AFullDiskIsOneLineAndExit2) {
+  ScratchDir dir;
+  const auto run = cli_test::run({"run", "--balls", "20", "--amplitude", "1e-3", "--frequency", "20", "--duration",
+                                  "0.2", "--no-figures", "--out", (dir / "o").string()},
+                                 dir.path(), 8 * 1024);
+  EXPECT_EQ(run.code, 2) << run.err;
+  EXPECT_EQ(cli_test::count_lines(run.err), 1) << run.err;
+  EXPECT_NE(run.err.find("writing " + (dir / "o" / "series.csv").string() + " failed: File too large"),
+            std::string::npos)
+      << run.err;
+  EXPECT_EQ(run.err.find("internal error"), std::string::npos) << run.err;
+  EXPECT_EQ(cli_test::temporary_files(dir / "o"), 0);
+  EXPECT_FALSE(fs::exists(dir / "o" / "series.csv"));
+  // A report too large for the disk: the run's tables written before are kept whole.
+  ASSERT_EQ(cli_test::run({"run", "--balls", "2", "--amplitude", "1e-3", "--frequency", "20", "--duration", "0.01",
+                           "--no-figures", "--out", (dir / "p").string()},
+                          dir.path())
+                .code,
+            0);
+  const std::string series = cli_test::read_file(dir / "p" / "series.csv");
+  const auto again = cli_test::run({"run", "--balls", "2", "--amplitude", "1e-3", "--frequency", "20", "--duration",
+                                    "0.5", "--no-figures", "--out", (dir / "p").string()},
+                                   dir.path(), 8 * 1024);
+  EXPECT_EQ(again.code, 2) << again.err;
+  EXPECT_EQ(cli_test::read_file(dir / "p" / "series.csv"), series) << "the earlier run's table is kept";
+  EXPECT_EQ(cli_test::temporary_files(dir / "p"), 0);
+}
+
+}  // namespace

@@ -4,8 +4,11 @@
 // shakedem writes), and file reading.
 #pragma once
 
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <cctype>
 #include <cstdlib>
@@ -70,10 +73,18 @@ inline int temporary_files(const fs::path& dir) {
 }
 
 // Starts SHAKEDEM_CLI with `args` (no shell) without waiting; stdout and stderr to files.
-inline pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
+// max_file_bytes > 0: no file the program writes may grow past it (RLIMIT_FSIZE,
+// SIGXFSZ ignored: a write then fails as on a full disk).
+inline pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err,
+                   long max_file_bytes = 0) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr)) ::_exit(127);
+    if (max_file_bytes > 0) {
+      const rlimit lim{static_cast<rlim_t>(max_file_bytes), static_cast<rlim_t>(max_file_bytes)};
+      if (::setrlimit(RLIMIT_FSIZE, &lim) != 0) ::_exit(127);
+      ::signal(SIGXFSZ, SIG_IGN);
+    }
     std::vector<char*> argv;
     std::string prog = SHAKEDEM_CLI;
     argv.push_back(prog.data());
@@ -94,10 +105,10 @@ inline int wait_for(pid_t pid) {
 }
 
 // Runs SHAKEDEM_CLI with `args` (no shell), stdout and stderr to files in `scratch`.
-inline Result run(const std::vector<std::string>& args, const fs::path& scratch) {
+inline Result run(const std::vector<std::string>& args, const fs::path& scratch, long max_file_bytes = 0) {
   const fs::path out = scratch / ".stdout", err = scratch / ".stderr";
   Result r;
-  r.code = wait_for(spawn(args, out, err));
+  r.code = wait_for(spawn(args, out, err, max_file_bytes));
   r.out = read_file(out);
   r.err = read_file(err);
   fs::remove(out);

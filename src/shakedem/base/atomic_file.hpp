@@ -9,8 +9,10 @@
 #include <unistd.h>  // fsync, close
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -28,6 +30,13 @@ namespace shakedem {
 // unique name (mkstemp: created exclusively, so no existing file or symbolic
 // link of that name is followed, and two writers of the same target never
 // share one), removed again unless commit() renamed it.
+// Every failure is an OutputError naming the file and the system's reason.
+
+// After a failed write or sync of `path` (errno tells why).
+[[noreturn]] inline void write_failed(const std::filesystem::path& path) {
+  throw OutputError(fmt::format("writing {} failed: {}", path.string(), std::strerror(errno)));
+}
+
 class TempFile {
  public:
   explicit TempFile(const std::filesystem::path& target) : target_(target) {
@@ -36,14 +45,16 @@ class TempFile {
     leaf.append(".XXXXXX.tmp");
     std::string name = (target.parent_path() / leaf).string();
     const int fd = ::mkstemps(name.data(), 4);
-    if (fd < 0) throw std::runtime_error(fmt::format("cannot write a temporary file beside {}", target.string()));
+    if (fd < 0)
+      throw OutputError(
+          fmt::format("cannot write a temporary file beside {}: {}", target.string(), std::strerror(errno)));
     path_ = name;
     file_ = ::fdopen(fd, "w");
     if (!file_) {
       ::close(fd);
       std::error_code ec;
       std::filesystem::remove(path_, ec);
-      throw std::runtime_error(fmt::format("cannot write {}", path_.string()));
+      throw OutputError(fmt::format("cannot write {}", path_.string()));
     }
   }
   TempFile(const TempFile&) = delete;
@@ -62,7 +73,7 @@ class TempFile {
     const bool ok = std::fflush(file_) == 0 && ::fsync(::fileno(file_)) == 0;
     const bool closed = std::fclose(file_) == 0;
     file_ = nullptr;
-    if (!ok || !closed) throw std::runtime_error(fmt::format("writing {} failed (disk full?)", path_.string()));
+    if (!ok || !closed) write_failed(target_);
     if (!published_) rename_to_target();
     committed_ = true;
   }
@@ -71,8 +82,7 @@ class TempFile {
   // itself (a growing table whose rows up to here are safe on disk, for a run
   // that checkpoints; commit() then only closes it). Never removed after this.
   void publish() {
-    if (!(std::fflush(file_) == 0 && ::fsync(::fileno(file_)) == 0))
-      throw std::runtime_error(fmt::format("writing {} failed (disk full?)", path_.string()));
+    if (!(std::fflush(file_) == 0 && ::fsync(::fileno(file_)) == 0)) write_failed(target_);
     if (!published_) rename_to_target();
     published_ = true;
   }
@@ -82,8 +92,7 @@ class TempFile {
     std::error_code ec;
     std::filesystem::rename(path_, target_, ec);
     if (ec)
-      throw std::runtime_error(
-          fmt::format("cannot rename {} to {}: {}", path_.string(), target_.string(), ec.message()));
+      throw OutputError(fmt::format("cannot rename {} to {}: {}", path_.string(), target_.string(), ec.message()));
   }
   std::filesystem::path target_, path_;
   std::FILE* file_ = nullptr;
@@ -105,7 +114,7 @@ inline TempFile output_temp_file(const std::filesystem::path& target, std::strin
 inline void write_file_atomically(const std::filesystem::path& path, std::string_view text) {
   TempFile tmp(path);
   if (std::fwrite(text.data(), 1, text.size(), tmp.get()) != text.size())
-    throw std::runtime_error(fmt::format("writing {} failed (disk full?)", tmp.path().string()));
+    write_failed(path);
   tmp.commit();
 }
 

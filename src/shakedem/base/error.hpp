@@ -5,6 +5,7 @@
 // it to exit code 2.
 // SimulationError: the run itself went wrong (NaN, runaway overlap). The
 // message is a diagnostic with the time step, the particle and the numbers.
+// OutputError: a result could not be written (exit code 2).
 #pragma once
 
 #include <cmath>
@@ -22,6 +23,15 @@ class ParameterError : public std::invalid_argument {
 };
 
 class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// OutputError: a result could not be written (the disk full, a file too
+// large, no permission). The message names the file and the system's reason;
+// programs map it to exit code 2 (an unusable environment), and the results
+// finished before stay as they were.
+class OutputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

@@ -44,7 +44,7 @@ SeriesSummary write_time_series(const Scenario& sc, const Drive& drive, double d
   std::int64_t bytes = 0;
   auto put = [&](std::string_view text) {
     if (std::fwrite(text.data(), 1, text.size(), f.get()) != text.size())
-      throw std::runtime_error(fmt::format("writing {} failed (disk full?)", csv_path.string()));
+      write_failed(csv_path);
     crc = crc32_of(text, crc);
     bytes += static_cast<std::int64_t>(text.size());
   };
