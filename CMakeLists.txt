@@ -12,6 +12,7 @@ endif()
 option(SHAKEDEM_BUILD_TESTS "Build the tests" ON)
 option(SHAKEDEM_BUILD_BENCH "Build the benchmarks" ON)
 option(SHAKEDEM_WERROR "Treat warnings as errors" OFF)
+option(SHAKEDEM_BUILD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the preset fuzz)" OFF)
 
 # sqrt needs no errno: the compiler may then inline it and vectorize loops
 # that call it. Results are unchanged (IEEE sqrt is correctly rounded either way).
@@ -120,6 +121,9 @@ target_link_libraries(shakedem_cli PRIVATE shakedem_apps shakedem_warnings)
 if(SHAKEDEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SHAKEDEM_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(SHAKEDEM_BUILD_BENCH)
   find_package(benchmark QUIET)

@@ -5,12 +5,24 @@
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 APT_PACKAGES := cmake g++ make pkg-config libgtest-dev libbenchmark-dev libcli11-dev libfmt-dev \
                 libtomlplusplus-dev zlib1g-dev gnuplot-nox libxml2-utils chromium chromium-driver
+# The fuzz build (`make fuzz`, tests/fuzz/README.md): clang 14 with libFuzzer
+# and the sanitizers' runtimes, and LLVM's OpenMP (find_package(OpenMP) with clang).
+FUZZ_PACKAGES := clang-14 libclang-rt-14-dev libomp-14-dev
+FUZZ_SECONDS ?= 60
 OUT ?= results/paper
 
-.PHONY: run test deps build sanitize bench clean
+.PHONY: run test deps fuzz-deps build sanitize fuzz bench clean
 
 deps:
 	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "shakedem: installing Debian packages:$$missing"; \
+	  if [ "$$(id -u)" -ne 0 ]; then echo "shakedem: run as root, or install them:$$missing" >&2; exit 1; fi; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+
+fuzz-deps:
+	@missing=""; for p in $(FUZZ_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "shakedem: installing Debian packages:$$missing"; \
 	  if [ "$$(id -u)" -ne 0 ]; then echo "shakedem: run as root, or install them:$$missing" >&2; exit 1; fi; \
@@ -32,6 +44,13 @@ sanitize: deps
 	cmake --preset sanitize
 	cmake --build --preset sanitize -j $(JOBS)
 	ctest --preset sanitize -j $(JOBS) -LE slow
+
+# The libFuzzer targets of tests/fuzz, each FUZZ_SECONDS on a copy of its
+# seeds in build/fuzz/corpus/; fails if any finds something (build/fuzz/findings/).
+fuzz: deps fuzz-deps
+	cmake --preset fuzz
+	cmake --build --preset fuzz -j $(JOBS)
+	tests/fuzz/run.sh build/fuzz $(FUZZ_SECONDS)
 
 bench: build
 	./build/release/bench/shakedem_bench

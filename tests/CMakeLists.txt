@@ -33,3 +33,8 @@ foreach(src IN LISTS SHAKEDEM_TEST_SOURCES)
   file(WRITE ${slow_labels} "foreach(t IN LISTS ${name}_SLOW)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${tier};slow\")\nendforeach()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${slow_labels})
 endforeach()
+
+# The fuzz targets, each replaying its seed corpus once (tests/fuzz/CMakeLists.txt).
+if(NOT SHAKEDEM_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
