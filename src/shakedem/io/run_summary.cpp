@@ -8,6 +8,7 @@
 #include <cmath>
 #include <ctime>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -43,9 +44,21 @@ struct Fields {
       throw ParameterError(fmt::format("{}: {} = {}: must be a number", source, key, *v));
     }
   }
+  // A whole number (a fraction is cut off); missing or null: 0. One beyond
+  // the type is refused (converting it would be undefined).
   std::int64_t integer(const std::string& key) const {
     const double v = num(key);
-    return std::isfinite(v) ? static_cast<std::int64_t>(v) : 0;
+    if (!std::isfinite(v)) return 0;
+    if (!(v > -9.2e18 && v < 9.2e18))
+      throw ParameterError(fmt::format("{}: {} = {}: must be an integer", source, key, escaped(*find(key))));
+    return static_cast<std::int64_t>(v);
+  }
+  int int32(const std::string& key) const {
+    const std::int64_t v = integer(key);
+    if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+      throw ParameterError(fmt::format("{}: {} = {}: must be an integer of at most 10 digits", source, key,
+                                       escaped(*find(key))));
+    return static_cast<int>(v);
   }
   std::string str(const std::string& key) const {
     const std::string* v = find(key);
@@ -165,7 +178,7 @@ std::string run_summary_json(const RunSummary& r) {
 RunSummary read_run_summary(const std::filesystem::path& path) {
   const Fields f{parse_flat_json(read_text(path), path.string()), path.string()};
   RunSummary r;
-  r.balls = static_cast<int>(f.integer("balls"));
+  r.balls = f.int32("balls");
   r.amplitude_m = f.num("amplitude_m");
   r.frequency_hz = f.num("frequency_hz");
   r.protocol = f.str("protocol");
@@ -180,8 +193,8 @@ RunSummary read_run_summary(const std::filesystem::path& path) {
   r.separation.time_s = f.num("separation_time_s");
   r.separation.phase_rad = f.num("separation_phase_rad");
   r.separation.plate_acceleration_m_s2 = f.num("separation_plate_acceleration_m_s2");
-  r.snapshot_frames = static_cast<int>(f.integer("snapshot_frames"));
-  r.vtk_frames = static_cast<int>(f.integer("vtk_frames"));
+  r.snapshot_frames = f.int32("snapshot_frames");
+  r.vtk_frames = f.int32("vtk_frames");
   r.vtk_pvd = f.str("vtk_pvd");
   r.wall_time_s = f.num("wall_time_s");
   r.date_utc = f.str("date_utc");
@@ -219,9 +232,9 @@ ReproduceInfo read_reproduce_info(const std::filesystem::path& path) {
   r.version = f.str("version");
   r.date_utc = f.str("date_utc");
   r.wall_time_s = f.num("wall_time_s");
-  r.points = static_cast<int>(f.integer("points"));
-  r.computed = static_cast<int>(f.integer("computed"));
-  r.reused = static_cast<int>(f.integer("reused"));
+  r.points = f.int32("points");
+  r.computed = f.int32("computed");
+  r.reused = f.int32("reused");
   r.cancelled = f.boolean("cancelled");
   r.experiment = f.str("experiment");
   return r;
