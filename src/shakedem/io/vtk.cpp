@@ -1,10 +1,12 @@
 #include "shakedem/io/vtk.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
 #include <iterator>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -198,7 +200,9 @@ void VtkSeries::save(CheckpointWriter& w) const {
 }
 
 void VtkSeries::restore(const CheckpointReader& r) {
-  frames_ = static_cast<int>(r.i64("vtk.frames"));
+  const std::int64_t frames = r.i64("vtk.frames");
+  if (frames < 0 || frames > std::numeric_limits<int>::max() / 2) r.fail("record vtk.frames is out of range");
+  frames_ = static_cast<int>(frames);
   have_box_ = r.i64("vtk.have_box") != 0;
   const std::vector<double> b = r.f64s("vtk.box_m", 6);
   box_ = {{b[0], b[1], b[2]}, {b[3], b[4], b[5]}};
@@ -210,7 +214,17 @@ void VtkSeries::restore(const CheckpointReader& r) {
   for (std::size_t k = 0; k < times.size(); ++k) {
     const std::size_t end = files.find('\n', at);
     if (end == std::string::npos) r.fail("record vtk.file has fewer names than vtk.time_s has times");
-    entries_.push_back({times[k], static_cast<int>(parts[k]), files.substr(at, end - at)});
+    // What add() names: NAME/grains_NNNNNN.vtp, part 0 or 1 (the .pvd links
+    // them, so nothing else: no markup, no other folder).
+    const std::string file = files.substr(at, end - at);
+    const std::string base = file.substr(std::min(file.size(), name_.size() + 1));
+    const bool plain = file.starts_with(name_ + "/") && base.ends_with(".vtp") && base.front() != '.' &&
+                       std::all_of(base.begin(), base.end(), [](char c) {
+                         return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+                       });
+    if (!plain) r.fail(fmt::format("record vtk.file: \"{}\" is not a file of {}/", escaped(file), name_));
+    if (parts[k] != 0 && parts[k] != 1) r.fail("record vtk.part holds a part other than 0 and 1");
+    entries_.push_back({times[k], static_cast<int>(parts[k]), file});
     at = end + 1;
   }
   if (frames_ < 0 || entries_.size() != 2 * static_cast<std::size_t>(frames_))
