@@ -205,6 +205,16 @@ class Simulation {
     return static_cast<std::int64_t>(std::abs(q - r) <= 1e-9 * std::max(1.0, r) ? r : std::ceil(q));
   }
 
+  // The steps from now to the end of a run of `duration_s` from t_origin
+  // (resumed runs: what is left after the checkpoint); a duration that ends
+  // before now is a ParameterError naming `key` (the user's option) and now.
+  std::int64_t steps_until(double duration_s, std::string_view key) const {
+    const std::int64_t total = steps_for(duration_s);
+    if (total < step_)
+      parameter_fail(key, duration_s, "s", fmt::format("must be >= the checkpoint's time {:g} s", time_));
+    return total - step_;
+  }
+
   // --- used by the integrators (only they write the State: Gear-5 keeps the
   // next step's prediction between steps, so a change made between steps would be lost)
   State<D>& state() { return s_; }

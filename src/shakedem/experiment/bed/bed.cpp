@@ -310,10 +310,7 @@ BedRunResult run_bed_in(const BedModel& m, const SettledBed& settled, const Driv
   } else if (frame_stride > 0 && opt.frame_sink) {
     opt.frame_sink(capture_frame(sim));
   }
-  const std::int64_t total = sim.steps_for(duration_s);
-  if (total < sim.step_count())
-    parameter_fail("--duration", duration_s, "s", fmt::format("must be >= the checkpoint's time {:g} s", sim.time()));
-  const std::int64_t steps = total - sim.step_count();
+  const std::int64_t steps = sim.steps_until(duration_s, "--duration");
   // Observed only at the steps that sample or write a frame (run_every).
   const std::int64_t every = frame_stride > 0 && opt.frame_sink ? std::gcd(stride, frame_stride) : stride;
   sim.run_every(steps, every, [&](const Simulation<D>& s) {

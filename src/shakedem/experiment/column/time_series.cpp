@@ -31,11 +31,7 @@ SeriesSummary write_time_series(const Scenario& sc, const Drive& drive, double d
   Checkpointer checkpoints(ck, sc.model.sim.dt_s);
   const CheckpointReader* from = checkpoints.resume();
   sum.report = from ? sim.resume(*from) : sim.initialize();
-  const auto total = sim.steps_for(duration_s);  // refuses a run too long to count before a file is opened
-  if (total < sim.step_count())
-    parameter_fail("--duration", duration_s, "s",
-                   fmt::format("must be >= the checkpoint's time {:g} s", sim.time()));
-  const std::int64_t steps = total - sim.step_count();
+  const std::int64_t steps = sim.steps_until(duration_s, "--duration");  // checked before a file is opened
 
   TempFile f = output_temp_file(csv_path, "--out");
   const auto every = std::max<std::int64_t>(1, std::llround(sc.output_interval_s / sim.dt()));
