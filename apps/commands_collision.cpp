@@ -215,7 +215,11 @@ int Commands::collide() {
     s.model.sim.contact.dissipation_s = collide_opts_.contact.dissipation_s;
     if (s.model.sim.contact.normal != LinearDashpot::keyword) s.restitution = 0.0;  // A_d given directly
   }
-  finalize(s);
+  try {
+    finalize(s);
+  } catch (const ParameterError& e) {
+    rethrow_named(e, {{"collision.speeds_m_s", o_collide_speeds_}, {"collision.speed_m_s", o_collide_speed_}});
+  }
   return collision_experiment(s, given(o_collide_out_) ? &collide_out_ : nullptr, collide_json_, !collide_no_figures_);
 }
 

@@ -410,6 +410,9 @@ TEST(CliErrors, ParserErrorsNameTheOptionValueAndUnit) {
       {{"onset", toml}, {"onset.fmin_hz = 30 Hz, onset.fmax_hz = 22 Hz"}},
       {{"onset", "--scenario", "bed", "--fmin", "30"}, {"--fmin = 30 Hz, bed_onset.fmax_hz = 30 Hz"}},
       {{"onset", "--duration", "0.1", "--ramp-time", "0.2"}, {"--duration = 0.1 s: must be > --ramp-time = 0.2 s"}},
+      // Found by fuzz_cli: the theory's curve up to 5e301 m/s ran for minutes.
+      {{"collide", "--speeds", "050.1e300,5.1"},
+       {"--speeds[0] = 5.01e+301 m/s: must be below the grains' speed of sound sqrt(Y / rho) = 5222 m/s"}},
   };
   for (const Case& c : cases) {
     const auto r = cli_test::run(c.args, dir.path());

@@ -2,6 +2,7 @@
 
 #include "shakedem/base/atomic_file.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -490,13 +491,26 @@ Scenario load_scenario(const std::filesystem::path& path) {
 }
 
 namespace {
-void validate_collision(const CollisionScenario& c) {
+// Impact speeds far below the grains' speed of sound sqrt(Y / rho): Hertz's
+// quasi-static contact (and its theory's integration) holds only there.
+void require_below_sound(const std::string& key, double v, const Material& m) {
+  const double sound = std::sqrt(m.young_pa / m.density_kg_m3);
+  if (!(v < sound))
+    parameter_fail(key, v, "m/s",
+                   fmt::format("must be below the grains' speed of sound sqrt(Y / rho) = {:.4g} m/s (Hertz's "
+                               "quasi-static contact)",
+                               sound));
+}
+
+void validate_collision(const CollisionScenario& c, const Material& m) {
   require_positive("collision.speed_m_s", c.speed_m_s, "m/s");
+  require_below_sound("collision.speed_m_s", c.speed_m_s, m);
   if (c.speeds_m_s.size() > kMaxCollisionSpeeds)
     throw ParameterError(fmt::format("collision.speeds_m_s: {} speeds; at most {} allowed", c.speeds_m_s.size(),
                                      kMaxCollisionSpeeds));
   for (std::size_t i = 0; i < c.speeds_m_s.size(); ++i)
-    require_positive(fmt::format("collision.speeds_m_s[{}]", i), c.speeds_m_s[i], "m/s");
+    require_positive(fmt::format("collision.speeds_m_s[{}]", i), c.speeds_m_s[i], "m/s"),
+        require_below_sound(fmt::format("collision.speeds_m_s[{}]", i), c.speeds_m_s[i], m);
   require_positive("collision.radius_m", c.radius_m, "m");
   if (!(c.steps_per_contact >= 10.0 && c.steps_per_contact <= 1e7))
     parameter_fail("collision.steps_per_contact", c.steps_per_contact, "", "must be in [10, 1e7]");
@@ -540,7 +554,7 @@ void finalize(Scenario& s) {
     require_positive("bed_run.duration_s", s.bed_run.duration_s, "s");
     s.bed_onset.validate();
   }
-  if (s.is_collision()) validate_collision(s.collision);
+  if (s.is_collision()) validate_collision(s.collision, c.material);
 }
 
 std::string to_toml(const Scenario& s) {

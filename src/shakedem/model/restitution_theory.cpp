@@ -44,6 +44,10 @@ CollisionOutcome viscoelastic_collision(double a, bool clamp) {
     const double k4x = p + h * k3p, k4p = accel(x + h * k3x, p + h * k3p);
     const double xn = x + h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
     const double pn = p + h / 6.0 * (k1p + 2 * k2p + 2 * k3p + k4p);
+    if (!std::isfinite(xn) || !std::isfinite(pn))
+      throw ParameterError(fmt::format("dissipation: the collision theory's integration diverges at the scaled "
+                                       "damping a = {:g} (the step h = 1e-5 t0 is too long for it)",
+                                       a));
     xmax = std::max(xmax, xn);
     const double g0 = event(x, p), g1 = event(xn, pn);
     if (step > 0 && g1 <= 0.0 && g0 > 0.0) {
