@@ -72,6 +72,10 @@ struct IllustrativeRun {
 std::vector<double> paper_snapshot_times() { return {0.0, 0.2, 0.35, 0.5}; }
 
 // The material as given by --young, --poisson, --density (messages name the options).
+// The most worker threads a sweep starts (a thread per point beyond the
+// cores only waits; thousands of threads cost seconds to start).
+constexpr int kMaxJobs = 256;
+
 void rethrow_named(const ParameterError& e, std::initializer_list<KeyOption> keys) {
   std::string m = e.what();
   for (const KeyOption& k : keys) {
@@ -451,7 +455,8 @@ int Commands::sweep() {
   for (int n : sweep_balls_)
     if (n < 1) parameter_fail("--balls", n, "", "each must be an integer >= 1");
   for (double a : sweep_amplitudes_) require_positive("--amplitudes", a, "m");
-  if (sweep_jobs_ < 0) parameter_fail("--jobs", sweep_jobs_, "", "must be >= 1 (or 0 for all cores)");
+  if (sweep_jobs_ < 0 || sweep_jobs_ > kMaxJobs)
+    parameter_fail("--jobs", sweep_jobs_, "", fmt::format("must be in [1, {}] (or 0 for all cores)", kMaxJobs));
   plan.balls = sweep_balls_;
   plan.amplitudes_m = sweep_amplitudes_;
   plan.protocols = protocols_from(sweep_protocols_);
@@ -470,7 +475,8 @@ int Commands::sweep() {
 int Commands::reproduce() {
   Scenario s = reproduce_sc_.load();
   check_search_duration(s.onset);
-  if (reproduce_jobs_ < 0) parameter_fail("--jobs", reproduce_jobs_, "", "must be >= 1 (or 0 for all cores)");
+  if (reproduce_jobs_ < 0 || reproduce_jobs_ > kMaxJobs)
+    parameter_fail("--jobs", reproduce_jobs_, "", fmt::format("must be in [1, {}] (or 0 for all cores)", kMaxJobs));
   std::optional<std::filesystem::path> experiment;
   if (!reproduce_experiment_.empty()) {
     experiment = reproduce_experiment_;

@@ -156,6 +156,7 @@ TEST(CliErrors, Sweep) {
            {"amplitude nan", {"--amplitudes", "nan"}, "--amplitudes = nan m", ""},
            {"unknown protocol", {"--protocols", "ramp,rmp"}, "--protocols = rmp", ""},
            {"jobs -1", {"--jobs", "-1"}, "--jobs = -1", ""},
+           {"jobs 30000", {"--jobs", "30000"}, "--jobs = 30000: must be in [1, 256]", ""},
        })
     expect_refused("sweep", base, c, "out");
 }
