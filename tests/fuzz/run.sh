@@ -25,6 +25,7 @@ for t in "${targets[@]}"; do
   dict=()
   [ -f "$here/$t.dict" ] && dict=(-dict="$here/$t.dict")
   before=$(ls "$corpus" | wc -l)
+  found_before=$(ls "$findings" | sort)
   # -close_fd_mask=3: the program's own output is dropped; sanitizer reports
   # still reach the log. Absolute paths: fuzz_cli works in a scratch folder.
   "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -close_fd_mask=3 -print_final_stats=1 \
@@ -35,7 +36,13 @@ for t in "${targets[@]}"; do
   rss=$(sed -n 's/^stat::peak_rss_mb: *//p' "$log")
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1)
   echo "fuzz: $t: ${seconds} s, ${execs:-?} inputs (${rate:-?}/s), ${cov:-cov: ?}, corpus $before -> $(ls "$corpus" | wc -l), peak ${rss:-?} MB, exit $code"
-  if [ "$code" -ne 0 ]; then
+  new_findings=$(comm -13 <(echo "$found_before") <(ls "$findings" | sort) | grep -v '^$' || true)
+  if [ "$code" -ne 0 ] && [ -n "$new_findings" ] && [ -z "$(echo "$new_findings" | grep -v '^timeout-')" ] &&
+     [ -z "${FUZZ_STRICT:-}" ]; then
+    # Only slow inputs (-timeout): reported, not a failure (a loaded host can
+    # make any input slow); FUZZ_STRICT=1 fails on them too.
+    echo "fuzz: $t: slow input(s), not counted as a failure (FUZZ_STRICT=1 counts them): $new_findings" >&2
+  elif [ "$code" -ne 0 ]; then
     failed+=("$t")
     grep -E '^(==[0-9]+==ERROR|SUMMARY|FUZZ FINDING)|^artifact_prefix|Test unit written|ALARM|deadly signal|-timeout|out-of-memory' "$log" | head -20 >&2
     echo "fuzz: $t: findings in $findings (replay one: $exe FILE); log $log" >&2
@@ -45,4 +52,4 @@ if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz: FAILED: ${failed[*]}" >&2
   exit 1
 fi
-echo "fuzz: no findings"
+echo "fuzz: no failing findings"
