@@ -71,10 +71,15 @@ struct IllustrativeRun {
 
 std::vector<double> paper_snapshot_times() { return {0.0, 0.2, 0.35, 0.5}; }
 
-// The material as given by --young, --poisson, --density (messages name the options).
-// The most worker threads a sweep starts (a thread per point beyond the
-// cores only waits; thousands of threads cost seconds to start).
-constexpr int kMaxJobs = 256;
+// --jobs: the most worker threads a sweep starts (a thread per point beyond
+// the cores only waits; thousands of threads cost seconds to start).
+namespace {
+void check_jobs(int jobs) {
+  constexpr int kMaxJobs = 256;
+  if (jobs < 0 || jobs > kMaxJobs)
+    parameter_fail("--jobs", jobs, "", fmt::format("must be in [1, {}] (or 0 for all cores)", kMaxJobs));
+}
+}  // namespace
 
 void rethrow_named(const ParameterError& e, std::initializer_list<KeyOption> keys) {
   std::string m = e.what();
@@ -116,6 +121,7 @@ void remove_earlier_outputs(const std::filesystem::path& dir, const std::vector<
   }
 }
 
+// The material as given by --young, --poisson, --density (messages name the options).
 void validate_material_options(const Material& m) {
   require_positive("--young", m.young_pa, "Pa");
   if (!(m.poisson > -1.0 && m.poisson < 0.5))
@@ -455,8 +461,7 @@ int Commands::sweep() {
   for (int n : sweep_balls_)
     if (n < 1) parameter_fail("--balls", n, "", "each must be an integer >= 1");
   for (double a : sweep_amplitudes_) require_positive("--amplitudes", a, "m");
-  if (sweep_jobs_ < 0 || sweep_jobs_ > kMaxJobs)
-    parameter_fail("--jobs", sweep_jobs_, "", fmt::format("must be in [1, {}] (or 0 for all cores)", kMaxJobs));
+  check_jobs(sweep_jobs_);
   plan.balls = sweep_balls_;
   plan.amplitudes_m = sweep_amplitudes_;
   plan.protocols = protocols_from(sweep_protocols_);
@@ -475,8 +480,7 @@ int Commands::sweep() {
 int Commands::reproduce() {
   Scenario s = reproduce_sc_.load();
   check_search_duration(s.onset);
-  if (reproduce_jobs_ < 0 || reproduce_jobs_ > kMaxJobs)
-    parameter_fail("--jobs", reproduce_jobs_, "", fmt::format("must be in [1, {}] (or 0 for all cores)", kMaxJobs));
+  check_jobs(reproduce_jobs_);
   std::optional<std::filesystem::path> experiment;
   if (!reproduce_experiment_.empty()) {
     experiment = reproduce_experiment_;

@@ -227,7 +227,7 @@ void VtkSeries::restore(const CheckpointReader& r) {
     entries_.push_back({times[k], static_cast<int>(parts[k]), file});
     at = end + 1;
   }
-  if (frames_ < 0 || entries_.size() != 2 * static_cast<std::size_t>(frames_))
+  if (entries_.size() != 2 * static_cast<std::size_t>(frames_))  // frames_ >= 0: checked above
     r.fail("records vtk.frames and vtk.time_s disagree");
 }
 

@@ -11,10 +11,10 @@
 // The governor times the run in windows of steps (a window lasts at least
 // kMinWindowS of wall time) and now and then probes the other mode for a
 // quarter of a window; it keeps the faster. A probe stops as soon as it has
-// taken as long as its steps would in the chosen mode: a probe costs at
-// most a quarter window of the chosen mode's time, however slow the other. It probes at once when the
-// current mode's cost per step grows by more than kWorseFactor over the cost
-// it had when chosen (the other core got busy, or free again), else after a
+// taken as long as its steps would in the chosen mode: a probe costs at most
+// a quarter window of the chosen mode's time, however slow the other. It
+// probes at once when the current mode's cost per step grows by more than
+// kWorseFactor over the cost it had when chosen (the other core got busy, or free again), else after a
 // number of windows that doubles, up to kMaxInterval, each time a probe
 // confirms the choice. So a steady run pays at most a quarter window in
 // kMaxInterval windows (0.2 %), and a run whose other core is taken falls
@@ -97,7 +97,9 @@ class ThreadGovernor {
     restart(t);
     return threaded_ != before;
   }
-  std::int64_t window_target() const { return probing_ ? std::max<std::int64_t>(8, window_steps_ / 4) : window_steps_; }
+  std::int64_t window_target() const {
+    return probing_ ? std::max(kProbeCheck, window_steps_ / 4) : window_steps_;
+  }
   void probe() {
     probing_ = true;
     ++probes_;
