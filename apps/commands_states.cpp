@@ -241,7 +241,7 @@ int Commands::states() {
                                        dir.string()));
     old_rows = rows_by_point(dir / "states.csv", kStatesCsvHeader);
     old_takeoffs = rows_by_point(dir / "takeoff.csv", kTakeoffCsvHeader);
-    if (bed) old_profiles = rows_by_point(dir / "profiles.csv", kProfilesCsvHeader);
+    if (bed) old_profiles = rows_by_point(dir / "profiles.csv", profiles_csv_header(a.options.field_phases));
   }
   if (writer) {
     write_file_atomically(dir / "scenario.toml", to_toml(s));
@@ -279,7 +279,7 @@ int Commands::states() {
   }
   const auto publish = [&] {  // states.csv, the table of finished points, last
     std::string states = std::string(kStatesCsvHeader) + "\n", takeoff = std::string(kTakeoffCsvHeader) + "\n",
-                profiles = std::string(kProfilesCsvHeader) + "\n";
+                profiles = profiles_csv_header(a.options.field_phases) + "\n";
     for (const std::vector<Slot>* group : {&slots, &earlier})
       for (const Slot& sl : *group) states += sl.row, takeoff += sl.takeoffs, profiles += sl.profiles;
     write_file_atomically(dir / "takeoff.csv", takeoff);

@@ -106,13 +106,25 @@ TEST(CliStates, ABedGetsItsProfiles) {
   // The profile: bins of one diameter (1 cm) from the floor, packing fractions in (0, 1).
   const auto profile = cli_test::lines_of(read_file(out / "profiles.csv"));
   ASSERT_GT(profile.size(), 4u);
-  EXPECT_EQ(profile[0], "gamma,grains,frequency_hz,height_m,packing_fraction");
+  std::string header = "gamma,grains,frequency_hz,height_m,packing_fraction";
+  for (int k = 0; k < 8; ++k) header += ",packing_phase_" + std::to_string(k);
+  EXPECT_EQ(profile[0], header);
   for (std::size_t k = 1; k < profile.size(); ++k) {
     const auto f = cli_test::split(profile[k], ',');
-    ASSERT_EQ(f.size(), 5u);
+    ASSERT_EQ(f.size(), 13u);
     EXPECT_EQ(f[1], "30");
     EXPECT_GT(std::stod(f[4]), 0.0) << profile[k];
     EXPECT_LT(std::stod(f[4]), 0.91) << profile[k];  // below the densest packing of discs, pi / sqrt(12)
+    // The time average is the phase bins' mean, weighted by their samples: 8 periods of 64
+    // samples give each bin 64, give or take one at the window's ends, so the plain mean
+    // differs by at most 8 bins x 0.91 x 1/512.
+    double sum = 0;
+    for (std::size_t b = 5; b < 13; ++b) {
+      EXPECT_GE(std::stod(f[b]), 0.0) << profile[k];
+      EXPECT_LT(std::stod(f[b]), 0.91) << profile[k];
+      sum += std::stod(f[b]);
+    }
+    EXPECT_NEAR(std::stod(f[4]), sum / 8, 8 * 0.91 / 512) << profile[k];
   }
   // The depth: 30 discs of d = 1 cm on a floor of 5 cm, 6 layers.
   EXPECT_EQ(cli_test::split(states[1], ',')[4], "6") << states[1];

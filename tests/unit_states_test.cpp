@@ -97,6 +97,42 @@ TEST(InelasticBall, BifurcationsAgreeWithATimeSteppedBall) {
   EXPECT_EQ(period(6.8), 4);
 }
 
+// The period-1 orbit without rest, past Gamma = sqrt(pi^2 + 1) (a flight from rest
+// longer than a period), in closed form. The ball leaves at phi* with the floor's
+// velocity -sin(phi*) and lands one period later where it left: a flight of 2 pi gives
+// -sin(phi*) 2 pi = (2 pi)^2 / (2 Gamma), sin(phi*) = -pi / Gamma. Differentiating the
+// landing condition at the orbit, a take-off d earlier lands d (1 - Gamma cos(phi*))
+// off, the map's multiplier m = 1 - sqrt(Gamma^2 - pi^2). m = -1 (period doubling) at
+// Gamma = sqrt(pi^2 + 4) = 3.72419 (derivation: docs/model.md section 18.3).
+TEST(InelasticBall, PeriodOneOrbitAndItsDoublingAgreeWithTheClosedForm) {
+  for (double gamma : {3.4, 3.6}) {
+    const std::vector<double> p = inelastic_ball_run(gamma, 400).takeoff_phase_rad;
+    const double orbit = -std::asin(kPi / gamma), m = 1.0 - std::sqrt(gamma * gamma - kPi * kPi);
+    EXPECT_NEAR(p.back(), orbit, 1e-9) << gamma;  // the bisection's round-off: 1e-13
+    // The multiplier from the deviations while they are small: second order in d, so
+    // within a few |d| ~ 1e-4 of m (rather than the round-off).
+    int checked = 0;
+    for (std::size_t k = 1; k + 1 < p.size(); ++k) {
+      const double d = p[k] - orbit, next = p[k + 1] - orbit;
+      if (std::abs(d) > 1e-4 || std::abs(d) < 1e-6) continue;
+      EXPECT_NEAR(next / d, m, 3e-3) << gamma << " period " << k;
+      ++checked;
+    }
+    EXPECT_GE(checked, 2) << gamma;  // at 3.4 (m = -0.31) the deviation passes the window in 3 periods
+  }
+  // Either side of the doubling: converged to one phase, or to two that alternate.
+  const double doubling = std::sqrt(kPi * kPi + 4.0);
+  const auto last = [](double gamma) {
+    const std::vector<double> p = inelastic_ball_run(gamma, 4000).takeoff_phase_rad;
+    return std::vector<double>(p.end() - 4, p.end());
+  };
+  const std::vector<double> below = last(doubling - 0.01), above = last(doubling + 0.01);
+  EXPECT_NEAR(below[3], below[2], 1e-9);
+  EXPECT_NEAR(below[3], -std::asin(kPi / (doubling - 0.01)), 1e-9);
+  EXPECT_GT(std::abs(above[3] - above[2]), 0.05);  // the split grows as sqrt(Gamma - 3.72419)
+  EXPECT_NEAR(above[3], above[1], 1e-9);
+}
+
 TEST(InelasticBall, RefusesAGammaOutOfRange) {
   EXPECT_THROW(inelastic_ball_run(-1, 10), ParameterError);
   EXPECT_THROW(inelastic_ball_run(NAN, 10), ParameterError);
@@ -161,6 +197,37 @@ TEST(ProfileClassifier, ConstructedProfiles) {
   EXPECT_NEAR(contrast, 0.5 / 0.8, 1e-15);
 }
 
+// A bed that bounces: in flight (most phases) its dense part hangs above an empty
+// gap, at landing it lies on the floor. Its time average looks inverted; the phase
+// bins tell it from a Leidenfrost cluster, inverted at every phase.
+TEST(ProfileClassifier, AnInversionMustHoldAtEveryPhase) {
+  const std::vector<double> flight{0.0, 0.02, 0.6, 0.8, 0.8, 0.3}, landed{0.8, 0.8, 0.8, 0.3, 0.0, 0.0};
+  std::vector<std::vector<double>> bouncing(8, flight);
+  bouncing[5] = landed;
+  std::vector<double> mean(flight.size(), 0.0);
+  for (const auto& phase : bouncing)
+    for (std::size_t k = 0; k < mean.size(); ++k) mean[k] += phase[k] / 8.0;
+  double contrast = 0;
+  EXPECT_EQ(shakedem::classify_profile(mean, contrast), "leidenfrost");  // the time average alone is fooled
+  EXPECT_EQ(shakedem::classify_profile(mean, bouncing, NAN, contrast), "");
+  EXPECT_EQ(contrast, 1.0);  // the landed phase: its densest bin on the floor, no inversion
+  // A cluster floating at every phase, its gap breathing with the drive.
+  std::vector<std::vector<double>> floating(8, flight);
+  floating[5] = {0.2, 0.25, 0.7, 0.8, 0.5, 0.1};
+  EXPECT_EQ(shakedem::classify_profile(mean, floating, NAN, contrast), "leidenfrost");
+  EXPECT_NEAR(contrast, 0.2 / 0.8, 1e-15);  // the least inverted phase
+}
+
+// A dense bed flying at phases that do not repeat: every average smears it below a gas's
+// packing, while each sample's own densest bin stays dense.
+TEST(ProfileClassifier, AGasIsDiluteAtEveryInstant) {
+  const std::vector<double> smeared{0.25, 0.28, 0.27, 0.2, 0.1};
+  double contrast = 0;
+  EXPECT_EQ(shakedem::classify_profile(smeared, contrast), "gas");  // the average alone is fooled
+  EXPECT_EQ(shakedem::classify_profile(smeared, {}, 0.7, contrast), "");
+  EXPECT_EQ(shakedem::classify_profile(smeared, {}, 0.2, contrast), "gas");
+}
+
 }  // namespace
 
 // Undulations (states/classify.hpp) on constructed height profiles: a standing wave
@@ -196,4 +263,12 @@ TEST(UndulationClassifier, ConstructedHeightProfiles) {
   const shakedem::Undulation small = shakedem::undulation(profiles(0.1 * d, 0.0, true));
   EXPECT_NEAR(small.alternation, 1.0, 1e-12);
   EXPECT_FALSE(shakedem::classify_undulation(small, d));
+  // The whole bed a diameter higher every other period (its centre of mass at f/2) with
+  // a small wave that stays: no wave reverses, the offset is taken out.
+  auto lifted = profiles(0.1 * d, 0.0, false);
+  for (std::size_t k = 1; k < lifted.size(); k += 2)
+    for (double& v : lifted[k]) v += d;
+  const shakedem::Undulation flat = shakedem::undulation(lifted);
+  EXPECT_NEAR(flat.amplitude_m, 0.0, 1e-12);
+  EXPECT_FALSE(shakedem::classify_undulation(flat, d));
 }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <fstream>
+#include <iterator>
 
 #include "shakedem/base/error.hpp"
 #include "shakedem/experiment/states/published.hpp"
@@ -20,20 +21,30 @@ std::string states_csv_row(const StatePoint& p) {
   for (std::size_t k = 0; k < p.packing_profile.size(); ++k)
     if (!(p.packing_profile[k] <= peak)) peak = p.packing_profile[k], at = (static_cast<double>(k) + 0.5) * p.profile_bin_m;
   const Circulation& c = p.circulation;
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                      point_key(p), num(p.amplitude_m), num(p.layers), p.state, v.period, num(ratio), num(p.com_amplitude_f_m),
                      num(p.com_amplitude_f2_m), num(p.com_amplitude_f4_m), v.takeoffs, num(v.mean_phase_rad),
                      num(v.mismatch[0]), num(v.mismatch[1]), num(v.mismatch[2]), num(p.airborne_fraction), num(peak),
-                     num(at), num(p.inversion_contrast), num(c.left_m2_s), num(c.right_m2_s), num(c.roll_speed_m_s),
+                     num(at), num(p.peak_packing), num(p.inversion_contrast), num(c.left_m2_s), num(c.right_m2_s), num(c.roll_speed_m_s),
                      num(c.thermal_speed_m_s), num(p.undulation.alternation), num(p.undulation.amplitude_m),
                      p.ball.state, p.ball.period, p.steps, num(p.wall_time_s));
 }
 
+std::string profiles_csv_header(int phase_bins) {
+  std::string h = "gamma,grains,frequency_hz,height_m,packing_fraction";
+  for (int k = 0; k < phase_bins; ++k) h += fmt::format(",packing_phase_{}", k);
+  return h;
+}
+
 std::string profile_csv_rows(const StatePoint& p) {
   std::string out;
-  for (std::size_t k = 0; k < p.packing_profile.size(); ++k)
-    out += fmt::format("{},{},{}\n", point_key(p), num((static_cast<double>(k) + 0.5) * p.profile_bin_m),
+  for (std::size_t k = 0; k < p.packing_profile.size(); ++k) {
+    out += fmt::format("{},{},{}", point_key(p), num((static_cast<double>(k) + 0.5) * p.profile_bin_m),
                        num(p.packing_profile[k]));
+    for (const auto& phase : p.phase_packing_profiles)
+      fmt::format_to(std::back_inserter(out), ",{}", num(k < phase.size() ? phase[k] : NAN));
+    out += "\n";
+  }
   return out;
 }
 

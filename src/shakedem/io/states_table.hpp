@@ -7,8 +7,9 @@
 //     com_amplitude_f2_m, com_amplitude_f4_m, takeoffs, takeoff_phase_mean_rad,
 //     mismatch_p1_rad, mismatch_p2_rad, mismatch_p4_rad, airborne_fraction,
 //     max_packing (a bed's densest bin; empty for a column), densest_height_m
-//     (its height above the floor), inversion_contrast (the least packing below
-//     it / its own), circulation_left_m2_s, circulation_right_m2_s (a bed's
+//     (its height above the floor; both of the time average), peak_packing (each
+//     sample's densest bin, averaged over the samples), inversion_contrast (the
+//     least packing below the densest bin / its own, per phase bin: the largest), circulation_left_m2_s, circulation_right_m2_s (a bed's
 //     time-averaged mean flow about each half, anticlockwise), roll_speed_m_s
 //     (their mean speed around the loops), thermal_speed_m_s (sqrt of the
 //     mass-weighted mean granular temperature there), undulation_alternation
@@ -18,7 +19,9 @@
 //   takeoff.csv: gamma, grains, frequency_hz, model (column or bed, or inelastic_ball), period (0 =
 //     the first observed), takeoff_phase_rad; periods without a take-off are left out.
 //   profiles.csv (beds): gamma, grains, frequency_hz, height_m (a bin's centre above the floor),
-//     packing_fraction (time-averaged over the observed samples).
+//     packing_fraction (time-averaged over the observed samples), packing_phase_0 ..
+//     packing_phase_K-1 (averaged over the samples of phase bin k of the drive, phases
+//     [2 pi k / K - pi, 2 pi (k + 1) / K - pi), the plate at its top at 0).
 //   fields/P.vti (beds): the time-averaged coarse-grained fields;
 //     fields/P.pvd with fields/P/phase_NN.vti: per drive phase bin, its
 //     timestep the bin's centre as a time from the plate's top [s]; P is
@@ -39,12 +42,14 @@ namespace shakedem {
 inline constexpr const char* kStatesCsvHeader =
     "gamma,grains,frequency_hz,amplitude_m,layers,state,period_drive_periods,subharmonic_ratio,com_amplitude_f_m,"
     "com_amplitude_f2_m,com_amplitude_f4_m,takeoffs,takeoff_phase_mean_rad,mismatch_p1_rad,mismatch_p2_rad,"
-    "mismatch_p4_rad,airborne_fraction,max_packing,densest_height_m,inversion_contrast,circulation_left_m2_s,"
+    "mismatch_p4_rad,airborne_fraction,max_packing,densest_height_m,peak_packing,inversion_contrast,"
+    "circulation_left_m2_s,"
     "circulation_right_m2_s,roll_speed_m_s,thermal_speed_m_s,undulation_alternation,undulation_amplitude_m,"
     "inelastic_ball_state,inelastic_ball_period,steps,"
     "wall_time_s";
 inline constexpr const char* kTakeoffCsvHeader = "gamma,grains,frequency_hz,model,period,takeoff_phase_rad";
-inline constexpr const char* kProfilesCsvHeader = "gamma,grains,frequency_hz,height_m,packing_fraction";
+// profiles.csv's header for K phase bins.
+std::string profiles_csv_header(int phase_bins);
 
 std::string states_csv_row(const StatePoint& p);    // one line
 // Its lines; `model` names the simulated system (column or bed).

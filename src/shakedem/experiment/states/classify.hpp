@@ -79,25 +79,48 @@ inline TakeoffVerdict classify_takeoffs(const std::vector<double>& phase, double
   return v;
 }
 
-// The profile verdict of a bed (docs/model.md section 18.2): "leidenfrost" when
+// The profile verdict of a bed (docs/model.md section 18.2), from its packing
+// fraction profiles against the height above the floor: the time average, one
+// per phase bin of the drive, and the densest bin of each sample's own profile.
+// "gas" when that instantaneous densest packing, averaged over the samples, is
+// under kGasMaxPacking (a bed that flies at phases that do not repeat is dense
+// at every instant but smeared over the heights in any average). "leidenfrost"
+// when the density stays inverted at every phase: in each phase bin's profile
 // the densest bin lies at least kLeidenfrostMinBin bins above the floor with a
 // bin below it under kLeidenfrostContrast of its packing fraction (a dense
-// cluster on a dilute layer: Eshuis et al., PRL 95, 258001 (2005)); "gas" when
-// no bin reaches kGasMaxPacking; "" otherwise (the take-off decides).
+// cluster floating on a dilute layer: Eshuis et al., PRL 95, 258001 (2005)). A
+// bed that bounces is inverted while in flight and not when it lands, so a time
+// average alone would take it for one. "" otherwise (the take-off decides).
 inline constexpr int kLeidenfrostMinBin = 2;
 inline constexpr double kLeidenfrostContrast = 0.5;  // shakedem's choice
 inline constexpr double kGasMaxPacking = 0.3;        // shakedem's choice [-]
 
-inline std::string classify_profile(const std::vector<double>& packing, double& inversion_contrast) {
-  inversion_contrast = NAN;
-  if (packing.empty()) return "";
+// One profile's inversion: the least packing below its densest bin over that
+// bin's packing, or 1 (none) when the densest bin lies under kLeidenfrostMinBin;
+// NaN for an empty profile [-].
+inline double inversion_contrast(const std::vector<double>& packing) {
+  if (packing.empty()) return NAN;
   const auto top = std::max_element(packing.begin(), packing.end());
-  const double peak = *top;
-  if (!(peak >= kGasMaxPacking)) return "gas";
-  const auto k = static_cast<std::size_t>(top - packing.begin());
-  if (k < static_cast<std::size_t>(kLeidenfrostMinBin)) return "";
-  inversion_contrast = *std::min_element(packing.begin(), top) / peak;
-  return inversion_contrast < kLeidenfrostContrast ? "leidenfrost" : "";
+  if (!(*top > 0.0) || top - packing.begin() < kLeidenfrostMinBin) return 1.0;
+  return *std::min_element(packing.begin(), top) / *top;
+}
+
+// The verdict; `contrast` is set to the largest over the phase bins (the least
+// inverted phase), or the time average's without phase profiles. peak_packing:
+// the samples' mean densest packing (NaN: the time average's densest bin) [-].
+inline std::string classify_profile(const std::vector<double>& mean, const std::vector<std::vector<double>>& phases,
+                                    double peak_packing, double& contrast) {
+  contrast = NAN;
+  if (mean.empty()) return "";
+  if (std::isnan(peak_packing)) peak_packing = *std::max_element(mean.begin(), mean.end());
+  if (!(peak_packing >= kGasMaxPacking)) return "gas";
+  contrast = phases.empty() ? inversion_contrast(mean) : 0.0;
+  for (const auto& phase : phases) contrast = std::max(contrast, inversion_contrast(phase));
+  return contrast < kLeidenfrostContrast ? "leidenfrost" : "";
+}
+
+inline std::string classify_profile(const std::vector<double>& packing, double& contrast) {
+  return classify_profile(packing, {}, NAN, contrast);
 }
 
 // The flow verdict of a bed (docs/model.md section 18.3): "convection" when the
@@ -110,10 +133,12 @@ inline constexpr double kConvectionMinRatio = 0.1;  // shakedem's choice [-]
 
 // Undulations (docs/model.md section 18.2): a standing wave of the layer at f/2.
 // Per observed period k, at its first sample from phase 0 on (the plate at its
-// top), the bed's height profile h_k(x): the grains' area (volume) over each
-// column one mean diameter wide, divided by the column's width (and depth) and
-// by the bed's mean packing fraction [m]. With d_k(x) = h_k(x) - <h(x)> over the
-// periods, the alternation
+// top), the bed's height profile h_k(x): the mean height above the floor of the
+// grains over each column one mean diameter wide (their centroid, each grain's
+// share of area or volume in the column its weight) [m]. It rises where the
+// layer arches up or thickens. With d_k(x) = h_k(x) - <h(x)> over the periods,
+// less its own mean over x (a whole bed rising and falling at f/2, the centre of
+// mass's period doubling, is no wave), the alternation
 //   a = -sum_k sum_x d_k d_{k+1} / sum_k sum_x d_k^2          [-]
 // is 1 for a pattern that reverses every period (f/2), about 0 for noise, and
 // the amplitude is sqrt(mean d_k^2) [m]. "undulations" when a >= kUndulationMinAlternation
@@ -135,13 +160,20 @@ inline Undulation undulation(const std::vector<std::vector<double>>& heights) {
   std::vector<double> mean(nx, 0.0);
   for (const auto& h : heights)
     for (std::size_t j = 0; j < nx && j < h.size(); ++j) mean[j] += h[j] / static_cast<double>(heights.size());
+  // d_k(x), less its mean over x.
+  std::vector<std::vector<double>> dev(heights.size(), std::vector<double>(nx, 0.0));
+  for (std::size_t k = 0; k < heights.size(); ++k) {
+    double offset = 0;
+    for (std::size_t j = 0; j < nx; ++j) offset += ((j < heights[k].size() ? heights[k][j] : 0.0) - mean[j]) / static_cast<double>(nx);
+    for (std::size_t j = 0; j < nx; ++j) dev[k][j] = (j < heights[k].size() ? heights[k][j] : 0.0) - mean[j] - offset;
+  }
   double num = 0, den = 0, sq = 0;
   std::size_t count = 0;
-  for (std::size_t k = 0; k < heights.size(); ++k)
+  for (std::size_t k = 0; k < dev.size(); ++k)
     for (std::size_t j = 0; j < nx; ++j) {
-      const double d = heights[k][j] - mean[j];
+      const double d = dev[k][j];
       sq += d * d, ++count;
-      if (k + 1 < heights.size()) num += d * (heights[k + 1][j] - mean[j]), den += d * d;
+      if (k + 1 < dev.size()) num += d * dev[k + 1][j], den += d * d;
     }
   u.alternation = den > 0 ? -num / den : NAN;
   u.amplitude_m = count ? std::sqrt(sq / static_cast<double>(count)) : NAN;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <numeric>
 
 #include "shakedem/engine/simulation.hpp"
 #include "shakedem/experiment/bed/box.hpp"
@@ -93,8 +94,12 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
   std::vector<std::pair<double, double>> samples;  // (t, z_cm) of the observed window
   samples.reserve(static_cast<std::size_t>(o.observe_periods * o.samples_per_period + 16));
   constexpr std::size_t kMaxBins = 400;
-  std::vector<double> profile(profile_bin_m > 0 ? kMaxBins : 0, 0.0);
-  std::int64_t profile_samples = 0;
+  // The packing profile per phase bin (their sum: the time average) and its sample counts.
+  const std::size_t phase_bins = profile_bin_m > 0 || grid ? static_cast<std::size_t>(o.field_phases) : 0;
+  std::vector<std::vector<double>> profiles(profile_bin_m > 0 ? phase_bins : 0, std::vector<double>(kMaxBins, 0.0));
+  std::vector<std::int64_t> profile_samples(profiles.size(), 0);
+  std::vector<double> now(profiles.empty() ? 0 : kMaxBins, 0.0);  // a sample's own profile
+  double peak_sum = 0;                                              // of its densest bins [m^D]
   std::int64_t observed_steps = 0, airborne_steps = 0;
   // The fields: time-averaged and per phase bin (grid != nullptr, beds).
   FieldSums mean_sums;
@@ -106,10 +111,12 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
   // The height profile per observed period (undulations): columns one mean diameter wide.
   std::vector<std::vector<double>> heights;  // per observed period (empty: none sampled)
   std::int64_t last_profile_period = -1;
+  std::vector<double> column_measure;  // the grains' area (volume) in each column at a profile [m^D]
   const std::size_t columns = grid ? std::max<std::size_t>(1, (grid->nx - 1) / 2) : 0;
   const double column_w = grid ? static_cast<double>(grid->nx - 1) * grid->h / static_cast<double>(columns) : 0.0;
   if (grid) {
     heights.assign(static_cast<std::size_t>(o.observe_periods), std::vector<double>(columns, 0.0));
+    column_measure.assign(columns, 0.0);
     mean_sums.resize(grid->nx * grid->nz);
     for (FieldSums& f : phase_sums) f.resize(grid->nx * grid->nz);
     weights.reserve(64);
@@ -154,16 +161,21 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
     double zc = 0, mass = 0;
     for (std::size_t i = 0; i < n; ++i) zc += s.mass[i] * z[i], mass += s.mass[i];
     samples.emplace_back(t, zc / mass);
-    if (!profile.empty()) {
-      ++profile_samples;
-      for (std::size_t i = 0; i < n; ++i) add_grain<D>(profile, z[i] - level, s.radius[i], profile_bin_m);
+    const double phase = std::remainder(w * t, 2.0 * std::numbers::pi);  // [-pi, pi]
+    const std::size_t bin =
+        phase_bins == 0 ? 0
+                        : std::min<std::size_t>(phase_bins - 1,
+                                                static_cast<std::size_t>((phase + std::numbers::pi) /
+                                                                         (2.0 * std::numbers::pi) *
+                                                                         static_cast<double>(phase_bins)));
+    if (!profiles.empty()) {
+      ++profile_samples[bin];
+      std::fill(now.begin(), now.end(), 0.0);
+      for (std::size_t i = 0; i < n; ++i) add_grain<D>(now, z[i] - level, s.radius[i], profile_bin_m);
+      peak_sum += *std::max_element(now.begin(), now.end());
+      for (std::size_t k = 0; k < kMaxBins; ++k) profiles[bin][k] += now[k];
     }
     if (grid) {
-      const double phase = std::remainder(w * t, 2.0 * std::numbers::pi);  // [-pi, pi]
-      const auto bin = std::min<std::size_t>(
-          phase_sums.size() - 1,
-          static_cast<std::size_t>((phase + std::numbers::pi) / (2.0 * std::numbers::pi) *
-                                   static_cast<double>(phase_sums.size())));
       FieldSums& ps = phase_sums[bin];
       const double* vz = s.vel.data() + static_cast<std::size_t>(D - 1) * n;
       for (std::size_t i = 0; i < n; ++i) {
@@ -185,13 +197,18 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
         last_profile_period = period_k;
         std::vector<double>& h = heights[static_cast<std::size_t>(period_k - k0)];
         std::fill(h.begin(), h.end(), 0.0);
+        std::fill(column_measure.begin(), column_measure.end(), 0.0);
         for (std::size_t i = 0; i < n; ++i) {  // each grain's area (volume) split exactly among the columns
           const double x = s.pos[i], r = s.radius[i];
           const auto j0 = static_cast<std::size_t>(std::clamp((x - r) / column_w, 0.0, static_cast<double>(columns) - 1.0));
-          for (std::size_t j = j0; j < columns && static_cast<double>(j) * column_w < x + r; ++j)
-            h[j] += below<D>(static_cast<double>(j + 1) * column_w - x, r) - below<D>(static_cast<double>(j) * column_w - x, r);
+          for (std::size_t j = j0; j < columns && static_cast<double>(j) * column_w < x + r; ++j) {
+            const double part =
+                below<D>(static_cast<double>(j + 1) * column_w - x, r) - below<D>(static_cast<double>(j) * column_w - x, r);
+            column_measure[j] += part;
+            h[j] += part * (z[i] - level);
+          }
         }
-        for (double& v : h) v /= column_w * grid->depth;
+        for (std::size_t j = 0; j < columns; ++j) h[j] = column_measure[j] > 0 ? h[j] / column_measure[j] : 0.0;
       }
     }
     return true;
@@ -216,31 +233,30 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
       observed_steps > 0 ? static_cast<double>(airborne_steps) / static_cast<double>(observed_steps) : 0;
   p.verdict = classify_takeoffs(p.takeoff_phase_rad, o.tolerance_rad, p.airborne_fraction);
   p.state = p.verdict.state;
-  if (!profile.empty() && profile_samples > 0) {
+  const std::int64_t all_samples = std::accumulate(profile_samples.begin(), profile_samples.end(), std::int64_t{0});
+  if (!profiles.empty() && all_samples > 0) {
+    // The time average, then each phase bin's own, all cut above the highest grain seen.
+    std::vector<double> mean(kMaxBins, 0.0);
     std::size_t last = 0;
-    for (std::size_t k = 0; k < profile.size(); ++k) {
-      profile[k] /= static_cast<double>(profile_samples) * section * profile_bin_m;
-      if (profile[k] > 0) last = k + 1;
-    }
-    profile.resize(last);
-    p.packing_profile = profile;
+    for (std::size_t b = 0; b < profiles.size(); ++b)
+      for (std::size_t k = 0; k < kMaxBins; ++k) {
+        mean[k] += profiles[b][k] / (static_cast<double>(all_samples) * section * profile_bin_m);
+        profiles[b][k] /= static_cast<double>(std::max<std::int64_t>(1, profile_samples[b])) * section * profile_bin_m;
+        if (profiles[b][k] > 0) last = std::max(last, k + 1);
+      }
+    mean.resize(last);
+    for (auto& profile : profiles) profile.resize(last);
+    p.packing_profile = mean;
+    p.phase_packing_profiles = profiles;
     p.profile_bin_m = profile_bin_m;
-    const std::string v = classify_profile(profile, p.inversion_contrast);
+    p.peak_packing = peak_sum / (static_cast<double>(all_samples) * section * profile_bin_m);
+    const std::string v = classify_profile(mean, profiles, p.peak_packing, p.inversion_contrast);
     if (!v.empty()) p.state = v;
   }
   if (grid) {
     p.fields = average(mean_sums, *grid);
     for (const FieldSums& ps : phase_sums) p.phase_fields.push_back(average(ps, *grid));
     p.circulation = circulation(p.fields);
-    // The height profiles in units of the bed's height: divided by its mean packing fraction.
-    double packing = 0, bins = 0;
-    const double densest =
-        p.packing_profile.empty() ? 0.0 : *std::max_element(p.packing_profile.begin(), p.packing_profile.end());
-    for (double v : p.packing_profile)
-      if (v >= 0.5 * densest) packing += v, ++bins;
-    if (bins > 0)
-      for (auto& h : heights)
-        for (double& v : h) v /= packing / bins;
     std::erase_if(heights, [](const std::vector<double>& h) {
       return std::all_of(h.begin(), h.end(), [](double v) { return v == 0.0; });
     });

@@ -70,8 +70,11 @@ struct StatePoint {
   double airborne_fraction = 0;                                               // [-]
   std::string state;                        // the verdict: the profile's (bed), else the take-off's
   std::vector<double> packing_profile;      // bed: packing fraction per height bin [-]
+  // bed: the same per phase bin k of the drive, phases [2 pi k / K - pi, 2 pi (k + 1) / K - pi) [-]
+  std::vector<std::vector<double>> phase_packing_profiles;
   double profile_bin_m = 0;                 // its bin height [m]
-  double inversion_contrast = NAN;          // bed: min below the densest bin / its packing [-]
+  double peak_packing = NAN;                // bed: each sample's densest bin, averaged over the samples [-]
+  double inversion_contrast = NAN;          // bed: min below the densest bin / its packing, the phase bins' largest [-]
   Fields fields;                            // bed: time-averaged fields (empty grid for a column)
   std::vector<Fields> phase_fields;         // bed: per phase bin k, phases [2 pi k / K - pi, 2 pi (k + 1) / K - pi)
   double area_per_mass = NAN;               // bed: sum of grain areas (2D; volumes in 3D) / their mass [m^2/kg]
