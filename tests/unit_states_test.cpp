@@ -197,35 +197,50 @@ TEST(ProfileClassifier, ConstructedProfiles) {
   EXPECT_NEAR(contrast, 0.5 / 0.8, 1e-15);
 }
 
-// A bed that bounces: in flight (most phases) its dense part hangs above an empty
-// gap, at landing it lies on the floor. Its time average looks inverted; the phase
-// bins tell it from a Leidenfrost cluster, inverted at every phase.
-TEST(ProfileClassifier, AnInversionMustHoldAtEveryPhase) {
+// A bed that bounces: in flight its dense part hangs above an empty gap, when it lands it
+// lies on the floor. Averaged over time it looks inverted; sample by sample it is
+// inverted only while in flight.
+TEST(ProfileClassifier, ABouncingBedIsNotInvertedWhenItLands) {
   const std::vector<double> flight{0.0, 0.02, 0.6, 0.8, 0.8, 0.3}, landed{0.8, 0.8, 0.8, 0.3, 0.0, 0.0};
-  std::vector<std::vector<double>> bouncing(8, flight);
-  bouncing[5] = landed;
+  // Period 2, 8 samples a period: on the floor for 2 samples of every other period.
+  shakedem::ProfileSamples own;
   std::vector<double> mean(flight.size(), 0.0);
-  for (const auto& phase : bouncing)
-    for (std::size_t k = 0; k < mean.size(); ++k) mean[k] += phase[k] / 8.0;
+  for (int j = 0; j < 16; ++j) {
+    const std::vector<double>& now = j < 2 ? landed : flight;
+    own.add(now);
+    for (std::size_t k = 0; k < mean.size(); ++k) mean[k] += now[k] / 16.0;
+  }
   double contrast = 0;
-  EXPECT_EQ(shakedem::classify_profile(mean, contrast), "leidenfrost");  // the time average alone is fooled
-  EXPECT_EQ(shakedem::classify_profile(mean, bouncing, NAN, contrast), "");
-  EXPECT_EQ(contrast, 1.0);  // the landed phase: its densest bin on the floor, no inversion
-  // A cluster floating at every phase, its gap breathing with the drive.
-  std::vector<std::vector<double>> floating(8, flight);
-  floating[5] = {0.2, 0.25, 0.7, 0.8, 0.5, 0.1};
-  EXPECT_EQ(shakedem::classify_profile(mean, floating, NAN, contrast), "leidenfrost");
-  EXPECT_NEAR(contrast, 0.2 / 0.8, 1e-15);  // the least inverted phase
+  EXPECT_EQ(shakedem::classify_profile(mean, contrast), "leidenfrost");  // the time average is fooled
+  EXPECT_DOUBLE_EQ(own.inverted_fraction(), 14.0 / 16.0);
+  EXPECT_EQ(shakedem::classify_profile(own), "");
+  // A cluster floating on a gas that breathes with the drive: inverted in every sample.
+  shakedem::ProfileSamples floating;
+  for (int k = 0; k < 16; ++k) floating.add(k % 8 == 5 ? std::vector<double>{0.2, 0.25, 0.7, 0.8, 0.5, 0.1} : flight);
+  EXPECT_DOUBLE_EQ(floating.inverted_fraction(), 1.0);
+  EXPECT_DOUBLE_EQ(floating.peak_packing(), 0.8);
+  EXPECT_EQ(shakedem::classify_profile(floating), "leidenfrost");
 }
 
 // A dense bed flying at phases that do not repeat: every average smears it below a gas's
 // packing, while each sample's own densest bin stays dense.
 TEST(ProfileClassifier, AGasIsDiluteAtEveryInstant) {
-  const std::vector<double> smeared{0.25, 0.28, 0.27, 0.2, 0.1};
+  std::vector<double> smeared(12, 0.0);
+  shakedem::ProfileSamples own;
+  for (int k = 0; k < 4; ++k) {  // a dense slab 3 bins thick at 4 heights
+    std::vector<double> now(12, 0.0);
+    for (int j = 0; j < 3; ++j) now[static_cast<std::size_t>(3 * k + j)] = 0.7;
+    own.add(now);
+    for (std::size_t j = 0; j < now.size(); ++j) smeared[j] += now[j] / 4.0;
+  }
   double contrast = 0;
-  EXPECT_EQ(shakedem::classify_profile(smeared, contrast), "gas");  // the average alone is fooled
-  EXPECT_EQ(shakedem::classify_profile(smeared, {}, 0.7, contrast), "");
-  EXPECT_EQ(shakedem::classify_profile(smeared, {}, 0.2, contrast), "gas");
+  EXPECT_EQ(shakedem::classify_profile(smeared, contrast), "gas");  // the average alone: 0.175
+  EXPECT_DOUBLE_EQ(own.peak_packing(), 0.7);
+  EXPECT_EQ(shakedem::classify_profile(own), "");
+  // Dilute at every instant: a gas.
+  shakedem::ProfileSamples dilute;
+  for (int k = 0; k < 4; ++k) dilute.add({0.2, 0.15, 0.1 + 0.02 * k, 0.05});
+  EXPECT_EQ(shakedem::classify_profile(dilute), "gas");
 }
 
 }  // namespace

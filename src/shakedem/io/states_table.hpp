@@ -9,7 +9,8 @@
 //     max_packing (a bed's densest bin; empty for a column), densest_height_m
 //     (its height above the floor; both of the time average), peak_packing (each
 //     sample's densest bin, averaged over the samples), inversion_contrast (the
-//     least packing below the densest bin / its own, per phase bin: the largest), circulation_left_m2_s, circulation_right_m2_s (a bed's
+//     least packing below the densest bin / its own, per phase bin: the largest),
+//     inverted_fraction (of the samples whose own profile is inverted), circulation_left_m2_s, circulation_right_m2_s (a bed's
 //     time-averaged mean flow about each half, anticlockwise), roll_speed_m_s
 //     (their mean speed around the loops), thermal_speed_m_s (sqrt of the
 //     mass-weighted mean granular temperature there), undulation_alternation
@@ -43,7 +44,7 @@ inline constexpr const char* kStatesCsvHeader =
     "gamma,grains,frequency_hz,amplitude_m,layers,state,period_drive_periods,subharmonic_ratio,com_amplitude_f_m,"
     "com_amplitude_f2_m,com_amplitude_f4_m,takeoffs,takeoff_phase_mean_rad,mismatch_p1_rad,mismatch_p2_rad,"
     "mismatch_p4_rad,airborne_fraction,max_packing,densest_height_m,peak_packing,inversion_contrast,"
-    "circulation_left_m2_s,"
+    "inverted_fraction,circulation_left_m2_s,"
     "circulation_right_m2_s,roll_speed_m_s,thermal_speed_m_s,undulation_alternation,undulation_amplitude_m,"
     "inelastic_ball_state,inelastic_ball_period,steps,"
     "wall_time_s";

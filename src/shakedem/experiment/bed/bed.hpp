@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -155,6 +156,10 @@ std::vector<std::size_t> top_layer(const SettledBed& s);
 // d / 40 in 2D, d / 12 in 3D) lying inside a grain. NaN if the bed is too small for a window.
 // In a cylinder the window is the disc 2 mean diameters inside the wall.
 double packing_fraction(const SettledBed& s, const BedSpec& b);
+// A grain's solid measure: its area pi R^2 in 2D, its volume (4/3) pi R^3 in 3D [m^D].
+inline double solid_measure(int dim, double r) {
+  return dim == 2 ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
 // The bed's depth in layers, F = N d^(D-1) / S [-]: the grains over the number
 // one square-packed layer of mean diameter d = R_min + R_max holds on the
 // floor of section S (W in 2D, W^2 for a box, pi W^2 / 4 for a cylinder);

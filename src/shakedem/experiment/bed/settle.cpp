@@ -51,11 +51,6 @@ void order_spatially(SettledBed& s, const BedSpec& b) {
   if (!s.angvel.empty()) s.angvel = permuted(s.angvel, order);
 }
 
-// Solid measure of a grain: area pi R^2 in 2D, volume (4/3) pi R^3 in 3D.
-double solid_measure(int dim, double r) {
-  return dim == 2 ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
-}
-
 }  // namespace
 
 // --- fill --------------------------------------------------------------------

@@ -79,21 +79,23 @@ inline TakeoffVerdict classify_takeoffs(const std::vector<double>& phase, double
   return v;
 }
 
-// The profile verdict of a bed (docs/model.md section 18.2), from its packing
-// fraction profiles against the height above the floor: the time average, one
-// per phase bin of the drive, and the densest bin of each sample's own profile.
-// "gas" when that instantaneous densest packing, averaged over the samples, is
-// under kGasMaxPacking (a bed that flies at phases that do not repeat is dense
-// at every instant but smeared over the heights in any average). "leidenfrost"
-// when the density stays inverted at every phase: in each phase bin's profile
-// the densest bin lies at least kLeidenfrostMinBin bins above the floor with a
-// bin below it under kLeidenfrostContrast of its packing fraction (a dense
-// cluster floating on a dilute layer: Eshuis et al., PRL 95, 258001 (2005)). A
-// bed that bounces is inverted while in flight and not when it lands, so a time
-// average alone would take it for one. "" otherwise (the take-off decides).
+// The profile verdict of a bed (docs/model.md section 18.2), from each
+// sample's own packing fraction profile against the height above the floor
+// (averages mislead: a bed that flies at phases that do not repeat is smeared
+// over the heights, and one that bounces is inverted while in flight and not
+// when it lands, so that its time average, or at period 2 its phase average,
+// looks inverted). "gas" when the samples' densest packing, averaged over them,
+// is under kGasMaxPacking. "leidenfrost" when the density is inverted in at
+// least kLeidenfrostMinFraction of the samples: the densest bin lies at least
+// kLeidenfrostMinBin bins above the floor with a bin below it under
+// kLeidenfrostContrast of its packing fraction (a dense cluster floating on a
+// dilute layer: Eshuis et al., PRL 95, 258001 (2005)); the dense part then
+// meets the floor less than a tenth of the time. "" otherwise (the take-off
+// decides).
 inline constexpr int kLeidenfrostMinBin = 2;
-inline constexpr double kLeidenfrostContrast = 0.5;  // shakedem's choice
-inline constexpr double kGasMaxPacking = 0.3;        // shakedem's choice [-]
+inline constexpr double kLeidenfrostContrast = 0.5;     // shakedem's choice
+inline constexpr double kLeidenfrostMinFraction = 0.9;  // shakedem's choice [-]
+inline constexpr double kGasMaxPacking = 0.3;           // shakedem's choice [-]
 
 // One profile's inversion: the least packing below its densest bin over that
 // bin's packing, or 1 (none) when the densest bin lies under kLeidenfrostMinBin;
@@ -105,22 +107,34 @@ inline double inversion_contrast(const std::vector<double>& packing) {
   return *std::min_element(packing.begin(), top) / *top;
 }
 
-// The verdict; `contrast` is set to the largest over the phase bins (the least
-// inverted phase), or the time average's without phase profiles. peak_packing:
-// the samples' mean densest packing (NaN: the time average's densest bin) [-].
-inline std::string classify_profile(const std::vector<double>& mean, const std::vector<std::vector<double>>& phases,
-                                    double peak_packing, double& contrast) {
-  contrast = NAN;
-  if (mean.empty()) return "";
-  if (std::isnan(peak_packing)) peak_packing = *std::max_element(mean.begin(), mean.end());
-  if (!(peak_packing >= kGasMaxPacking)) return "gas";
-  contrast = phases.empty() ? inversion_contrast(mean) : 0.0;
-  for (const auto& phase : phases) contrast = std::max(contrast, inversion_contrast(phase));
-  return contrast < kLeidenfrostContrast ? "leidenfrost" : "";
+// The samples' profiles, one at a time: their mean densest packing and the
+// fraction of them that is inverted.
+struct ProfileSamples {
+  double peak_sum = 0;
+  long inverted = 0, samples = 0;
+  // A sample's profile in any unit; `to_packing` converts it to packing fractions.
+  void add(const std::vector<double>& profile, double to_packing = 1.0) {
+    if (profile.empty()) return;
+    ++samples;
+    peak_sum += *std::max_element(profile.begin(), profile.end()) * to_packing;
+    inverted += inversion_contrast(profile) < kLeidenfrostContrast;
+  }
+  double peak_packing() const { return samples ? peak_sum / static_cast<double>(samples) : NAN; }
+  double inverted_fraction() const { return samples ? static_cast<double>(inverted) / static_cast<double>(samples) : NAN; }
+};
+
+inline std::string classify_profile(const ProfileSamples& p) {
+  if (p.samples == 0) return "";
+  if (!(p.peak_packing() >= kGasMaxPacking)) return "gas";
+  return p.inverted_fraction() >= kLeidenfrostMinFraction ? "leidenfrost" : "";
 }
 
+// A single profile (one sample); `contrast` its inversion_contrast.
 inline std::string classify_profile(const std::vector<double>& packing, double& contrast) {
-  return classify_profile(packing, {}, NAN, contrast);
+  contrast = inversion_contrast(packing);
+  ProfileSamples p;
+  p.add(packing);
+  return classify_profile(p);
 }
 
 // The flow verdict of a bed (docs/model.md section 18.3): "convection" when the

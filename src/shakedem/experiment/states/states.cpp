@@ -98,8 +98,8 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
   const std::size_t phase_bins = profile_bin_m > 0 || grid ? static_cast<std::size_t>(o.field_phases) : 0;
   std::vector<std::vector<double>> profiles(profile_bin_m > 0 ? phase_bins : 0, std::vector<double>(kMaxBins, 0.0));
   std::vector<std::int64_t> profile_samples(profiles.size(), 0);
-  std::vector<double> now(profiles.empty() ? 0 : kMaxBins, 0.0);  // a sample's own profile
-  double peak_sum = 0;                                              // of its densest bins [m^D]
+  std::vector<double> now(profiles.empty() ? 0 : kMaxBins, 0.0);  // a sample's own profile [m^D]
+  ProfileSamples own;                                               // the verdict's measures
   std::int64_t observed_steps = 0, airborne_steps = 0;
   // The fields: time-averaged and per phase bin (grid != nullptr, beds).
   FieldSums mean_sums;
@@ -172,7 +172,7 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
       ++profile_samples[bin];
       std::fill(now.begin(), now.end(), 0.0);
       for (std::size_t i = 0; i < n; ++i) add_grain<D>(now, z[i] - level, s.radius[i], profile_bin_m);
-      peak_sum += *std::max_element(now.begin(), now.end());
+      own.add(now, 1.0 / (section * profile_bin_m));
       for (std::size_t k = 0; k < kMaxBins; ++k) profiles[bin][k] += now[k];
     }
     if (grid) {
@@ -249,8 +249,11 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
     p.packing_profile = mean;
     p.phase_packing_profiles = profiles;
     p.profile_bin_m = profile_bin_m;
-    p.peak_packing = peak_sum / (static_cast<double>(all_samples) * section * profile_bin_m);
-    const std::string v = classify_profile(mean, profiles, p.peak_packing, p.inversion_contrast);
+    p.peak_packing = own.peak_packing();
+    p.inverted_fraction = own.inverted_fraction();
+    p.inversion_contrast = 0;
+    for (const auto& phase : profiles) p.inversion_contrast = std::max(p.inversion_contrast, inversion_contrast(phase));
+    const std::string v = classify_profile(own);
     if (!v.empty()) p.state = v;
   }
   if (grid) {
@@ -312,8 +315,7 @@ StatePoint bed_state_in(const BedModel& m, const SettledBed& b, double amplitude
   grid.depth = D == 2 ? 1.0 : section / w;
   double area = 0, mass = 0;
   for (std::size_t i = 0; i < b.size(); ++i) {
-    const double r = b.radius[i];
-    area += D == 2 ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    area += solid_measure(D, b.radius[i]);
     mass += sim.state().mass[i];
   }
   p.area_per_mass = area / mass;

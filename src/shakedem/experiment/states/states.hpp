@@ -74,7 +74,8 @@ struct StatePoint {
   std::vector<std::vector<double>> phase_packing_profiles;
   double profile_bin_m = 0;                 // its bin height [m]
   double peak_packing = NAN;                // bed: each sample's densest bin, averaged over the samples [-]
-  double inversion_contrast = NAN;          // bed: min below the densest bin / its packing, the phase bins' largest [-]
+  double inverted_fraction = NAN;           // bed: the samples whose profile is inverted (classify.hpp) [-]
+  double inversion_contrast = NAN;          // bed: min below the densest bin / its packing, the phase bins' largest (for the reader) [-]
   Fields fields;                            // bed: time-averaged fields (empty grid for a column)
   std::vector<Fields> phase_fields;         // bed: per phase bin k, phases [2 pi k / K - pi, 2 pi (k + 1) / K - pi)
   double area_per_mass = NAN;               // bed: sum of grain areas (2D; volumes in 3D) / their mass [m^2/kg]
