@@ -286,4 +286,10 @@ TEST(UndulationClassifier, ConstructedHeightProfiles) {
   const shakedem::Undulation flat = shakedem::undulation(lifted);
   EXPECT_NEAR(flat.amplitude_m, 0.0, 1e-12);
   EXPECT_FALSE(shakedem::classify_undulation(flat, d));
+  // Cells that never hold a grain (a cylinder's corners) change nothing.
+  auto padded = profiles(d, 0.0, true);
+  for (auto& h : padded) h.insert(h.end(), 30, 0.0);
+  const shakedem::Undulation same = shakedem::undulation(padded);
+  EXPECT_NEAR(same.alternation, 1.0, 1e-12);
+  EXPECT_NEAR(same.amplitude_m, d / std::sqrt(2.0), 1e-12);
 }

@@ -149,7 +149,8 @@ inline constexpr double kConvectionMinRatio = 0.1;  // shakedem's choice [-]
 // Per observed period k, at its first sample from phase 0 on (the plate at its
 // top), the bed's height profile h_k(x): the mean height above the floor of the
 // grains over each column one mean diameter wide (their centroid, each grain's
-// share of area or volume in the column its weight) [m]. It rises where the
+// share of area or volume in the column its weight; in 3D the columns across x,
+// then those across y) [m]; the columns that never hold a grain are left out. It rises where the
 // layer arches up or thickens. With d_k(x) = h_k(x) - <h(x)> over the periods,
 // less its own mean over x (a whole bed rising and falling at f/2, the centre of
 // mass's period doubling, is no wave), the alternation
@@ -171,26 +172,36 @@ inline Undulation undulation(const std::vector<std::vector<double>>& heights) {
   Undulation u;
   if (heights.size() < 3 || heights[0].empty()) return u;
   const std::size_t nx = heights[0].size();
+  const auto at = [&](std::size_t k, std::size_t j) { return j < heights[k].size() ? heights[k][j] : 0.0; };
+  // The cells that hold grains in some period (a cylinder's corners never do).
   std::vector<double> mean(nx, 0.0);
-  for (const auto& h : heights)
-    for (std::size_t j = 0; j < nx && j < h.size(); ++j) mean[j] += h[j] / static_cast<double>(heights.size());
-  // d_k(x), less its mean over x.
+  std::vector<char> active(nx, 0);
+  std::size_t cells = 0;
+  for (std::size_t k = 0; k < heights.size(); ++k)
+    for (std::size_t j = 0; j < nx; ++j) {
+      mean[j] += at(k, j) / static_cast<double>(heights.size());
+      active[j] |= at(k, j) != 0.0;
+    }
+  for (char a : active) cells += a != 0;
+  if (cells == 0) return u;
+  // d_k(x), less its mean over the cells.
   std::vector<std::vector<double>> dev(heights.size(), std::vector<double>(nx, 0.0));
   for (std::size_t k = 0; k < heights.size(); ++k) {
     double offset = 0;
-    for (std::size_t j = 0; j < nx; ++j) offset += ((j < heights[k].size() ? heights[k][j] : 0.0) - mean[j]) / static_cast<double>(nx);
-    for (std::size_t j = 0; j < nx; ++j) dev[k][j] = (j < heights[k].size() ? heights[k][j] : 0.0) - mean[j] - offset;
+    for (std::size_t j = 0; j < nx; ++j)
+      if (active[j]) offset += (at(k, j) - mean[j]) / static_cast<double>(cells);
+    for (std::size_t j = 0; j < nx; ++j)
+      if (active[j]) dev[k][j] = at(k, j) - mean[j] - offset;
   }
   double num = 0, den = 0, sq = 0;
-  std::size_t count = 0;
   for (std::size_t k = 0; k < dev.size(); ++k)
     for (std::size_t j = 0; j < nx; ++j) {
       const double d = dev[k][j];
-      sq += d * d, ++count;
+      sq += d * d;
       if (k + 1 < dev.size()) num += d * dev[k + 1][j], den += d * d;
     }
   u.alternation = den > 0 ? -num / den : NAN;
-  u.amplitude_m = count ? std::sqrt(sq / static_cast<double>(count)) : NAN;
+  u.amplitude_m = std::sqrt(sq / static_cast<double>(cells * heights.size()));
   return u;
 }
 

@@ -108,15 +108,17 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
   const std::int64_t stress_every =
       o.stress_samples_per_period > 0 ? std::max(1, o.samples_per_period / o.stress_samples_per_period) : 0;
   std::int64_t field_samples = 0;
-  // The height profile per observed period (undulations): columns one mean diameter wide.
+  // The height profile per observed period (undulations): columns one mean diameter wide
+  // across x; in 3D also across y, after them (the box and the cylinder both span [0, W]).
   std::vector<std::vector<double>> heights;  // per observed period (empty: none sampled)
   std::int64_t last_profile_period = -1;
   std::vector<double> column_measure;  // the grains' area (volume) in each column at a profile [m^D]
   const std::size_t columns = grid ? std::max<std::size_t>(1, (grid->nx - 1) / 2) : 0;
   const double column_w = grid ? static_cast<double>(grid->nx - 1) * grid->h / static_cast<double>(columns) : 0.0;
+  const std::size_t cells = D == 3 ? 2 * columns : columns;
   if (grid) {
-    heights.assign(static_cast<std::size_t>(o.observe_periods), std::vector<double>(columns, 0.0));
-    column_measure.assign(columns, 0.0);
+    heights.assign(static_cast<std::size_t>(o.observe_periods), std::vector<double>(cells, 0.0));
+    column_measure.assign(cells, 0.0);
     mean_sums.resize(grid->nx * grid->nz);
     for (FieldSums& f : phase_sums) f.resize(grid->nx * grid->nz);
     weights.reserve(64);
@@ -198,17 +200,21 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
         std::vector<double>& h = heights[static_cast<std::size_t>(period_k - k0)];
         std::fill(h.begin(), h.end(), 0.0);
         std::fill(column_measure.begin(), column_measure.end(), 0.0);
-        for (std::size_t i = 0; i < n; ++i) {  // each grain's area (volume) split exactly among the columns
-          const double x = s.pos[i], r = s.radius[i];
-          const auto j0 = static_cast<std::size_t>(std::clamp((x - r) / column_w, 0.0, static_cast<double>(columns) - 1.0));
-          for (std::size_t j = j0; j < columns && static_cast<double>(j) * column_w < x + r; ++j) {
-            const double part =
-                below<D>(static_cast<double>(j + 1) * column_w - x, r) - below<D>(static_cast<double>(j) * column_w - x, r);
-            column_measure[j] += part;
-            h[j] += part * (z[i] - level);
+        // Each grain's area (volume) split exactly among the columns across x (and y).
+        for (int axis = 0; axis < (D == 3 ? 2 : 1); ++axis)
+          for (std::size_t i = 0; i < n; ++i) {
+            const double x = s.pos[static_cast<std::size_t>(axis) * n + i], r = s.radius[i];
+            const std::size_t first = static_cast<std::size_t>(axis) * columns;
+            const auto j0 =
+                static_cast<std::size_t>(std::clamp((x - r) / column_w, 0.0, static_cast<double>(columns) - 1.0));
+            for (std::size_t j = j0; j < columns && static_cast<double>(j) * column_w < x + r; ++j) {
+              const double part =
+                  below<D>(static_cast<double>(j + 1) * column_w - x, r) - below<D>(static_cast<double>(j) * column_w - x, r);
+              column_measure[first + j] += part;
+              h[first + j] += part * (z[i] - level);
+            }
           }
-        }
-        for (std::size_t j = 0; j < columns; ++j) h[j] = column_measure[j] > 0 ? h[j] / column_measure[j] : 0.0;
+        for (std::size_t j = 0; j < cells; ++j) h[j] = column_measure[j] > 0 ? h[j] / column_measure[j] : 0.0;
       }
     }
     return true;
