@@ -162,24 +162,30 @@ TEST(LawSchemas, ExamplesReadAsTheDefaults) {
   }
 }
 
-// examples/bed_fluidized.toml is what its header says: 6.3 layers, a contact time of
-// 43 us (pi sqrt(m_eff / k), the undamped spring's half period, for two grains of the mean
-// radius), dt under a twentieth of it, and a 2 m/s impact on the floor (m_eff = m) overlapping
-// about 4 % of R, v sqrt(m / k) / R.
-TEST(LawSchemas, TheFluidizedBedExampleIsWhatItsHeaderSays) {
-  Scenario s = shakedem::load_scenario(std::string(SHAKEDEM_SOURCE_DIR) + "/examples/bed_fluidized.toml");
-  shakedem::finalize(s);
-  ASSERT_TRUE(s.is_bed());
-  EXPECT_DOUBLE_EQ(shakedem::layers(s.bed), 6.3);
-  const double r = 0.5 * (s.bed.radius_m + s.bed.radius_max_m), k = s.model.sim.contact.stiffness_n_m;
-  const double m = shakedem::sphere_mass(r, s.model.column.material.density_kg_m3);
-  const double contact = std::numbers::pi * std::sqrt(0.5 * m / k);
-  EXPECT_NEAR(contact, 43e-6, 0.5e-6);
-  EXPECT_LE(s.model.sim.dt_s, contact / 20);
-  EXPECT_NEAR(2.0 * std::sqrt(m / k) / r, 0.04, 0.005);
-  // Its laws written out read back the same.
-  const std::string t = shakedem::to_toml(s);
-  EXPECT_EQ(body(shakedem::to_toml(shakedem::parse_scenario(t, "again.toml"))), body(t));
+// examples/bed_fluidized.toml and layer_3d.toml are what their headers say: the layers,
+// the contact time (pi sqrt(m_eff / k), the undamped spring's half period, for two grains
+// of the mean radius), dt under a twentieth of it, and an impact on the floor (m_eff = m)
+// overlapping about 4 % of R, v sqrt(m / k) / R.
+TEST(LawSchemas, TheHardShakenExamplesAreWhatTheirHeadersSay) {
+  struct Claim {
+    const char* name;
+    double layers, contact_s, impact_m_s;
+  };
+  for (const Claim& c : {Claim{"bed_fluidized.toml", 6.3, 43e-6, 2.0}, Claim{"layer_3d.toml", 5.0, 86e-6, 1.0}}) {
+    Scenario s = shakedem::load_scenario(std::string(SHAKEDEM_SOURCE_DIR) + "/examples/" + c.name);
+    shakedem::finalize(s);
+    ASSERT_TRUE(s.is_bed()) << c.name;
+    EXPECT_NEAR(shakedem::layers(s.bed), c.layers, 0.05) << c.name;
+    const double r = 0.5 * (s.bed.radius_m + s.bed.radius_max_m), k = s.model.sim.contact.stiffness_n_m;
+    const double m = shakedem::sphere_mass(r, s.model.column.material.density_kg_m3);
+    const double contact = std::numbers::pi * std::sqrt(0.5 * m / k);
+    EXPECT_NEAR(contact, c.contact_s, 0.5e-6) << c.name;
+    EXPECT_LE(s.model.sim.dt_s, contact / 20) << c.name;
+    EXPECT_NEAR(c.impact_m_s * std::sqrt(m / k) / r, 0.04, 0.005) << c.name;
+    // Written out, it reads back the same.
+    const std::string t = shakedem::to_toml(s);
+    EXPECT_EQ(body(shakedem::to_toml(shakedem::parse_scenario(t, "again.toml"))), body(t)) << c.name;
+  }
 }
 
 }  // namespace
