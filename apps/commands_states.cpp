@@ -234,8 +234,22 @@ int Commands::states() {
   std::map<std::string, std::string> old_rows, old_takeoffs, old_profiles;
   if (writer && std::filesystem::exists(dir / "states_plan.txt")) {
     const std::string old = read_prefix(dir / "states_plan.txt", kMaxScenarioBytes);
-    const std::string old_sc = read_prefix(dir / "scenario.toml", kMaxScenarioBytes);
-    if (old != plan || old_sc != to_toml(s))
+    // The folder's scenario: the same text, or read back the same scenario wherever its
+    // file lay (the source line) and whatever its threads and pair search (they change the
+    // speed, never the numbers).
+    const auto same_scenario = [&] {
+      if (read_prefix(dir / "scenario.toml", kMaxScenarioBytes) == to_toml(s)) return true;
+      try {
+        Scenario folder = load_scenario(dir / "scenario.toml");
+        folder.source = s.source;
+        folder.model.sim.threads = s.model.sim.threads;
+        folder.model.sim.pair_search = s.model.sim.pair_search;
+        return to_toml(folder) == to_toml(s);
+      } catch (const ParameterError&) {
+        return false;
+      }
+    };
+    if (old != plan || !same_scenario())
       throw ParameterError(fmt::format("--out = {}: holds the states of another scenario, drive or version "
                                        "(its scenario.toml, states_plan.txt); choose another folder",
                                        dir.string()));

@@ -83,6 +83,35 @@ TEST(CliStates, WritesTheTablesAndKeepsFinishedPoints) {
   EXPECT_NE(other.err.find("holds the states of another scenario, drive or version"), std::string::npos) << other.err;
 }
 
+// The same scenario from another file (moved, or copied by a script) keeps the finished
+// points, and so do other threads; an edited one is refused.
+TEST(CliStates, TheSameScenarioFromAnotherFileKeepsThePoints) {
+  ScratchDir dir;
+  const auto printed = cli_test::run({"scenario"}, dir.path());
+  ASSERT_EQ(printed.code, 0) << printed.err;
+  fs::create_directories(dir / "moved");
+  cli_test::write_file(dir / "a.toml", printed.out);
+  std::string threads, edited;
+  for (const std::string& line : cli_test::lines_of(printed.out)) {
+    threads += (line.starts_with("threads = ") ? std::string("threads = 2") : line) + "\n";
+    edited += (line.starts_with("friction = ") ? std::string("friction = 0.4") : line) + "\n";
+  }
+  cli_test::write_file(dir / "moved" / "a.toml", threads);
+  cli_test::write_file(dir / "edited.toml", edited);
+  const fs::path out = dir / "st";
+  const auto first = cli_test::run(with(kShort, {(dir / "a.toml").string(), "--gamma", "1.5", "--out", out.string()}),
+                                   dir.path());
+  ASSERT_EQ(first.code, 0) << first.err;
+  const auto moved = cli_test::run(
+      with(kShort, {(dir / "moved" / "a.toml").string(), "--gamma", "1.5", "--out", out.string()}), dir.path());
+  ASSERT_EQ(moved.code, 0) << moved.err;
+  EXPECT_NE(moved.out.find("(0 computed, 1 reused)"), std::string::npos) << moved.out;
+  const auto other = cli_test::run(
+      with(kShort, {(dir / "edited.toml").string(), "--gamma", "1.5", "--out", out.string()}), dir.path());
+  EXPECT_EQ(other.code, 2);
+  EXPECT_NE(other.err.find("holds the states of another scenario"), std::string::npos) << other.err;
+}
+
 // A small bed: its take-offs (no grain on the floor), its packing profile per point.
 TEST(CliStates, ABedGetsItsProfiles) {
   ScratchDir dir;
