@@ -320,7 +320,13 @@ int Commands::states() {
     const Slot& sl = slots[k];
     System& sys = *sl.system;
     if (bed) std::call_once(sys.settle_once, [&] { sys.settled = settled_bed_logged(sys.model, &interrupted_); });
-    StatePoint p = bed ? bed_state(sys.model, sys.settled, sl.amp, sl.f, o) : column_state(sys.column, sl.amp, sl.f, o);
+    StatePoint p;
+    try {
+      p = bed ? bed_state(sys.model, sys.settled, sl.amp, sl.f, o) : column_state(sys.column, sl.amp, sl.f, o);
+    } catch (const SimulationError& e) {  // which point of the grid
+      throw SimulationError(fmt::format("the point Gamma = {:.4g}, N = {} (f = {:.4g} Hz, A = {:.4g} mm): {}", sl.gamma,
+                                        sys.grains, sl.f, sl.amp * 1e3, e.what()));
+    }
     p.gamma = sl.gamma;  // the grid's values, not A w^2 / g recomputed (the rows' key)
     p.frequency_hz = sl.f, p.amplitude_m = sl.amp;
     add_inelastic_ball(p, o);

@@ -36,7 +36,8 @@ echo "bed: $(basename "$SCENARIO"), $GRAINS discs, W = $(sed -n 's/^width_m = \(
 t0=$(date +%s.%N)
 "$S" states "$WORK/bed.toml" --gamma "$GAMMAS" --grains "$GRAINS" --frequency "$FREQ" --jobs "$JOBS" $FIGURES \
   --ramp-periods "$RAMP" --transient-periods "$TRANSIENT" --observe-periods "$OBSERVE" \
-  --cache-dir "$CACHE" --out "$DEST" 2>"$WORK/err" >/dev/null
+  --cache-dir "$CACHE" --out "$DEST" 2>"$WORK/err" >/dev/null ||
+  { grep -v 'settling, ' "$WORK/err" | tail -5 >&2; exit 1; }
 t1=$(date +%s.%N)
 grep -o 'bed: 2D, [0-9]* grains.*settled in [^;]*; [0-9.]* s wall' "$WORK/err" || echo "settled beds: from the cache"
 awk -F, -v wall="$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }')" '
