@@ -5,7 +5,6 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
-#include <numeric>
 
 #include "shakedem/engine/simulation.hpp"
 #include "shakedem/experiment/bed/box.hpp"
@@ -239,7 +238,7 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
       observed_steps > 0 ? static_cast<double>(airborne_steps) / static_cast<double>(observed_steps) : 0;
   p.verdict = classify_takeoffs(p.takeoff_phase_rad, o.tolerance_rad, p.airborne_fraction);
   p.state = p.verdict.state;
-  const std::int64_t all_samples = std::accumulate(profile_samples.begin(), profile_samples.end(), std::int64_t{0});
+  const auto all_samples = static_cast<std::int64_t>(own.samples);  // the phase bins' counts together
   if (!profiles.empty() && all_samples > 0) {
     // The time average, then each phase bin's own, all cut above the highest grain seen.
     std::vector<double> mean(kMaxBins, 0.0);
