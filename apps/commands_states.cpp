@@ -240,11 +240,7 @@ int Commands::states() {
     const auto same_scenario = [&] {
       if (read_prefix(dir / "scenario.toml", kMaxScenarioBytes) == to_toml(s)) return true;
       try {
-        Scenario folder = load_scenario(dir / "scenario.toml");
-        folder.source = s.source;
-        folder.model.sim.threads = s.model.sim.threads;
-        folder.model.sim.pair_search = s.model.sim.pair_search;
-        return to_toml(folder) == to_toml(s);
+        return scenario_fingerprint(load_scenario(dir / "scenario.toml")) == scenario_fingerprint(s);
       } catch (const ParameterError&) {
         return false;
       }
@@ -315,6 +311,7 @@ int Commands::states() {
   o.cancel = &interrupted_;
   // A point's result travels as text: its three tables' rows and its progress line, apart.
   constexpr char kSep = '\x1e';
+  const std::string kFailed = "\x15";  // leads the text of a point whose simulation stopped: its message
   const auto compute = [&](std::size_t k) {
     if (k >= slots.size()) throw std::runtime_error("a point outside the grid: the ranks were given different grids");
     const Slot& sl = slots[k];
@@ -323,9 +320,9 @@ int Commands::states() {
     StatePoint p;
     try {
       p = bed ? bed_state(sys.model, sys.settled, sl.amp, sl.f, o) : column_state(sys.column, sl.amp, sl.f, o);
-    } catch (const SimulationError& e) {  // which point of the grid
-      throw SimulationError(fmt::format("the point Gamma = {:.4g}, N = {} (f = {:.4g} Hz, A = {:.4g} mm): {}", sl.gamma,
-                                        sys.grains, sl.f, sl.amp * 1e3, e.what()));
+    } catch (const SimulationError& e) {  // which point of the grid; the others go on
+      return kFailed + fmt::format("the point Gamma = {:.4g}, N = {} (f = {:.4g} Hz, A = {:.4g} mm): {}", sl.gamma,
+                                   sys.grains, sl.f, sl.amp * 1e3, e.what());
     }
     p.gamma = sl.gamma;  // the grid's values, not A w^2 / g recomputed (the rows' key)
     p.frequency_hz = sl.f, p.amplitude_m = sl.amp;
@@ -356,7 +353,13 @@ int Commands::states() {
     return text;
   };
   std::size_t done = 0;
+  std::vector<std::string> failures;
   const auto store = [&](std::size_t k, const std::string& text) {
+    if (text.starts_with(kFailed)) {
+      failures.push_back(text.substr(kFailed.size()));
+      fmt::print(stderr, "[failed] {}\n", failures.back());
+      return;
+    }
     std::vector<std::string> parts(1);
     for (char c : text)
       if (c == kSep) parts.emplace_back();
@@ -401,6 +404,10 @@ int Commands::states() {
   const std::string what = fmt::format("a {} of N = {} grains", bed ? "bed" : "column", sizes_text);
   write_file_atomically(dir / "index.html", states_index_html(dir, what + ", " + fixed, figures, bed, hold_f));
   fmt::print("report {}\n", (dir / "index.html").string());
+  if (!failures.empty())  // exit 3, the finished points kept: a rerun computes only the failed ones
+    throw SimulationError(fmt::format("{} of {} points failed (the others are in {}; a rerun computes only the "
+                                      "failed ones); the first: {}",
+                                      failures.size(), todo.size(), dir.string(), failures.front()));
   return 0;
 }
 

@@ -230,6 +230,31 @@ TEST(CliStates, TwoAxesAndTheStateDiagram) {
   EXPECT_NE(index.find("states_diagram.svg"), std::string::npos);
 }
 
+// A point whose simulation stops (a spring so soft that the column's impacts at
+// Gamma = 8 overlap past 0.1 R; at 1.5 it holds) is named, the others are computed and
+// kept, the command exits 3, and a rerun computes only the failed point.
+TEST(CliStates, AFailingPointIsNamedAndTheOthersKept) {
+  ScratchDir dir;
+  cli_test::write_file(dir / "soft.toml", "[contact]\nnormal = \"linear_dashpot\"\nrestitution = 0.9\nstiffness_n_m = 4000\n");
+  const fs::path out = dir / "st";
+  const auto args = std::vector<std::string>{"states", (dir / "soft.toml").string(), "--balls", "2", "--frequency", "40",
+                                             "--ramp-periods", "2", "--transient-periods", "4", "--observe-periods", "8",
+                                             "--no-figures", "--gamma", "1.5,8", "--jobs", "1", "--out", out.string()};
+  const auto first = cli_test::run(args, dir.path());
+  EXPECT_EQ(first.code, 3) << first.err;
+  EXPECT_NE(first.err.find("1 of 2 points failed"), std::string::npos) << first.err;
+  EXPECT_NE(first.err.find("the point Gamma = 8, N = 2 (f = 40 Hz, A = 1.242 mm): runaway overlap"), std::string::npos)
+      << first.err;
+  EXPECT_NE(first.out.find("2 points (1 computed, 0 reused)"), std::string::npos) << first.out;
+  const std::vector<std::string> rows = cli_test::lines_of(read_file(out / "states.csv"));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].substr(0, 4), "1.5,");
+  const auto again = cli_test::run(args, dir.path());
+  EXPECT_EQ(again.code, 3) << again.err;
+  EXPECT_NE(again.out.find("2 points (0 computed, 1 reused)"), std::string::npos) << again.out;
+  EXPECT_EQ(cli_test::count_lines(read_file(out / "states.csv")), 2);
+}
+
 TEST(CliStates, BadInputExitsWithCodeTwo) {
   ScratchDir dir;
   const auto out = (dir / "bad").string();

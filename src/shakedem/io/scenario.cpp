@@ -558,6 +558,16 @@ void finalize(Scenario& s) {
   if (s.is_collision()) validate_collision(s.collision, c.material);
 }
 
+std::string scenario_fingerprint(const Scenario& s) {
+  Scenario copy = s;
+  copy.source = "";
+  std::istringstream in(to_toml(copy));
+  std::string out;
+  for (std::string line; std::getline(in, line);)
+    if (!line.starts_with("threads = ") && !line.starts_with("pair_search = ")) out += line + "\n";
+  return out;
+}
+
 std::string to_toml(const Scenario& s) {
   std::string out = fmt::format("# shakedem scenario (SI units; each key's unit is in its name)\n# source: {}\n",
                                 s.source);

@@ -41,4 +41,9 @@ void finalize(Scenario& s);
 // The scenario as TOML with every key (for reports and reproducibility).
 std::string to_toml(const Scenario& s);
 
+// What a rerun into a result folder must find again: to_toml without the source line
+// (where the file lay) and without [integrator] threads and pair_search (they change the
+// speed, never the numbers), also against a folder written before they were keys.
+std::string scenario_fingerprint(const Scenario& s);
+
 }  // namespace shakedem

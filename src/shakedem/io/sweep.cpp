@@ -23,20 +23,13 @@ struct Point {
   }
 };
 
-std::string scenario_fingerprint(const Scenario& s) {
+// Column size, amplitude and protocol vary over the sweep: not part of its fingerprint.
+std::string sweep_fingerprint(const Scenario& s) {
   Scenario copy = s;
-  copy.source = "";
-  // Column size, amplitude and protocol vary over the sweep: not part of the fingerprint.
   copy.model.column.balls = 1;
   copy.amplitude_m = 1.0;
   copy.onset.protocol = Protocol::ramp;
-  // [integrator] threads and pair_search change the speed, never the numbers: left out, so that a sweep
-  // resumes with other values of them, also in a folder written before they were scenario keys.
-  std::istringstream in(to_toml(copy));
-  std::string out;
-  for (std::string line; std::getline(in, line);)
-    if (!line.starts_with("threads = ") && !line.starts_with("pair_search = ")) out += line + "\n";
-  return out;
+  return scenario_fingerprint(copy);
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -76,7 +69,7 @@ SweepOutcome run_sweep(const Scenario& scenario, const SweepPlan& plan, const st
   make_result_dir(plan.out, "--out");
   const auto scenario_path = plan.out / "scenario.toml";
   const auto csv_path = plan.out / "onset.csv";
-  const std::string fingerprint = scenario_fingerprint(scenario);
+  const std::string fingerprint = sweep_fingerprint(scenario);
   std::vector<std::optional<OnsetRow>> done(points.size());
   std::vector<OnsetRow> kept;  // finished rows of the folder outside this plan
   if (std::filesystem::exists(csv_path)) {
@@ -87,7 +80,7 @@ SweepOutcome run_sweep(const Scenario& scenario, const SweepPlan& plan, const st
     // (a key added since then takes its default; a comment may have changed).
     bool same = in && old.str() == fingerprint;
     if (in && !same) try {
-        same = scenario_fingerprint(load_scenario(scenario_path)) == fingerprint;
+        same = sweep_fingerprint(load_scenario(scenario_path)) == fingerprint;
       } catch (const ParameterError&) {
         same = false;
       }
