@@ -1,7 +1,8 @@
 # shakedem: a bed's packing-fraction profiles past the onset (`shakedem states`),
 # from profiles.csv: the time-averaged packing fraction of each height bin
 # against its height above the floor, one panel per number of grains N, each
-# point's profile coloured by its Gamma.
+# point's profile coloured by its Gamma, up to a little above the highest
+# packing of 0.005.
 #
 # Run in the folder (shakedem copies this script to DIR/plots/):
 #   gnuplot -c plots/states_profiles.gp "500 2000" "f = 25 Hz"
@@ -41,8 +42,20 @@ do for [fmt in "png svg"] {
   set multiplot layout 1, PANELS title "packing fraction against height, time-averaged, " . FIXED
   do for [i = 1:PANELS] {
     set title sprintf("N = %s", word(NS, i))
-    plot 'profiles.csv' using (column("grains") == word(NS, i) + 0 ? column("packing_fraction") : NaN):"height_m":"gamma" \
-           with points pt 7 ps 0.5 lc palette notitle
+    # Up to a little above the highest bin of packing over 0.005 (a gas's sparse top left out).
+    # (0 rather than NaN for the other rows, so that stats always has data.)
+    stats 'profiles.csv' using (column("grains") == word(NS, i) + 0 && column("packing_fraction") > 0.005 ? \
+          column("height_m") : 0) nooutput
+    if (STATS_max > 0) {
+      set yrange [0:1.1 * STATS_max]
+      plot 'profiles.csv' using (column("grains") == word(NS, i) + 0 ? column("packing_fraction") : NaN):"height_m":"gamma" \
+             with points pt 7 ps 0.5 lc palette notitle
+    } else {  # no finished point of this N
+      set yrange [0:1]
+      set label 1 "no profile" at graph 0.5, 0.5 center
+      plot -1 notitle
+      unset label 1
+    }
   }
   unset multiplot
   set output

@@ -65,7 +65,7 @@ inline void Simulation<D>::check_sanity(double t, bool threaded) const {
   }
   if (max_rel_overlap_ > opt_.max_overlap_fraction)
     throw SimulationError(fmt::format(
-        "runaway overlap at t = {:.9g} s (step {}): {:.4g} x the grain radius exceeds the limit {:g}; the "
+        "runaway overlap at t = {:.9g} s (step {}): {:.6g} x the grain radius exceeds the limit {:g}; the "
         "contact law is far outside its range (grains passing through each other?). Reduce dt_s = {:g} s or "
         "check the impact speeds",
         t, step_, max_rel_overlap_, opt_.max_overlap_fraction, opt_.dt_s));
