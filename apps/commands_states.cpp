@@ -379,8 +379,8 @@ int Commands::states() {
   run_points(writer ? todo : std::vector<std::size_t>{}, a.jobs, interrupted_, compute, store);
   if (!writer) return interrupted_.load() ? 130 : 0;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  fmt::print("{} points ({} computed, {} reused) in {:.1f} s -> {}\n", slots.size(), done, reused, wall,
-             (dir / "states.csv").string());
+  fmt::print("{} points ({} computed, {} reused{}) in {:.1f} s -> {}\n", slots.size(), done, reused,
+             failures.empty() ? "" : fmt::format(", {} failed", failures.size()), wall, (dir / "states.csv").string());
   if (interrupted_.load()) {
     fmt::print(stderr, "shakedem: interrupted; finished points are saved, rerun to complete\n");
     return 130;
@@ -394,7 +394,8 @@ int Commands::states() {
   std::string sizes_text;
   for (const auto& sys : systems) sizes_text += (sizes_text.empty() ? "" : ", ") + std::to_string(sys->grains);
   std::vector<Figure> figures;
-  if (!a.no_figures) {
+  const bool any_row = std::any_of(slots.begin(), slots.end(), [](const Slot& sl) { return !sl.row.empty(); });
+  if (!a.no_figures && any_row) {  // (no figure of an empty table: every point failed)
     // The diagram's vertical axis: the depth, or the held drive parameter when it alone varies.
     const char* y = systems.size() == 1 && held.size() > 1 ? (hold_f ? "frequency_hz" : "amplitude_m") : "layers";
     figures = draw_states_figures(dir, sizes_text, bed, fixed, y);

@@ -43,7 +43,9 @@ do for [fmt in "png svg"] {
   do for [i = 1:PANELS] {
     set title sprintf("N = %s", word(NS, i))
     # Up to a little above the highest bin of packing over 0.005 (a gas's sparse top left out).
-    # (0 rather than NaN for the other rows, so that stats always has data.)
+    # (0 rather than NaN for the other rows, so that stats has data once the table has a
+    # row; y autoscaled, or stats would drop what lies outside the last panel's range.)
+    set autoscale y
     stats 'profiles.csv' using (column("grains") == word(NS, i) + 0 && column("packing_fraction") > 0.005 ? \
           column("height_m") : 0) nooutput
     if (STATS_max > 0) {

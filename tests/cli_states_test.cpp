@@ -2,6 +2,7 @@
 // finished points, the same rows whatever --jobs, and bad input (exit 2).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -245,14 +246,22 @@ TEST(CliStates, AFailingPointIsNamedAndTheOthersKept) {
   EXPECT_NE(first.err.find("1 of 2 points failed"), std::string::npos) << first.err;
   EXPECT_NE(first.err.find("the point Gamma = 8, N = 2 (f = 40 Hz, A = 1.242 mm): runaway overlap"), std::string::npos)
       << first.err;
-  EXPECT_NE(first.out.find("2 points (1 computed, 0 reused)"), std::string::npos) << first.out;
+  EXPECT_NE(first.out.find("2 points (1 computed, 0 reused, 1 failed)"), std::string::npos) << first.out;
   const std::vector<std::string> rows = cli_test::lines_of(read_file(out / "states.csv"));
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[1].substr(0, 4), "1.5,");
   const auto again = cli_test::run(args, dir.path());
   EXPECT_EQ(again.code, 3) << again.err;
-  EXPECT_NE(again.out.find("2 points (0 computed, 1 reused)"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("2 points (0 computed, 1 reused, 1 failed)"), std::string::npos) << again.out;
   EXPECT_EQ(cli_test::count_lines(read_file(out / "states.csv")), 2);
+  // Every point failing, with figures asked for: still the failures' message and exit 3.
+  std::vector<std::string> none = args;
+  none[none.size() - 5] = "8";  // --gamma 8 only
+  none.erase(std::find(none.begin(), none.end(), "--no-figures"));
+  none.back() = (dir / "none").string();
+  const auto all = cli_test::run(none, dir.path());
+  EXPECT_EQ(all.code, 3) << all.err;
+  EXPECT_NE(all.err.find("1 of 1 points failed"), std::string::npos) << all.err;
 }
 
 TEST(CliStates, BadInputExitsWithCodeTwo) {

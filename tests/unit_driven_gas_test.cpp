@@ -23,6 +23,14 @@ TEST(DrivenGas, TheFloorsMomentsInTheSlowFloorLimit) {
     const double energy =
         0.5 * (1 + e) * std::sqrt(theta / (2 * std::numbers::pi)) * (4 * u2 - (1 - e) * (2 * theta + 3 * u2));
     EXPECT_NEAR(m.energy, energy, 1e-3 * std::abs(energy) + 1e-4 * u2 * std::sqrt(theta)) << "e = " << e;
+    // The floor's own terms, of order U^2, apart: the change from U to 2 U. Within 1e-2: the
+    // speed grid's step, 12 sqrt(theta) / 1024, is as wide as U here, and the kink of (v + u)_+
+    // falls between its nodes (2.5e-3 on the momentum).
+    const FloorMoments m2 = floor_moments(theta, e, 2 * u);
+    const double du2 = 3 * u2;  // <u^2> at 2 U less at U
+    EXPECT_NEAR(m2.momentum - m.momentum, 0.5 * (1 + e) * du2, 1e-2 * 0.5 * (1 + e) * du2) << "e = " << e;
+    const double slope = 0.5 * (1 + e) * std::sqrt(theta / (2 * std::numbers::pi)) * (4 - 3 * (1 - e)) * du2;
+    EXPECT_NEAR(m2.energy - m.energy, slope, 1e-2 * slope) << "e = " << e;
   }
 }
 

@@ -22,8 +22,9 @@
 //   sqrt(pi theta) and each loses (1 - e^2) m theta on average: the loss per
 //   area is sqrt(pi) (1 - e^2) chi n^2 d m theta^(3/2) [W/m^2] (Haff's, in 2D).
 // - Each side wall is hit at n_w sqrt(theta / (2 pi)) per unit height, each hit
-//   losing (1 - e^2) m theta; by the wall theorem n_w = p / (m theta), and
-//   int p dz over the height is the weight's moment m g (N / W) zbar.
+//   losing (1 - e^2) m theta; the momentum the hits carry is the pressure,
+//   n_w (1 + e) m theta / 2 = p, and int p dz over the height is the weight's
+//   moment m g (N / W) zbar.
 // - The density: hydrostatic, dp/dz = -n m g, with the Enskog pressure of
 //   inelastic discs p = n m theta (1 + (1 + e) nu chi(nu)) (Jenkins & Richman,
 //   Phys. Fluids 28, 3485 (1985)), nu = n pi R^2 the area fraction of the
@@ -32,6 +33,7 @@
 // theta solves P(theta) = the grains' loss + the walls' loss (bisection).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -121,20 +123,25 @@ inline GasProfile gas_profile(double scale_height_m, double column_m, double res
     }
     return m;
   };
-  double lo = 0, hi = 0.8;  // nu0: the mass grows with it
-  for (int it = 0; it < 45; ++it) {
+  // Integrated from the floor up, h Pi(nu0) = int nu dz = column: nu0 by bisection on Pi.
+  double lo = 0, hi = 0.8;
+  for (int it = 0; it < 60; ++it) {
     const double mid = 0.5 * (lo + hi);
-    (integrate(mid).m0 < column_m ? lo : hi) = mid;
+    (scale_height_m * pressure(mid) < column_m ? lo : hi) = mid;
   }
-  const Moments m = integrate(0.5 * (lo + hi));
-  return GasProfile{0.5 * (lo + hi), m.m1 / m.m0, m.q * column_m / m.m0};
+  const double nu0 = 0.5 * (lo + hi);
+  const Moments m = integrate(nu0);
+  return GasProfile{nu0, m.m1 / m.m0, m.q};
 }
 
 // theta of the gas of `s` (header), with the balance's terms at theta.
 inline DrivenGasTheory driven_gas_temperature(const DrivenGasSpec& s) {
   if (!(s.grains > 0 && s.width_m > 2 * s.radius_m && s.radius_m > 0 && s.restitution > 0 && s.restitution < 1 &&
         s.amplitude_m > 0 && s.omega_rad_s > 0 && s.gravity_m_s2 > 0))
-    parameter_fail("driven gas", s.restitution, "", "needs N > 0, W > 2 R > 0, 0 < e < 1, A, w, g > 0");
+    throw ParameterError(fmt::format("driven gas: N = {}, W = {:g} m, R = {:g} m, e = {:g}, A = {:g} m, w = {:g} rad/s, "
+                                     "g = {:g} m/s^2: needs N > 0, W > 2 R > 0, 0 < e < 1 and A, w, g > 0",
+                                     s.grains, s.width_m, s.radius_m, s.restitution, s.amplitude_m, s.omega_rad_s,
+                                     s.gravity_m_s2));
   const double e = s.restitution, g = s.gravity_m_s2, n_per_w = s.grains / s.width_m;
   const double area = std::numbers::pi * s.radius_m * s.radius_m, d = 2.0 * s.radius_m;
   // Each term per unit of the gas's mass N m [W/kg]; the balance's residual at theta.
@@ -147,9 +154,9 @@ inline DrivenGasTheory driven_gas_temperature(const DrivenGasSpec& s) {
     // W sqrt(pi) (1 - e^2) d m theta^(3/2) int chi n^2 dz / (N m), n = nu / (pi R^2)
     t.grain_loss_w_kg = std::sqrt(std::numbers::pi) * (1 - e * e) * d * std::pow(theta, 1.5) *
                         prof.loss_integral_m / (area * area * n_per_w);
-    // 2 sqrt(theta / (2 pi)) (1 - e^2) m theta (N / W) zbar / h / (N m)
+    // 2 walls: sqrt(theta / (2 pi)) (1 - e^2) m theta int n_w dz, int n_w dz = 2 (N / W) zbar / ((1 + e) h), / (N m)
     t.wall_loss_w_kg = 2.0 * std::sqrt(theta / (2.0 * std::numbers::pi)) * (1 - e * e) * theta *
-                       (prof.mean_height_m / (theta / g)) / s.width_m;
+                       2.0 / (1.0 + e) * (prof.mean_height_m / (theta / g)) / s.width_m;
     return t.floor_power_w_kg - t.grain_loss_w_kg - t.wall_loss_w_kg;
   };
   // The floor's gain falls behind the losses as theta grows: bisect in log theta.
