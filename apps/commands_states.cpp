@@ -238,7 +238,6 @@ int Commands::states() {
     // file lay (the source line) and whatever its threads and pair search (they change the
     // speed, never the numbers).
     const auto same_scenario = [&] {
-      if (read_prefix(dir / "scenario.toml", kMaxScenarioBytes) == to_toml(s)) return true;
       try {
         return scenario_fingerprint(load_scenario(dir / "scenario.toml")) == scenario_fingerprint(s);
       } catch (const ParameterError&) {

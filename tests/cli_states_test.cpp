@@ -2,7 +2,6 @@
 // finished points, the same rows whatever --jobs, and bad input (exit 2).
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -238,9 +237,14 @@ TEST(CliStates, AFailingPointIsNamedAndTheOthersKept) {
   ScratchDir dir;
   cli_test::write_file(dir / "soft.toml", "[contact]\nnormal = \"linear_dashpot\"\nrestitution = 0.9\nstiffness_n_m = 4000\n");
   const fs::path out = dir / "st";
-  const auto args = std::vector<std::string>{"states", (dir / "soft.toml").string(), "--balls", "2", "--frequency", "40",
-                                             "--ramp-periods", "2", "--transient-periods", "4", "--observe-periods", "8",
-                                             "--no-figures", "--gamma", "1.5,8", "--jobs", "1", "--out", out.string()};
+  const auto states = [&](const std::string& gamma, const fs::path& to, bool figures) {
+    std::vector<std::string> a{"states", (dir / "soft.toml").string(), "--balls", "2", "--frequency", "40",
+                               "--ramp-periods", "2", "--transient-periods", "4", "--observe-periods", "8",
+                               "--gamma", gamma, "--jobs", "1", "--out", to.string()};
+    if (!figures) a.push_back("--no-figures");
+    return a;
+  };
+  const auto args = states("1.5,8", out, false);
   const auto first = cli_test::run(args, dir.path());
   EXPECT_EQ(first.code, 3) << first.err;
   EXPECT_NE(first.err.find("1 of 2 points failed"), std::string::npos) << first.err;
@@ -255,11 +259,7 @@ TEST(CliStates, AFailingPointIsNamedAndTheOthersKept) {
   EXPECT_NE(again.out.find("2 points (0 computed, 1 reused, 1 failed)"), std::string::npos) << again.out;
   EXPECT_EQ(cli_test::count_lines(read_file(out / "states.csv")), 2);
   // Every point failing, with figures asked for: still the failures' message and exit 3.
-  std::vector<std::string> none = args;
-  none[none.size() - 5] = "8";  // --gamma 8 only
-  none.erase(std::find(none.begin(), none.end(), "--no-figures"));
-  none.back() = (dir / "none").string();
-  const auto all = cli_test::run(none, dir.path());
+  const auto all = cli_test::run(states("8", dir / "none", true), dir.path());
   EXPECT_EQ(all.code, 3) << all.err;
   EXPECT_NE(all.err.find("1 of 1 points failed"), std::string::npos) << all.err;
 }

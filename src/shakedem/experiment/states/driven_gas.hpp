@@ -98,30 +98,13 @@ struct GasProfile {
   double floor_packing = 0, mean_height_m = 0, loss_integral_m = 0;
 };
 inline GasProfile gas_profile(double scale_height_m, double column_m, double restitution) {
-  // d Pi(nu) / dz = -nu / h, Pi(nu) = nu (1 + (1 + e) nu chi(nu)): RK4 on nu from nu0 up to 40 h.
-  const auto pressure = [&](double x) { return x * (1.0 + (1.0 + restitution) * x * disc_contact_value(x)); };
+  // d Pi(nu) / dz = -nu / h, Pi(nu) = nu (1 + (1 + e) nu chi(nu)), so nu' = -nu / (h Pi'(nu)) with
+  // Pi' = 1 + (1 + e)(2 nu chi + nu^2 chi'), chi' = (25 / 16 - 7 nu / 16) / (1 - nu)^3.
+  const double c = 1.0 + restitution;
+  const auto pressure = [&](double x) { return x * (1.0 + c * x * disc_contact_value(x)); };
   const auto rate = [&](double nu) {
-    const double d = 1e-6 * nu;
-    return d > 0.0 ? -nu / (scale_height_m * (pressure(nu + d) - pressure(nu - d)) / (2.0 * d)) : 0.0;
-  };
-  struct Moments {
-    double m0, m1, q;
-  };
-  const auto integrate = [&](double nu0) {
-    constexpr int kSteps = 4000;
-    const double dz = 40.0 * scale_height_m / kSteps;
-    double nu = nu0;
-    Moments m{0, 0, 0};
-    for (int k = 0; k < kSteps; ++k) {
-      const double z = k * dz;
-      const double k1 = rate(nu), k2 = rate(nu + 0.5 * dz * k1), k3 = rate(nu + 0.5 * dz * k2), k4 = rate(nu + dz * k3);
-      const double next = std::max(0.0, nu + dz * (k1 + 2 * k2 + 2 * k3 + k4) / 6.0);
-      m.m0 += 0.5 * dz * (nu + next);
-      m.m1 += 0.5 * dz * (nu * z + next * (z + dz));
-      m.q += 0.5 * dz * (disc_contact_value(nu) * nu * nu + disc_contact_value(next) * next * next);
-      nu = next;
-    }
-    return m;
+    const double chi_prime = (25.0 / 16.0 - 7.0 * nu / 16.0) / std::pow(1.0 - nu, 3);
+    return -nu / (scale_height_m * (1.0 + c * (2.0 * nu * disc_contact_value(nu) + nu * nu * chi_prime)));
   };
   // Integrated from the floor up, h Pi(nu0) = int nu dz = column: nu0 by bisection on Pi.
   double lo = 0, hi = 0.8;
@@ -130,8 +113,20 @@ inline GasProfile gas_profile(double scale_height_m, double column_m, double res
     (scale_height_m * pressure(mid) < column_m ? lo : hi) = mid;
   }
   const double nu0 = 0.5 * (lo + hi);
-  const Moments m = integrate(nu0);
-  return GasProfile{nu0, m.m1 / m.m0, m.q};
+  // RK4 from nu0 up to 40 h; the trapezoids of int nu dz, int nu z dz and int chi nu^2 dz.
+  constexpr int kSteps = 4000;
+  const double dz = 40.0 * scale_height_m / kSteps;
+  double nu = nu0, m0 = 0, m1 = 0, q = 0;
+  for (int k = 0; k < kSteps; ++k) {
+    const double z = k * dz;
+    const double k1 = rate(nu), k2 = rate(nu + 0.5 * dz * k1), k3 = rate(nu + 0.5 * dz * k2), k4 = rate(nu + dz * k3);
+    const double next = std::max(0.0, nu + dz * (k1 + 2 * k2 + 2 * k3 + k4) / 6.0);
+    m0 += 0.5 * dz * (nu + next);
+    m1 += 0.5 * dz * (nu * z + next * (z + dz));
+    q += 0.5 * dz * (disc_contact_value(nu) * nu * nu + disc_contact_value(next) * next * next);
+    nu = next;
+  }
+  return GasProfile{nu0, m1 / m0, q};
 }
 
 // theta of the gas of `s` (header), with the balance's terms at theta.
