@@ -102,21 +102,14 @@ void ScenarioFile::write() {
 
 void drop_unscheduled_checkpoint(const CheckpointPlan& plan, bool interrupted) {
   if (!plan.active() || plan.interval_s != 0.0 || interrupted) return;
-  std::error_code ec;
-  std::filesystem::remove(plan.file, ec);
+  remove_output(plan.file);
 }
 
-void remove_earlier_outputs(const std::filesystem::path& dir, const std::vector<std::string>& kept) {
-  // What column and bed runs write into their folder (apps/commands_run.cpp, commands_bed.cpp).
-  static const char* const kRunOutputs[] = {
-      "scenario.toml", "series.csv",  "frames.csv",      "run.json",        "column.pvd",    "column",
-      "bed.csv",       "bed.pvd",     "bed",             "checkpoint",      "index.html",    "plots",
-      "run_heights.png", "run_heights.svg", "snapshots.png", "snapshots.svg", "bed_periods.png", "bed_periods.svg"};
-  for (const char* name : kRunOutputs) {
-    if (std::find(kept.begin(), kept.end(), name) != kept.end()) continue;
-    std::error_code ec;
-    std::filesystem::remove_all(dir / name, ec);  // a link is removed, never followed
-  }
+CLI::Option* add_force_flag(CLI::App& cmd, bool& force) {
+  return cmd.add_flag("--force", force,
+                      "--out holding another kind of shakedem result: remove the files shakedem wrote there "
+                      "(DIR/.shakedem-files lists them); an unfinished run there: start again (its checkpoint "
+                      "is dropped). Files shakedem did not write are never touched");
 }
 
 // The material as given by --young, --poisson, --density (messages name the options).
@@ -252,6 +245,7 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
   o_collide_out_ = collide_->add_option(
       "--out", collide_out_, "also write DIR: scenario.toml, run.json, collision.csv, the figure, index.html");
   collide_->add_flag("--no-figures", collide_no_figures_, "with --out: do not draw the figure (gnuplot)");
+  add_force_flag(*collide_, force_);
   collide_opts_.add_to(*collide_);
 
   calibrate_ = app.add_subcommand("calibrate", "the A_d [s] that gives a restitution at an impact speed");
@@ -264,6 +258,7 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
   onset_sc_.add_to(*onset_, true, true);
   onset_->add_flag("--json", onset_json_, "print one JSON object");
   onset_bed_.add_to(*onset_, true);
+  add_force_flag(*onset_, force_);
 
   run_ = app.add_subcommand("run", "one driven column as a time series (DIR/series.csv), the bed or the collision "
                                    "a scenario file holds");
@@ -290,6 +285,7 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
   run_->add_option("--vtk-interval", run_vtk_interval_s_, "time between ParaView frames [s]")->capture_default_str();
   run_bed_.add_to(*run_, false);
   run_->add_flag("--no-figures", run_no_figures_, "do not draw the figures (gnuplot)");
+  add_force_flag(*run_, force_);
 
   sweep_ = app.add_subcommand("sweep", "onsets over column sizes x amplitudes x protocols, in parallel");
   sweep_sc_.add_to(*sweep_, false, true, false);
@@ -307,6 +303,7 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
       ->capture_default_str();
   sweep_->add_option("--out", sweep_out_, "output folder DIR (onset.csv, onset.json)")->required();
   sweep_->add_option("--jobs", sweep_jobs_, "worker threads (default: all cores)");
+  add_force_flag(*sweep_, force_);
 
   states_ = app.add_subcommand("states", "past the onset: the column's state (solid, bouncing with its period, "
                                          "aperiodic) over a grid of Gamma, beside the completely inelastic ball");
@@ -327,6 +324,7 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
                          "measured onsets to overlay (CSV: balls, frequency_hz, critical_acceleration_m_s2[, "
                          "uncertainty_m_s2]; docs/experiment-data.md)");
   reproduce_->add_flag("--no-figures", reproduce_no_figures_, "do not draw the figures (gnuplot)");
+  add_force_flag(*reproduce_, force_);
 
   plot_ = app.add_subcommand("plot", "redraw the figures and DIR/index.html from the tables in DIR (written by "
                                      "reproduce, sweep, run or collide), without simulating");
@@ -485,6 +483,7 @@ int Commands::sweep() {
   plan.protocols = protocols_from(sweep_protocols_);
   plan.jobs = sweep_jobs_;
   plan.out = sweep_out_;
+  plan.force = force_;
   const SweepOutcome out = sweep_with_progress(s, plan, interrupted_);
   if (out.worker) return 0;  // a rank > 0 of mpirun: rank 0 reports
   fmt::print("{} points ({} computed, {} reused) in {:.1f} s -> {}\n", out.rows.size(), out.computed, out.reused,
@@ -511,7 +510,11 @@ int Commands::reproduce() {
   plan.protocols = {Protocol::ramp, Protocol::paper, Protocol::chirp};
   plan.jobs = reproduce_jobs_;
   plan.out = reproduce_out_;
+  plan.kind = &kReproduceFolder;
+  plan.force = force_;
   if (is_cluster_worker()) return sweep_with_progress(s, plan, interrupted_).cancelled ? 130 : 0;
+  if (std::filesystem::is_symlink(plan.out / "run"))  // refused before the sweep, not after it
+    make_subfolder(plan.out, "run", "--out");
   print_startup(check_column(s.model), s.model.sim.dt_s);
   fmt::print(stderr, "reproducing the paper: N = 2, 20; {} amplitudes; protocols ramp, paper, chirp -> {}\n",
              plan.amplitudes_m.size(), plan.out.string());
@@ -548,6 +551,7 @@ int Commands::reproduce() {
   finalize(rs);
   fmt::print(stderr, "driving one column for the figures: N = {}, A = {:g} mm, f = {:g} Hz, protocol {}, {:g} s\n",
              ill.balls, ill.amplitude_m * 1e3, ill.frequency_hz, keyword(ill.protocol), ill.duration_s);
+  make_subfolder(plan.out, "run", "--out");  // a link planted there is refused, not written through
   const ColumnRun run =
       run_column(rs, ill.frequency_hz, plan.out / "run", paper_snapshot_times(), 0.0, &interrupted_);
   if (run.series.interrupted) {
@@ -562,7 +566,8 @@ int Commands::reproduce() {
 }
 
 int Commands::plot() {
-  if (std::filesystem::is_directory(plot_dir_)) lock_folder(plot_dir_, "DIR");
+  if (std::filesystem::is_directory(plot_dir_))
+    open_result_folder(plot_dir_, "DIR", {"figures", {}, false}, FolderOpen::adopt);
   const bool collision = is_collision_folder(plot_dir_);
   if (collision || is_bed_folder(plot_dir_)) {
     if (!plot_experiment_.empty())

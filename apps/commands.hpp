@@ -18,6 +18,7 @@
 #include "shakedem/experiment/column/time_series.hpp"
 #include "shakedem/experiment/states/states.hpp"
 #include "report.hpp"
+#include "shakedem/io/result_kinds.hpp"
 #include "shakedem/io/run_summary.hpp"
 #include "shakedem/io/scenario.hpp"
 
@@ -78,7 +79,7 @@ struct BedOptions {
               *o_width = nullptr, *o_seed = nullptr, *o_threads = nullptr, *o_scan = nullptr, *o_airborne = nullptr,
               *o_ramp_periods = nullptr, *o_observe = nullptr, *o_settle_energy = nullptr,
               *o_settle_max = nullptr, *o_compaction_periods = nullptr, *o_compaction_gamma = nullptr,
-              *o_compaction_amplitude = nullptr, *o_container = nullptr;
+              *o_compaction_amplitude = nullptr, *o_container = nullptr, *o_cache_dir = nullptr;
   void add_to(CLI::App& cmd, bool with_search);
   bool bed() const { return scenario == "bed"; }  // after resolve()
   // --scenario, else the experiment of the scenario file, else column.
@@ -119,12 +120,6 @@ class ScenarioFile {
 // keeps no checkpoint (an earlier one would be stale).
 void drop_unscheduled_checkpoint(const CheckpointPlan& plan, bool interrupted);
 
-// A run folder holds one run: once this run's tables are in place, the files
-// an earlier column or bed run left in DIR that this one does not write
-// (its ParaView series, frames.csv, other figures, ...) are removed. `kept`:
-// the names (files or folders in DIR) this run wrote or will write.
-void remove_earlier_outputs(const std::filesystem::path& dir, const std::vector<std::string>& kept);
-
 // The settled bed of `m`, settled or loaded from its cache, saying which and
 // its progress on stderr (apps/commands_bed.cpp).
 SettledBed settled_bed_logged(const BedModel& m, const std::atomic<bool>* cancel);
@@ -140,7 +135,7 @@ struct StatesArgs {
   double dt_s = 0;
   int jobs = 0;
   StatesOptions options{};
-  bool no_figures = false;
+  bool no_figures = false, force = false;
   CLI::Option *o_frequency = nullptr, *o_amplitude = nullptr, *o_balls = nullptr, *o_grains = nullptr,
               *o_dt = nullptr;
   void add_to(CLI::App& cmd);
@@ -152,6 +147,7 @@ struct ExportArgs {
   BedOptions bed;
   double frequency_hz = 0, output_interval_s = 1e-3;
   std::string out;
+  bool force = false;
   CLI::Option* o_frequency = nullptr;
   void add_to(CLI::App& cmd);
 };
@@ -182,7 +178,7 @@ struct ColumnRun {
 // records; with checkpoints.resume, the run continues from it (apps/commands_run.cpp).
 ColumnRun run_column(const Scenario& s, double frequency_hz, const std::filesystem::path& dir,
                      const std::vector<double>& snapshots_s, double vtk_interval_s,
-                     const std::atomic<bool>* interrupted, CheckpointPlan checkpoints = {});
+                     const std::atomic<bool>* interrupted, CheckpointPlan checkpoints = {}, bool force = false);
 
 class Commands {
  public:
@@ -251,6 +247,10 @@ class Commands {
   std::string run_resume_;
   CLI::Option *o_run_out_ = nullptr, *o_run_checkpoint_ = nullptr, *o_run_resume_ = nullptr;
   std::string reproduce_experiment_, plot_dir_, plot_experiment_;
+  bool force_ = false;  // --force of run, collide, onset, sweep, reproduce (add_force_flag)
 };
+
+// --force: what it allows, in every command that writes a result folder.
+CLI::Option* add_force_flag(CLI::App& cmd, bool& force);
 
 }  // namespace shakedem::cli

@@ -34,7 +34,7 @@ void BedOptions::add_to(CLI::App& cmd, bool with_search) {
                                "bed: box (plane side walls) or cylinder (3D: a round container of diameter W) "
                                "(default box)");
   o_seed = cmd.add_option("--seed", seed, "bed: seed of the random fill (default 1)");
-  cmd.add_option("--cache-dir", cache_dir, "bed: folder of the settled beds")->capture_default_str();
+  o_cache_dir = cmd.add_option("--cache-dir", cache_dir, "bed: folder of the settled beds")->capture_default_str();
   o_threads = cmd.add_option("--threads", threads, "bed: OpenMP threads (0 all cores; results do not depend on it)");
   o_settle_energy =
       cmd.add_option("--settle-energy", settle_energy,
@@ -252,6 +252,7 @@ void write_bed_onset_folder(const std::filesystem::path& dir, const BedModel& m,
       .str("scenario", "scenario.toml")
       .str("table", "bed_onset.csv");
   write_file_atomically(dir / "run.json", info.str() + "\n");
+  remove_earlier_outputs(dir);
   const std::string title = fmt::format("Onset of surface fluidization: {} grains ({}D), A = {:g} m", m.bed.grains,
                                         m.bed.dimension, r.amplitude_m);
   write_bed_index(dir, title, {});
@@ -262,6 +263,7 @@ void write_bed_onset_folder(const std::filesystem::path& dir, const BedModel& m,
     write_bed_index(dir, title, figures);
     return figures;
   });
+  finish_result_folder(dir);
 }
 }  // namespace
 
@@ -294,7 +296,7 @@ int Commands::onset_bed(const Scenario& s) {
   };
   const bool out = onset_bed_.o_out && onset_bed_.o_out->count() > 0;
   const std::filesystem::path dir(onset_bed_.out_dir);
-  if (out) make_result_dir(dir, "--out");  // before the search: a bad folder fails at once
+  if (out) open_result_folder(dir, "--out", kBedOnsetFolder, FolderOpen::fresh, force_);  // a bad folder fails at once
   if (out) write_file_atomically(dir / "scenario.toml", to_toml(bed_scenario_used(s, m, o)));
   const SettledBed b = settled_bed_logged(m, &interrupted_);
   const auto t0 = std::chrono::steady_clock::now();
@@ -367,7 +369,8 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
   const double duration = s.bed_run.duration_s;
   const ProtocolRun pr = bed_protocol_run(o, s.amplitude_m, f);
   const std::filesystem::path dir(run_out_);
-  make_result_dir(dir, "--out");
+  open_result_folder(dir, plan.resume ? "--resume" : "--out", kBedRunFolder,
+                     plan.resume ? FolderOpen::resume : FolderOpen::fresh, force_);
   // Everything this run uses, rereadable: `shakedem run DIR/scenario.toml --out DIR2` runs it again.
   Scenario used = bed_scenario_used(s, m, o);
   used.bed_run.frequency_hz = f;
@@ -398,6 +401,7 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
     scenario.write();
     put_run_records(w, kExperimentBed, used, plan.interval_s);
     w.put("run.vtk_interval_s", vtk_interval);
+    w.put_text("run.cache_dir", m.cache_dir.string());  // a resumed run finds its settled bed there
     if (vtk) vtk->save(w);
   };
   ro.checkpoints = plan;
@@ -439,11 +443,7 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
       .str("scenario", "scenario.toml")
       .str("table", "bed.csv");
   write_file_atomically(dir / "run.json", info.str() + "\n");
-  std::vector<std::string> kept{"scenario.toml", "bed.csv", "run.json", "checkpoint", "index.html"};
-  if (vtk) kept.insert(kept.end(), {"bed.pvd", "bed"});
-  if (!run_no_figures_ && !r.periods.empty() && !r.interrupted)
-    kept.insert(kept.end(), {"plots", "bed_periods.png", "bed_periods.svg"});
-  remove_earlier_outputs(dir, kept);
+  remove_earlier_outputs(dir);  // what an earlier run here wrote and this one did not (its figure: drawn anew)
   const std::string title = fmt::format("A driven bed: {} grains ({}D), f = {:g} Hz, A = {:g} m", m.bed.grains,
                                         m.bed.dimension, f, s.amplitude_m);
   write_bed_index(dir, title, {});
@@ -458,6 +458,7 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
       write_bed_index(dir, title, figures);
       return figures;
     });
+  finish_result_folder(dir);
   return 0;
 }
 

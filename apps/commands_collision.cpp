@@ -193,7 +193,8 @@ int Commands::collision_experiment(const Scenario& s, const std::string* out, bo
   const Scenario used = collision_used(s);
   const std::filesystem::path dir = out ? *out : "";
   if (out) {  // before simulating: a bad folder fails at once
-    make_result_dir(dir, "--out");
+    open_result_folder(dir, ck.resume ? "--resume" : "--out", kCollisionRunFolder,
+                       ck.resume ? FolderOpen::resume : FolderOpen::fresh, force_);
     write_file_atomically(dir / "scenario.toml", to_toml(used));
   } else {
     ck = {};
@@ -251,6 +252,7 @@ int Commands::collision_experiment(const Scenario& s, const std::string* out, bo
     const bool theory = used.model.sim.contact.normal == HertzBrilliantov::keyword;
     if (theory) write_file_atomically(dir / "collision_theory.csv", collision_theory_csv(used));
     write_file_atomically(dir / "run.json", collision_run_json(used, points, wall_s, interrupted));
+    remove_earlier_outputs(dir);  // what an earlier run here wrote and this one did not (its figure: drawn anew)
     write_collision_index(dir, used, {});
     fmt::print(info, "{} collisions to {}\n", points.size(), (dir / "collision.csv").string());
     if (checkpoints > 0)
@@ -279,6 +281,7 @@ int Commands::collision_experiment(const Scenario& s, const std::string* out, bo
       fmt::print(stderr, "shakedem: interrupted; the collisions up to then are kept\n");
     return 130;
   }
+  if (out) finish_result_folder(dir);
   return 0;
 }
 

@@ -20,6 +20,7 @@ void ExportArgs::add_to(CLI::App& cmd) {
       ->capture_default_str();
   cmd.add_option("--out", out, "output folder DIR (in.shakedem, data.shakedem, README.md)")->required();
   bed.add_to(cmd, false);
+  add_force_flag(cmd, force);
 }
 
 namespace {
@@ -55,7 +56,7 @@ int Commands::export_lammps() {
       parameter_fail("--output-interval", a.output_interval_s, "s",
                      fmt::format("must be >= the time step dt = {:g} s", m.sim.dt_s));
     const std::filesystem::path dir(a.out);
-    make_result_dir(dir, "--out");
+    open_result_folder(dir, "--out", kLammpsExportFolder, FolderOpen::fresh, a.force);
     const SettledBed b = settled_bed_logged(m, &interrupted_);
     deck = lammps_bed_deck(m, b, pr.drive, s.bed_run.duration_s, a.output_interval_s);
     what = fmt::format("A bed of {} grains", b.size());
@@ -63,13 +64,15 @@ int Commands::export_lammps() {
     if (!given_f) throw ParameterError("--frequency: required for a column (the drive frequency f [Hz], > 0)");
     const ProtocolRun pr = protocol_run(s.onset, s.amplitude_m, a.frequency_hz);
     deck = lammps_column_deck(s, pr.drive, pr.duration_s);
-    make_result_dir(std::filesystem::path(a.out), "--out");
+    open_result_folder(std::filesystem::path(a.out), "--out", kLammpsExportFolder, FolderOpen::fresh, a.force);
     what = fmt::format("The column of {} grains", s.model.column.balls);
   }
   const std::filesystem::path dir(a.out);
   write_file_atomically(dir / "data.shakedem", deck.data);
   write_file_atomically(dir / "README.md", readme(deck, what, "shakedem export lammps"));
   write_file_atomically(dir / "in.shakedem", deck.input);
+  remove_earlier_outputs(dir);
+  finish_result_folder(dir);
   fmt::print("{}: {} steps -> {} (run: cd {} && lmp -in in.shakedem)\n", what, deck.steps,
              (dir / "in.shakedem").string(), dir.string());
   for (const std::string& n : deck.notes) fmt::print("  note: {}\n", n);

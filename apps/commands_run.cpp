@@ -29,9 +29,10 @@ void put_run_records(CheckpointWriter& w, std::string_view experiment, const Sce
 
 ColumnRun run_column(const Scenario& s, double frequency_hz, const std::filesystem::path& dir,
                      const std::vector<double>& snapshots_s, double vtk_interval_s,
-                     const std::atomic<bool>* interrupted, CheckpointPlan ck) {
+                     const std::atomic<bool>* interrupted, CheckpointPlan ck, bool force) {
   const ProtocolRun pr = protocol_run(s.onset, s.amplitude_m, frequency_hz);
-  make_result_dir(dir, "--out");
+  open_result_folder(dir, ck.resume ? "--resume" : "--out", kColumnRunFolder,
+                     ck.resume ? FolderOpen::resume : FolderOpen::fresh, force);
   ScenarioFile scenario(dir, s);
   std::string frames_text = std::string(kFramesCsvHeader) + "\n";
   int frame_count = 0;
@@ -95,14 +96,7 @@ namespace {
 // What `run` prints after a column run, and its exit code.
 int finish_column(const ColumnRun& run, const std::filesystem::path& dir, double dt_s, bool figures) {
   const SeriesSummary& sum = run.series;
-  std::vector<std::string> kept{"scenario.toml", "series.csv", "run.json", "checkpoint", "index.html"};
-  if (run.summary.snapshot_frames > 0) kept.push_back("frames.csv");
-  if (!run.summary.vtk_pvd.empty()) kept.insert(kept.end(), {"column.pvd", "column"});
-  if (figures && !sum.interrupted) {
-    kept.insert(kept.end(), {"plots", "run_heights.png", "run_heights.svg"});
-    if (run.summary.snapshot_frames > 0) kept.insert(kept.end(), {"snapshots.png", "snapshots.svg"});
-  }
-  remove_earlier_outputs(dir, kept);
+  remove_earlier_outputs(dir);  // what an earlier run here wrote and this one did not (its figures: drawn anew)
   print_startup(sum.report, dt_s);
   if (sum.resumed_at_step > 0)
     fmt::print("resumed at step {} (t = {:.9g} s)\n", sum.resumed_at_step,
@@ -126,11 +120,25 @@ int finish_column(const ColumnRun& run, const std::filesystem::path& dir, double
     return 130;
   }
   print_figures(draw_or_explain(dir, std::nullopt, figures));
+  finish_result_folder(dir);
   return 0;
 }
 
 // The run's duration in a scenario: the column's or the bed's [s].
 double& run_duration(Scenario& s) { return s.experiment == kExperimentBed ? s.bed_run.duration_s : s.onset.duration_s; }
+
+// The default snapshots (no --snapshots): the paper's times within the run's
+// duration; a run resumed to a longer one takes those it now reaches, as one run would.
+std::vector<double> default_snapshots(double duration_s) {
+  std::vector<double> out;
+  for (double t : paper_snapshot_times())
+    if (t <= duration_s) out.push_back(t);
+  return out;
+}
+constexpr const char* kDefaultSnapshotsRecord = "run.snapshots_default";
+void mark_default_snapshots(CheckpointPlan& plan) {
+  plan.add_records = [](CheckpointWriter& w) { w.put_int(kDefaultSnapshotsRecord, 1); };
+}
 
 }  // namespace
 
@@ -165,8 +173,7 @@ int Commands::run_series() {
         parameter_fail("--snapshots", t, "s", fmt::format("each must be in [0, --duration = {:g} s]", duration));
     snapshots = run_snapshots_;
   } else {
-    for (double t : paper_snapshot_times())
-      if (t <= duration) snapshots.push_back(t);
+    snapshots = default_snapshots(duration);
   }
   if (run_vtk_) {
     require_positive("--vtk-interval", run_vtk_interval_s_, "s");
@@ -175,8 +182,10 @@ int Commands::run_series() {
                      fmt::format("must be >= the time step dt = {:g} s", s.model.sim.dt_s));
   }
   const std::filesystem::path dir(run_out_);
+  CheckpointPlan plan = checkpoint_plan(dir);
+  if (o_run_snapshots_->count() == 0) mark_default_snapshots(plan);
   const ColumnRun run = run_column(s, run_frequency_hz_, dir, snapshots, run_vtk_ ? run_vtk_interval_s_ : 0.0,
-                                   &interrupted_, checkpoint_plan(dir));
+                                   &interrupted_, plan, force_);
   return finish_column(run, dir, s.model.sim.dt_s, !run_no_figures_);
 }
 
@@ -251,12 +260,18 @@ int Commands::resume_run() {
   fmt::print(stderr, "shakedem: resuming {} from t = {:.9g} s to {:.9g} s\n", dir.string(), saved_at, run_duration(s));
   if (experiment == kExperimentBed) {
     run_out_ = dir.string();
+    if (run_bed_.o_cache_dir->count() == 0 && r.has("run.cache_dir")) run_bed_.cache_dir = r.text("run.cache_dir");
     return run_bed_series(s, plan);
   }
   if (experiment != kExperimentColumn)
     r.fail(fmt::format("run.experiment = {}: this shakedem resumes column, bed and collision runs", experiment));
-  const ColumnRun run = run_column(s, r.f64("run.frequency_hz"), dir, r.f64s("run.snapshots_s"),
-                                   r.f64("run.vtk_interval_s"), &interrupted_, plan);
+  std::vector<double> snapshots = r.f64s("run.snapshots_s");
+  if (r.has(kDefaultSnapshotsRecord)) {
+    snapshots = default_snapshots(run_duration(s));
+    mark_default_snapshots(plan);
+  }
+  const ColumnRun run =
+      run_column(s, r.f64("run.frequency_hz"), dir, snapshots, r.f64("run.vtk_interval_s"), &interrupted_, plan);
   return finish_column(run, dir, s.model.sim.dt_s, !run_no_figures_);
 }
 

@@ -56,6 +56,7 @@ void StatesArgs::add_to(CLI::App& cmd) {
   cmd.add_option("--out", out, "output folder DIR (states.csv, takeoff.csv, the figure)")->required();
   cmd.add_option("--jobs", jobs, "worker threads (default: all cores)");
   cmd.add_flag("--no-figures", no_figures, "do not draw the figure (gnuplot)");
+  add_force_flag(cmd, force);
 }
 
 namespace {
@@ -225,7 +226,7 @@ int Commands::states() {
 
   const std::filesystem::path dir(a.out);
   const bool writer = !is_cluster_worker();  // under mpirun only rank 0 touches the folder
-  if (writer) make_result_dir(dir, "--out");
+  if (writer) open_result_folder(dir, "--out", kStatesFolder, FolderOpen::fresh, a.force);
   // What a rerun must match to keep the finished points (the points are the rows' keys).
   const std::string plan = fmt::format(
       "shakedem states\nversion {}\nhold {}\nramp_periods {}\ntransient_periods {}\nobserve_periods {}\n"
@@ -409,6 +410,7 @@ int Commands::states() {
     throw SimulationError(fmt::format("{} of {} points failed (the others are in {}; a rerun computes only the "
                                       "failed ones); the first: {}",
                                       failures.size(), todo.size(), dir.string(), failures.front()));
+  finish_result_folder(dir);
   return 0;
 }
 

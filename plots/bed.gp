@@ -14,6 +14,7 @@ N = (ARGC >= 1 && ARG1 ne "") ? int(ARG1 + 0) : 1
 TITLE = (ARGC >= 4) ? sprintf("bed of N = %d grains, A = %g mm, f = %g Hz (Γ = %.3g)", \
                               N, (ARG2 + 0.0) * 1e3, ARG3 + 0.0, ARG4 + 0.0) : ""
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
+prefix = exists("tmp_prefix") ? tmp_prefix : ""
 
 set encoding utf8
 set datafile separator comma
@@ -37,7 +38,7 @@ do for [fmt in "png svg"] {
   } else {
     set terminal svg size 1100,1100 enhanced font "Sans,12" linewidth 1.5 background "white"
   }
-  set output "bed_periods." . fmt . suffix
+  set output prefix . "bed_periods." . fmt . suffix
   set multiplot layout 4,1 title TITLE
 
   unset xlabel

@@ -21,6 +21,7 @@ GLOW = (ARGC >= 6 && ARG6 ne "") ? ARG6 + 0.0 : NaN
 TITLE = sprintf("onset of surface fluidization: bed of N = %d %s, A = %g mm", \
                 N, DIM == 3 ? "spheres" : "discs", AMP * 1e3)
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
+prefix = exists("tmp_prefix") ? tmp_prefix : ""
 
 set encoding utf8
 set datafile separator comma
@@ -43,7 +44,7 @@ do for [fmt in "png svg"] {
   } else {
     set terminal svg size 1100,700 enhanced font "Sans,12" linewidth 1.5 background "white"
   }
-  set output "bed_onset." . fmt . suffix
+  set output prefix . "bed_onset." . fmt . suffix
   set title TITLE
   unset arrow
   unset label

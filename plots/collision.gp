@@ -18,6 +18,7 @@ THEORY = (ARGC >= 5 && ARG5 ne "") ? int(ARG5 + 0) : 0
 TITLE = sprintf("head-on collision of two grains, R = %g mm, %s (%s)%s", RAD * 1e3, LAW, CLAMP, \
                 AD == AD ? sprintf(", A_d = %g s", AD) : "")
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
+prefix = exists("tmp_prefix") ? tmp_prefix : ""
 
 set encoding utf8
 set datafile separator comma
@@ -41,7 +42,7 @@ do for [fmt in "png svg"] {
   } else {
     set terminal svg size 1100,700 enhanced font "Sans,12" linewidth 1.5 background "white"
   }
-  set output "collision_restitution." . fmt . suffix
+  set output prefix . "collision_restitution." . fmt . suffix
   set title TITLE noenhanced
   if (THEORY) {
     plot 'collision_theory.csv' using "speed_m_s":"restitution_theory" with lines lc rgb "#444444" lw 1.5 \

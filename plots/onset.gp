@@ -20,6 +20,7 @@ EXP_BALLS = (ARGC >= 4) ? ARG4 : ""
 FMIN = (ARGC >= 6 && ARG5 ne "" && ARG6 ne "") ? ARG5 + 0.0 : NaN
 FMAX = (ARGC >= 6 && ARG5 ne "" && ARG6 ne "") ? ARG6 + 0.0 : NaN
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
+prefix = exists("tmp_prefix") ? tmp_prefix : ""
 
 set encoding utf8
 set datafile separator comma
@@ -87,7 +88,7 @@ do for [fmt in "png svg"] {
     set terminal svg size 1100,700 enhanced font "Sans,12" linewidth 1.5 background "white"
   }
 
-  set output "onset_acceleration." . fmt . suffix
+  set output prefix . "onset_acceleration." . fmt . suffix
   set title "Critical acceleration vs critical frequency (the paper's Fig. 8)"
   set ylabel "critical acceleration A ω_c^2 [m/s^2]"
   plot g with lines lc rgb "#7a7a7a" dt 4 lw 2.5 title sprintf("A ω^2 = g = %g m/s^2 (Γ = 1)", g), \
@@ -96,7 +97,7 @@ do for [fmt in "png svg"] {
        for [e in EXP_BALLS] sprintf("$e_%s", e) using 1:2:3 with yerrorbars lc rgb ncolor(e) pt 3 ps 1.8 lw 1.5 \
          title sprintf("measured, N = %s", e)
 
-  set output "onset_gamma." . fmt . suffix
+  set output prefix . "onset_gamma." . fmt . suffix
   set title "Γ_c = A ω_c^2 / g vs critical frequency (the paper's Fig. 9)"
   set ylabel "Γ_c = A ω_c^2 / g [-]"
   plot 1 with lines lc rgb "#7a7a7a" dt 4 lw 2.5 title "Γ = 1 (quasi-static onset)", \

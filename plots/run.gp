@@ -16,6 +16,7 @@ TSEP = (ARGC >= 2 && ARG2 ne "") ? ARG2 + 0.0 : NaN
 TITLE = (ARGC >= 6) ? sprintf("N = %d, A = %g mm, f = %g Hz (Γ = %.3g), protocol %s", \
                               TOP + 1, (ARG3 + 0.0) * 1e3, ARG4 + 0.0, ARG6 + 0.0, ARG5) : ""
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
+prefix = exists("tmp_prefix") ? tmp_prefix : ""
 
 set encoding utf8
 set datafile separator comma
@@ -43,7 +44,7 @@ do for [fmt in "png svg"] {
   } else {
     set terminal svg size 1200,800 enhanced font "Sans,12" linewidth 1.5 background "white"
   }
-  set output "run_heights." . fmt . suffix
+  set output prefix . "run_heights." . fmt . suffix
   set multiplot layout 2,1 title TITLE
 
   unset arrow

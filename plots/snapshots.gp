@@ -14,6 +14,7 @@ K = (ARGC >= 1 && ARG1 ne "") ? int(ARG1 + 0) : 4
 HALF = (ARGC >= 2 && ARG2 ne "") ? ARG2 + 0.0 : 0.0
 R = (ARGC >= 3 && ARG3 ne "") ? ARG3 + 0.0 : 0.0125
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
+prefix = exists("tmp_prefix") ? tmp_prefix : ""
 
 set encoding utf8
 set datafile separator comma
@@ -55,7 +56,7 @@ do for [fmt in "png svg"] {
   } else {
     set terminal svg size W,H enhanced font "Sans,11" linewidth 1.2 background "white"
   }
-  set output "snapshots." . fmt . suffix
+  set output prefix . "snapshots." . fmt . suffix
   set multiplot layout 1,K title \
     "Snapshots of the column (cf. the paper's Fig. 7), true to scale: blue grains touch a neighbour or a wall, orange ones are in flight"
   do for [k = 0:K-1] {

@@ -16,6 +16,7 @@ MODEL = (ARGC >= 3 && ARG3 eq "bed") ? "bed" : "column"
 TITLE = sprintf("take-off phase per drive period: %s of N = %s grains, %s", MODEL, NS, FIXED)
 array COLOURS[6] = ["#d1495b", "#2e86ab", "#66a182", "#edae49", "#8d6a9f", "#444444"]
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
+prefix = exists("tmp_prefix") ? tmp_prefix : ""
 
 set encoding utf8
 set datafile separator comma
@@ -39,7 +40,7 @@ do for [fmt in "png svg"] {
   } else {
     set terminal svg size 1100,700 enhanced font "Sans,12" linewidth 1.5 background "white"
   }
-  set output "states_bifurcation." . fmt . suffix
+  set output prefix . "states_bifurcation." . fmt . suffix
   set title TITLE
   plot for [i = 1:words(NS)] 'takeoff.csv' \
          using "gamma":(strcol("model") eq MODEL && column("grains") == word(NS, i) + 0 ? column("takeoff_phase_rad") : NaN) \

@@ -14,6 +14,7 @@ WHAT = (ARGC >= 2) ? ARG2 : ""
 YLABEL = YCOL eq "frequency_hz" ? "drive frequency f [Hz]" : \
          YCOL eq "amplitude_m" ? "plate amplitude A [m]" : "depth F = N d^{D-1} / S [layers]"
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
+prefix = exists("tmp_prefix") ? tmp_prefix : ""
 
 set encoding utf8
 set datafile separator comma
@@ -56,7 +57,7 @@ do for [fmt in "png svg"] {
   } else {
     set terminal svg size 1200,760 enhanced font "Sans,12" linewidth 1.5 background "white"
   }
-  set output "states_diagram." . fmt . suffix
+  set output prefix . "states_diagram." . fmt . suffix
   set title "state diagram: " . WHAT . " (bouncing labelled with its period n)"
   if (NB > 0) {
     plot for [i = 1:words(STATES)] 'states.csv' \

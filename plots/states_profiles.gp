@@ -14,6 +14,7 @@ NS = (ARGC >= 1 && ARG1 ne "") ? ARG1 : "0"
 FIXED = (ARGC >= 2) ? ARG2 : ""
 PANELS = words(NS)
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
+prefix = exists("tmp_prefix") ? tmp_prefix : ""
 
 set encoding utf8
 set datafile separator comma
@@ -38,7 +39,7 @@ do for [fmt in "png svg"] {
   } else {
     set terminal svg size W,700 enhanced font "Sans,12" linewidth 1.5 background "white"
   }
-  set output "states_profiles." . fmt . suffix
+  set output prefix . "states_profiles." . fmt . suffix
   set multiplot layout 1, PANELS title "packing fraction against height, time-averaged, " . FIXED
   do for [i = 1:PANELS] {
     set title sprintf("N = %s", word(NS, i))

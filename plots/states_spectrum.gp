@@ -14,6 +14,7 @@
 NS = (ARGC >= 1 && ARG1 ne "") ? ARG1 : "0"
 WHAT = (ARGC >= 2) ? ARG2 : ""
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
+prefix = exists("tmp_prefix") ? tmp_prefix : ""
 array COLOURS[6] = ["#d1495b", "#2e86ab", "#66a182", "#edae49", "#8d6a9f", "#444444"]
 
 set encoding utf8
@@ -42,7 +43,7 @@ do for [fmt in "png svg"] {
   } else {
     set terminal svg size 1100,700 enhanced font "Sans,12" linewidth 1.5 background "white"
   }
-  set output "states_spectrum." . fmt . suffix
+  set output prefix . "states_spectrum." . fmt . suffix
   set title "response at the subharmonics: " . WHAT
   plot for [i = 1:words(NS)] 'states.csv' \
          using "gamma":(column("grains") == word(NS, i) + 0 ? ratio("com_amplitude_f2_m", "com_amplitude_f_m") : NaN) \

@@ -100,12 +100,15 @@ TEST(CliFolders, NoLinkInsideAFolderIsFollowed) {
             0);
   const fs::path victim = dir / "victim.txt";
   cli_test::write_file(victim, "keep me\n");
-  // A link at a figure's temporary name: removed, the target untouched.
+  // A link at what was once a figure's temporary name: gnuplot draws into a private
+  // folder now; the link is the user's, left as it is, and its target untouched.
   fs::create_symlink(victim, out / "run_heights.png.tmp");
   const auto drawn = cli_test::run({"plot", out.string()}, dir.path());
   EXPECT_NE(drawn.code, 2) << drawn.err;  // 0, or 4 without gnuplot
   EXPECT_EQ(read_file(victim), "keep me\n");
-  EXPECT_FALSE(fs::is_symlink(out / "run_heights.png.tmp"));
+  EXPECT_TRUE(fs::is_symlink(out / "run_heights.png.tmp"));
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_FALSE(e.path().filename().string().starts_with(".figures.")) << "gnuplot's private folder is left";
   // A link in place of DIR/plots, or of the ParaView folder: refused.
   fs::remove_all(out / "plots");
   fs::create_directory(dir / "elsewhere");
@@ -149,7 +152,8 @@ TEST(CliFolders, AFailedRunLeavesTheEarlierRunAsItWas) {
 
 // A second run that succeeds leaves nothing of the first one behind (issue
 // 21, row 10): a column run with ParaView frames, a checkpoint and figures,
-// then one without them; then a bed run into the same folder.
+// then one without them; a bed run into the same folder is refused (another
+// kind of result) and, with --force, replaces it.
 TEST(CliFolders, ASecondRunLeavesNothingOfTheFirst) {
   ScratchDir dir;
   const fs::path out = dir / "mix";
@@ -169,10 +173,14 @@ TEST(CliFolders, ASecondRunLeavesNothingOfTheFirst) {
     EXPECT_FALSE(fs::exists(out / stale)) << stale << " of the first run is still there";
   EXPECT_NE(read_file(out / "run.json").find("\"balls\": 3"), std::string::npos) << read_file(out / "run.json");
   EXPECT_EQ(read_file(out / "notes.txt"), "the user's own file\n") << "only the program's own outputs are removed";
-  const auto bed = cli_test::run({"run", "--scenario", "bed", "--grains", "20", "--frequency", "20", "--duration",
-                                  "0.02", "--no-figures", "--cache-dir", (dir / "cache").string(), "--out",
-                                  out.string()},
-                                 dir.path());
+  std::vector<std::string> bed_run{"run",        "--scenario",  "bed",  "--grains",  "20",
+                                   "--frequency", "20",         "--duration", "0.02", "--no-figures",
+                                   "--cache-dir", (dir / "cache").string(), "--out", out.string()};
+  const auto refused = cli_test::run(bed_run, dir.path());
+  EXPECT_EQ(refused.code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("holds the results of a column run"), std::string::npos) << refused.err;
+  bed_run.push_back("--force");
+  const auto bed = cli_test::run(bed_run, dir.path());
   ASSERT_EQ(bed.code, 0) << bed.err;
   for (const char* stale : {"series.csv", "frames.csv"}) EXPECT_FALSE(fs::exists(out / stale)) << stale;
   EXPECT_EQ(read_file(out / "index.html").find("series.csv"), std::string::npos) << "the report is the bed's";

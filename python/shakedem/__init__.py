@@ -228,6 +228,8 @@ def _folder(dir: Path, folder: str | None) -> dict:
 
 def _run_in(out: str | os.PathLike | None, args_for) -> dict:
     """Runs the command args_for(DIR) into `out`, or into a temporary folder read and removed."""
+    if out is not None and os.fspath(out) == "":
+        raise ValueError("out = '': an empty folder name; give a folder ('.' for this one)")
     if out is not None:
         _call(args_for(Path(out)))
         return _folder(Path(out), os.fspath(out))

@@ -35,6 +35,7 @@
 #include "shakedem/base/version.hpp"
 #include "shakedem/base/error.hpp"
 #include "shakedem/base/folder_lock.hpp"
+#include "shakedem/base/result_folder.hpp"
 #include "shakedem/experiment/bed/bed.hpp"
 #include "shakedem/experiment/bed/box.hpp"
 #include "shakedem/experiment/column/column.hpp"
@@ -164,7 +165,8 @@ py::tuple call(const std::vector<std::string>& args, bool echo_stderr) {
     SigintToFlag sigint;
     CapturedFd o(1, false), e(2, echo_stderr);
     code = cli::run_program(static_cast<int>(args.size() + 1), argv.data(), g_interrupted, interrupted_code);
-    unlock_all_folders();  // the command is over: its folders are free for the next
+    close_result_folders();  // the command is over: its folders are free for the next
+    unlock_all_folders();
     out = o.text();
     err = e.text();
   }

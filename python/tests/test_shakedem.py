@@ -110,6 +110,16 @@ def test_a_column_run_gives_the_command_lines_tables(tmp_path):
     assert r2["folder"] is None and np.array_equal(r2["series"]["y3_m"], series["y3_m"])
 
 
+def test_an_empty_out_is_refused_not_taken_for_this_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "bed").mkdir()
+    (tmp_path / "bed" / "a.txt").write_text("mine\n")
+    with pytest.raises(ValueError, match="an empty folder name"):
+        shakedem.run(out="", frequency_hz=15.0, duration_s=0.01, count=2)
+    assert (tmp_path / "bed" / "a.txt").read_text() == "mine\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bed"]
+
+
 def test_sweep_and_collision(tmp_path):
     s = shakedem.sweep(balls=[2], amplitudes_m=[1e-3], protocols=["paper"], jobs=1, out=tmp_path / "s")
     one = shakedem.onset(count=2, amplitude_m=1e-3, protocol="paper")

@@ -23,6 +23,7 @@
 
 #include "shakedem/base/error.hpp"
 #include "shakedem/base/folder_lock.hpp"
+#include "shakedem/base/result_folder.hpp"
 
 namespace shakedem {
 
@@ -49,6 +50,13 @@ class TempFile {
       throw OutputError(
           fmt::format("cannot write a temporary file beside {}: {}", target.string(), std::strerror(errno)));
     path_ = name;
+    try {
+      note_temporary(path_);  // inside a result folder: listed, so that a killed run's is removed later
+    } catch (...) {
+      ::close(fd);
+      ::unlink(name.c_str());
+      throw;
+    }
     file_ = ::fdopen(fd, "w");
     if (!file_) {
       ::close(fd);
@@ -89,6 +97,7 @@ class TempFile {
 
  private:
   void rename_to_target() {
+    claim_output(target_);  // inside a result folder: listed first; a file the user's is refused
     std::error_code ec;
     std::filesystem::rename(path_, target_, ec);
     if (ec)
@@ -99,6 +108,40 @@ class TempFile {
   bool committed_ = false;
   bool published_ = false;
 };
+
+// A new private folder DIR/PREFIX.XXXXXX (mkdtemp: created here, mode 0700),
+// listed as a temporary of DIR's result folder; removed, with what is in it,
+// when this object goes. For a tool that writes files of its own (gnuplot).
+class PrivateFolder {
+ public:
+  PrivateFolder(const std::filesystem::path& dir, std::string_view prefix) {
+    std::string name = (dir / (std::string(prefix) + ".XXXXXX")).string();
+    if (!::mkdtemp(name.data()))
+      throw OutputError(fmt::format("cannot make a temporary folder in {}: {}", dir.string(), std::strerror(errno)));
+    path_ = name;
+    note_temporary(path_);
+  }
+  PrivateFolder(const PrivateFolder&) = delete;
+  PrivateFolder& operator=(const PrivateFolder&) = delete;
+  ~PrivateFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  const std::filesystem::path& path() const { return path_; }
+  std::string name() const { return path_.filename().string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// A finished file renamed to `target` (in the same file system), listed
+// first inside a result folder (a target the user's is refused).
+inline void publish_file(const std::filesystem::path& from, const std::filesystem::path& target) {
+  claim_output(target);
+  std::error_code ec;
+  std::filesystem::rename(from, target, ec);
+  if (ec) throw OutputError(fmt::format("cannot rename {} to {}: {}", from.string(), target.string(), ec.message()));
+}
 
 // A TempFile for an output `target` the user named with `option` (--out):
 // a ParameterError naming the option and the folder if it cannot be created.
@@ -152,32 +195,6 @@ inline std::string read_input_file(const std::filesystem::path& path, std::strin
     throw ParameterError(fmt::format("{} = {}: longer than {} bytes, the most such a file may have", what,
                                      path.string(), max_bytes));
   return text;
-}
-
-// Creates DIR (and parents); a ParameterError naming the option if impossible.
-inline void make_output_dir(const std::filesystem::path& dir, std::string_view option) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw ParameterError(fmt::format("{} = {}: cannot create the folder ({})", option, dir.string(),
-                                     ec ? ec.message() : "a file of that name exists"));
-}
-
-// DIR/NAME, a folder inside a result folder; a symbolic link there is
-// refused (it would send the writes elsewhere).
-inline void make_subfolder(const std::filesystem::path& dir, std::string_view name, std::string_view option) {
-  const std::filesystem::path sub = dir / name;
-  if (std::filesystem::is_symlink(sub))
-    throw ParameterError(fmt::format("{} = {}: {} is a symbolic link; shakedem writes only into real folders there",
-                                     option, dir.string(), sub.filename().string()));
-  make_output_dir(sub, option);
-}
-
-// A result folder: make_output_dir, then this process's lock on it
-// (base/folder_lock.hpp): a second writer is refused naming the holder.
-inline void make_result_dir(const std::filesystem::path& dir, std::string_view option) {
-  make_output_dir(dir, option);
-  lock_folder(dir, option);
 }
 
 }  // namespace shakedem

@@ -13,38 +13,28 @@ namespace shakedem {
 
 namespace {
 
-constexpr const char* kTmpSuffix = ".tmp";
-
 std::string arg(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : ""; }
 
-// Copies the script to DIR/plots/, runs it in DIR, and renames its outputs
-// NAME.{png,svg}.tmp to NAME.{png,svg}.
+// Copies the script to DIR/plots/, runs it in DIR with its outputs going to
+// a private folder DIR/.figures.XXXXXX/ (mkdtemp: new, this user's alone, so
+// nothing planted there is written through), and renames each NAME.{png,svg}
+// into DIR once gnuplot has written them all; the private folder is removed.
 void draw(const std::filesystem::path& dir, const std::string& script, const std::vector<std::string>& args,
           const std::vector<std::string>& outputs) {
   namespace fs = std::filesystem;
   make_subfolder(dir, "plots", "--out");
   write_file_atomically(dir / "plots" / script, plot_script(script));
-  auto clean = [&] {  // a link planted at a temporary name is removed, not followed
-    std::error_code ec;
-    for (const std::string& name : outputs)
-      for (const char* ext : {".png", ".svg"}) fs::remove(dir / (name + ext + kTmpSuffix), ec);
-  };
-  clean();
-  try {
-    run_gnuplot(dir, fmt::format("tmp_suffix='{}'", kTmpSuffix), fs::path("plots") / script, args);
-  } catch (...) {
-    clean();
-    throw;
-  }
+  const PrivateFolder tmp(dir, ".figures");
+  run_gnuplot(dir, fmt::format("tmp_prefix='{}/'", tmp.name()), fs::path("plots") / script, args);
   for (const std::string& name : outputs)
     for (const char* ext : {".png", ".svg"}) {
-      const fs::path tmp = dir / (name + ext + kTmpSuffix);
-      if (!fs::exists(tmp)) {
-        clean();
+      const fs::path made = tmp.path() / (name + ext);
+      std::error_code ec;
+      if (!fs::is_regular_file(fs::symlink_status(made, ec)) || fs::file_size(made, ec) == 0)
         throw ToolError(fmt::format("gnuplot did not write {} (plots/{})", (dir / (name + ext)).string(), script));
-      }
-      fs::rename(tmp, dir / (name + ext));
     }
+  for (const std::string& name : outputs)
+    for (const char* ext : {".png", ".svg"}) publish_file(tmp.path() / (name + ext), dir / (name + ext));
 }
 
 template <class T>

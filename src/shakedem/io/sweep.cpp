@@ -66,7 +66,7 @@ SweepOutcome run_sweep(const Scenario& scenario, const SweepPlan& plan, const st
     return outcome;
   }
 
-  make_result_dir(plan.out, "--out");
+  open_result_folder(plan.out, "--out", *plan.kind, FolderOpen::fresh, plan.force);
   const auto scenario_path = plan.out / "scenario.toml";
   const auto csv_path = plan.out / "onset.csv";
   const std::string fingerprint = sweep_fingerprint(scenario);

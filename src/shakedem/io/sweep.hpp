@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "shakedem/io/onset_table.hpp"
+#include "shakedem/io/result_kinds.hpp"
 #include "shakedem/io/scenario.hpp"
 
 namespace shakedem {
@@ -26,6 +27,8 @@ struct SweepPlan {
   std::vector<Protocol> protocols;
   int jobs = 0;  // 0: all cores
   std::filesystem::path out;
+  const FolderKind* kind = &kSweepFolder;  // reproduce's folder holds more
+  bool force = false;                      // --force: a folder of another kind loses its listed files
 };
 
 struct SweepOutcome {

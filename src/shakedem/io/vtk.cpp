@@ -275,6 +275,15 @@ void VtkSeries::restore(const CheckpointReader& r) {
   }
   if (entries_.size() != 2 * static_cast<std::size_t>(frames_))  // frames_ >= 0: checked above
     r.fail("records vtk.frames and vtk.time_s disagree");
+  // The frames written before the checkpoint are the series' first part: one missing
+  // would leave a .pvd that names it.
+  for (const PvdEntry& e : entries_) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(std::filesystem::symlink_status(dir_ / e.file, ec)))
+      throw ParameterError(fmt::format("--resume = {}: {}, a ParaView frame written before the checkpoint, is missing "
+                                       "(or not a file); restore it, or start a new run with --out",
+                                       escaped(dir_.string()), escaped(e.file)));
+  }
 }
 
 void VtkSeries::finish() { write_file_atomically(pvd_path(), pvd_collection(entries_)); }

@@ -427,6 +427,7 @@ SettledBed settle_bed(const BedModel& m, const SettleReporter& progress) {
   s = m.bed.dimension == 3 ? settle_in<3>(m, std::move(fill), progress, state)
                            : settle_in<2>(m, std::move(fill), progress, state);
   make_output_dir(m.cache_dir, "--cache-dir");
+  exempt_from_lists(m.cache_dir);  // shared by commands: inside a result folder too, never its files
   cache_records(s, key, std::move(state)).save(path);
   s.cache_file = path;
   s.from_cache = false;
