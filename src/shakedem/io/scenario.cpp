@@ -12,6 +12,7 @@
 #include "shakedem/model/restitution_theory.hpp"
 #include "shakedem/engine/neighbor/pair_search_choice.hpp"
 #include "shakedem/io/json.hpp"
+#include "shakedem/io/toml_nesting.hpp"
 
 namespace shakedem {
 
@@ -470,6 +471,11 @@ void apply(Scenario& s, const toml::table& root, const std::string& experiment) 
 Scenario parse_scenario(std::string_view text, const std::string& source_name) {
   Scenario s = default_scenario();
   s.source = source_name;
+  // Before the parser, whose recursion a deep enough nesting overflows.
+  if (const TomlNesting deep = toml_nesting(text); deep.depth > kMaxTomlNesting)
+    throw ParameterError(fmt::format("{}:{}: nested {} levels deep (table headers, dotted keys, inline tables and "
+                                     "arrays together); at most {} allowed",
+                                     source_name, deep.line, deep.depth, kMaxTomlNesting));
   try {
     const toml::table root = toml::parse(text, source_name);
     const std::string experiment = experiment_of(root);
