@@ -78,6 +78,11 @@ void check_jobs(int jobs) {
     parameter_fail("--jobs", jobs, "", fmt::format("must be in [1, {}] (or 0 for all cores)", kMaxJobs));
 }
 
+void check_threads(int threads) {
+  if (threads < 0 || threads > kMaxThreads)
+    parameter_fail("--threads", threads, "", fmt::format("must be an integer in [0, {}] (0: all cores)", kMaxThreads));
+}
+
 void rethrow_named(const ParameterError& e, std::initializer_list<KeyOption> keys) {
   std::string m = e.what();
   for (const KeyOption& k : keys) {

@@ -133,6 +133,9 @@ SettledBed settled_bed_logged(const BedModel& m, const std::atomic<bool>* cancel
 // the cores only waits; thousands of threads cost seconds to start).
 void check_jobs(int jobs);
 
+// --threads: OpenMP threads of a bed run, at most kMaxThreads (engine/options.hpp).
+void check_threads(int threads);
+
 // `states`: its options (apps/commands_states.cpp).
 struct StatesArgs {
   // The grid's axes as given: Gamma, the held drive parameter, the grains (lists or ranges).

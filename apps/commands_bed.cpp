@@ -130,7 +130,7 @@ BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& /*so*/) con
     require_positive("--compaction-amplitude", compaction_amplitude_m, "m"),
         m.bed.compaction_amplitude_m = compaction_amplitude_m;
   if (given(o_threads)) {
-    if (threads < 0) parameter_fail("--threads", threads, "", "must be an integer >= 0 (0: all cores)");
+    check_threads(threads);
     m.sim.threads = threads;
   }
   m.cache_dir = cache_dir;

@@ -244,7 +244,7 @@ int Commands::resume_run() {
   if (o_run_checkpoint_->count() == 0) plan.interval_s = r.f64("run.checkpoint_interval_s");
   plan.resume = &r;
   if (run_bed_.o_threads->count() > 0) {
-    if (run_bed_.threads < 0) parameter_fail("--threads", run_bed_.threads, "", "must be an integer >= 0");
+    check_threads(run_bed_.threads);
     s.model.sim.threads = run_bed_.threads;
   }
   fmt::print(stderr, "shakedem: resuming {} from t = {:.9g} s to {:.9g} s\n", dir.string(), saved_at, run_duration(s));

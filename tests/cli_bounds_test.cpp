@@ -74,3 +74,65 @@ TEST(CliBounds, DeepNestingIsRefusedBeforeParsing) {
 }
 
 }  // namespace
+
+namespace {
+
+// Runs the program, killed after `seconds` (128 + 9): a hang fails the test
+// instead of stalling it.
+cli_test::Result run_for_at_most(const ScratchDir& dir, const std::vector<std::string>& args, int seconds) {
+  const fs::path out = dir / ".stdout", err = dir / ".stderr";
+  const pid_t pid = cli_test::spawn(args, out, err);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  int status = 0;
+  cli_test::Result r;
+  for (;;) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      break;
+    }
+    if (std::chrono::steady_clock::now() > end) {
+      ::kill(pid, SIGKILL);
+      r.code = cli_test::wait_for(pid);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  r.out = cli_test::read_file(out);
+  r.err = cli_test::read_file(err);
+  return r;
+}
+
+void expect_refused_in_time(const ScratchDir& dir, const std::vector<std::string>& args,
+                            const std::vector<std::string>& says, int seconds = 20) {
+  std::string line;
+  for (const auto& a : args) line += a + " ";
+  SCOPED_TRACE(line);
+  const auto r = run_for_at_most(dir, args, seconds);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(cli_test::count_lines(r.err), 1) << r.err;
+  for (const std::string& s : says) EXPECT_NE(r.err.find(s), std::string::npos) << "missing '" << s << "': " << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o")) << "an output folder was written";
+}
+
+// Class 4: --threads had no upper bound (100000 threads started; 1e9 was exit
+// 1 "internal error: std::bad_alloc"); bounded as [integrator] threads is.
+TEST(CliBounds, ThreadCountsAreBounded) {
+  ScratchDir dir;
+  const std::string out = (dir / "o").string();
+  for (const char* n : {"100000", "1000000000", "1025", "-1"}) {
+    expect_refused_in_time(dir, {"run", "--scenario", "bed", "--threads", n, "--duration", "0.01", "--out", out},
+                           {"--threads = ", "must be an integer in [0, 1024] (0: all cores)"});
+    expect_refused_in_time(dir, {"onset", "--scenario", "bed", "--threads", n, "--json"},
+                           {"--threads = ", "must be an integer in [0, 1024]"});
+  }
+  expect_refused_in_time(dir, {"run", "--scenario", "bed", "--threads", "1000000000", "--duration", "0.01", "--out",
+                               out},
+                         {"--threads = 1e+09: must be an integer in [0, 1024]"});
+  expect_refused_in_time(dir, {"run", "--scenario", "bed", "--threads", "1e9", "--duration", "0.01", "--out", out},
+                         {"--threads = 1e9: must be a whole number"});
+  cli_test::write_file(dir / "t.toml", "[integrator]\nthreads = 100000\n");
+  expect_refused_in_time(dir, {"run", (dir / "t.toml").string(), "--scenario", "bed", "--out", out},
+                         {"integrator.threads = 100000: must be an integer number of threads in [0, 1024]"});
+}
+
+}  // namespace

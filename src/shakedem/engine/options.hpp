@@ -32,6 +32,11 @@ inline InertiaShape inertia_shape_from(const std::string& keyword) {
   keyword_fail("particles.inertia", keyword, "must be one of sphere, disc");
 }
 
+// The most OpenMP threads a run asks for (--threads, [integrator] threads):
+// more than any machine's cores, and far below the thread count whose stacks
+// alone exhaust the memory (--threads 1e9 was std::bad_alloc, issue 33).
+inline constexpr int kMaxThreads = 1024;
+
 struct SimulationOptions {
   double dt_s = 1e-6;
   double gravity_m_s2 = 9.81;             // magnitude, along -axis D-1
@@ -47,7 +52,8 @@ struct SimulationOptions {
   bool report_restitution = true;         // initialize() computes the restitution at the typical speed (theory)
   // OpenMP threads of the force loop and the integrator: 1 serial (default),
   // 0 all cores, n > 1 that many. Used only with 2+ threads and from
-  // parallel_min_grains grains on; the results never depend on it.
+  // parallel_min_grains grains on; the results never depend on it; at most
+  // kMaxThreads.
   int threads = 1;
   // With 2+ threads and from this many grains on, the general contact loop
   // and the integrator run in parallel: the grains are split into one block

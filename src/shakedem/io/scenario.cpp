@@ -260,10 +260,10 @@ std::vector<Key> hand_written_keys() {
       Key{COL_BED, "integrator", "threads", "",
           [](Scenario& s, const toml::node& n, const std::string& k) {
             const auto v = n.as_integer();
-            if (!v || v->get() < 0 || v->get() > 1024)
+            if (!v || v->get() < 0 || v->get() > kMaxThreads)
               throw ParameterError(fmt::format(
-                  "{} = {}: must be an integer number of threads in [0, 1024] (0: all cores, 1: serial)", k,
-                  node_text(n)));
+                  "{} = {}: must be an integer number of threads in [0, {}] (0: all cores, 1: serial)", k,
+                  node_text(n), kMaxThreads));
             s.model.sim.threads = static_cast<int>(v->get());
           },
           [](const Scenario& s) { return fmt::format("{}", s.model.sim.threads); },
