@@ -83,6 +83,39 @@ void check_threads(int threads) {
     parameter_fail("--threads", threads, "", fmt::format("must be an integer in [0, {}] (0: all cores)", kMaxThreads));
 }
 
+void check_vtk_interval(double interval_s, double dt_s, double duration_s) {
+  require_positive("--vtk-interval", interval_s, "s");
+  if (!(interval_s >= dt_s && interval_s / dt_s <= static_cast<double>(kMaxRunSteps)))
+    parameter_fail("--vtk-interval", interval_s, "s",
+                   fmt::format("must be in [dt, 10^12 dt] = [{:g}, {:g}] s", dt_s,
+                               static_cast<double>(kMaxRunSteps) * dt_s));
+  if (!(duration_s / interval_s <= kMaxVtkFrames))
+    parameter_fail("--vtk-interval", interval_s, "s",
+                   fmt::format("gives {:.3g} ParaView frames in {:g} s; at most {:g} frames: must be >= {:g} s",
+                               duration_s / interval_s, duration_s, kMaxVtkFrames, duration_s / kMaxVtkFrames));
+}
+
+void check_run_steps(std::string_view name, double duration_s, double dt_s) {
+  const std::int64_t steps = steps_in(duration_s, dt_s);
+  if (steps < 0 || steps > kMaxRunSteps)
+    parameter_fail(name, duration_s, "s",
+                   fmt::format("must be at most 10^12 steps of dt = {:g} s ({:g} s)", dt_s,
+                               static_cast<double>(kMaxRunSteps) * dt_s));
+}
+
+void check_chirp_length(const Scenario& s, const CLI::Option* o_chirp) {
+  const OnsetOptions& o = s.onset;
+  if (o.duration_s > 0.0) return;  // the run's length is the duration, checked as such
+  const double steps = (o.fmax_hz - o.fmin_hz) / o.chirp_rate_hz_s / s.model.sim.dt_s;
+  if (!(steps <= static_cast<double>(kMaxRunSteps)))
+    parameter_fail(o_chirp && o_chirp->count() > 0 ? "--chirp-rate" : "onset.chirp_rate_hz_s", o.chirp_rate_hz_s,
+                   "Hz/s",
+                   fmt::format("a chirp from fmin = {:g} Hz to fmax = {:g} Hz takes {:.3g} steps of dt = {:g} s; at "
+                               "most 10^12 allowed: must be >= {:.3g} Hz/s",
+                               o.fmin_hz, o.fmax_hz, steps, s.model.sim.dt_s,
+                               (o.fmax_hz - o.fmin_hz) / (static_cast<double>(kMaxRunSteps) * s.model.sim.dt_s)));
+}
+
 void rethrow_named(const ParameterError& e, std::initializer_list<KeyOption> keys) {
   std::string m = e.what();
   for (const KeyOption& k : keys) {
@@ -225,7 +258,9 @@ Scenario ScenarioOptions::load(bool column_range, bool bed) const {
                       {"onset.chirp_rate_hz_s", o_chirp}, {"onset.ramp_time_s", o_ramp},
                       {"onset.duration_s", bed ? nullptr : o_duration}});
   }
+  if (given(o_duration)) check_run_steps("--duration", duration_s, s.model.sim.dt_s);
   if (bed) return s;
+  if (s.onset.protocol == Protocol::chirp) check_chirp_length(s, o_chirp);
   // dt against the contact time now, so that nothing is written for a bad dt.
   try {
     (void)check_column(s.model);
@@ -487,6 +522,8 @@ int Commands::sweep() {
   plan.balls = sweep_balls_;
   plan.amplitudes_m = sweep_amplitudes_;
   plan.protocols = protocols_from(sweep_protocols_);
+  if (std::find(plan.protocols.begin(), plan.protocols.end(), Protocol::chirp) != plan.protocols.end())
+    check_chirp_length(s, sweep_sc_.o_chirp);
   plan.jobs = sweep_jobs_;
   plan.out = sweep_out_;
   const SweepOutcome out = sweep_with_progress(s, plan, interrupted_);
@@ -513,6 +550,7 @@ int Commands::reproduce() {
   plan.balls = {2, 20};
   plan.amplitudes_m = default_amplitudes();
   plan.protocols = {Protocol::ramp, Protocol::paper, Protocol::chirp};
+  check_chirp_length(s, reproduce_sc_.o_chirp);
   plan.jobs = reproduce_jobs_;
   plan.out = reproduce_out_;
   if (is_cluster_worker()) return sweep_with_progress(s, plan, interrupted_).cancelled ? 130 : 0;

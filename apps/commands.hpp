@@ -133,6 +133,24 @@ SettledBed settled_bed_logged(const BedModel& m, const std::atomic<bool>* cancel
 // the cores only waits; thousands of threads cost seconds to start).
 void check_jobs(int jobs);
 
+// The most ParaView frames a run writes: one .vtp file each; 10^7 files
+// fill a folder (and a disk) long before a reader opens them.
+inline constexpr double kMaxVtkFrames = 1e7;
+
+// --vtk-interval: at least the time step, at most kMaxRunSteps steps, and at
+// most kMaxVtkFrames frames in a run of duration_s (a huge interval once
+// overflowed into a frame every step, issue 33).
+void check_vtk_interval(double interval_s, double dt_s, double duration_s);
+
+// A chirp without a duration runs from fmin to fmax at its rate: at most
+// kMaxRunSteps steps (a rate of 1e-9 Hz/s would run for decades, issue 33);
+// the message names --chirp-rate when it was given, else the key.
+void check_chirp_length(const Scenario& s, const CLI::Option* o_chirp);
+
+// A run's length `name` = duration_s: at most kMaxRunSteps steps of dt, said
+// before anything is settled or written.
+void check_run_steps(std::string_view name, double duration_s, double dt_s);
+
 // --threads: OpenMP threads of a bed run, at most kMaxThreads (engine/options.hpp).
 void check_threads(int threads);
 

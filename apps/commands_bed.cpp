@@ -352,12 +352,8 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
   require_positive(o_run_frequency_->count() > 0 ? "--frequency" : "bed_run.frequency_hz", f, "Hz");
   // A resumed run: ParaView frames as the checkpoint says.
   const double vtk_interval = plan.resume ? plan.resume->f64("run.vtk_interval_s") : run_vtk_ ? run_vtk_interval_s_ : 0;
-  if (vtk_interval > 0) {
-    require_positive("--vtk-interval", vtk_interval, "s");
-    if (vtk_interval < m.sim.dt_s)
-      parameter_fail("--vtk-interval", vtk_interval, "s",
-                     fmt::format("must be >= the time step dt = {:g} s", m.sim.dt_s));
-  }
+  if (vtk_interval > 0) check_vtk_interval(vtk_interval, m.sim.dt_s, s.bed_run.duration_s);
+  (void)Checkpointer(plan, m.sim.dt_s);  // its interval checked before the folder is made
   BedOnsetOptions o = s.bed_onset;
   if (run_bed_.o_ramp_periods && run_bed_.o_ramp_periods->count() > 0) {
     require_positive("--ramp-periods", run_bed_.ramp_periods, "periods");

@@ -167,13 +167,9 @@ int Commands::run_series() {
     for (double t : paper_snapshot_times())
       if (t <= duration) snapshots.push_back(t);
   }
-  if (run_vtk_) {
-    require_positive("--vtk-interval", run_vtk_interval_s_, "s");
-    if (run_vtk_interval_s_ < s.model.sim.dt_s)
-      parameter_fail("--vtk-interval", run_vtk_interval_s_, "s",
-                     fmt::format("must be >= the time step dt = {:g} s", s.model.sim.dt_s));
-  }
+  if (run_vtk_) check_vtk_interval(run_vtk_interval_s_, s.model.sim.dt_s, duration);
   const std::filesystem::path dir(run_out_);
+  (void)Checkpointer(checkpoint_plan(dir), s.model.sim.dt_s);  // its interval checked before the folder is made
   const ColumnRun run = run_column(s, run_frequency_hz_, dir, snapshots, run_vtk_ ? run_vtk_interval_s_ : 0.0,
                                    &interrupted_, checkpoint_plan(dir));
   return finish_column(run, dir, s.model.sim.dt_s, !run_no_figures_);

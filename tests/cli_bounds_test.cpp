@@ -135,4 +135,68 @@ TEST(CliBounds, ThreadCountsAreBounded) {
                          {"integrator.threads = 100000: must be an integer number of threads in [0, 1024]"});
 }
 
+// Class 5: intervals that overflowed the step count into "every step", and
+// counts whose work or files have no end, are refused with the bound.
+TEST(CliBounds, IntervalsAndCountsAreBounded) {
+  ScratchDir dir;
+  const std::string out = (dir / "o").string();
+  const std::vector<std::string> column{"run", "--balls", "2", "--amplitude", "1e-3", "--frequency", "16",
+                                        "--duration", "0.001", "--no-figures", "--out", out};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = column;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  // Before: 1e13 s ran and wrote a ParaView frame every step (2,002 files for 1 ms).
+  expect_refused_in_time(dir, with({"--vtk", "--vtk-interval", "1e13"}),
+                         {"--vtk-interval = 1e+13 s: must be in [dt, 10^12 dt] = [1e-06, 1e+06] s"});
+  expect_refused_in_time(dir, with({"--vtk", "--vtk-interval", "1e300"}), {"--vtk-interval = 1e+300 s"});
+  expect_refused_in_time(dir, {"run", "--balls", "2", "--amplitude", "1e-3", "--frequency", "16", "--duration", "100",
+                               "--vtk", "--vtk-interval", "1e-6", "--out", out},
+                         {"--vtk-interval = 1e-06 s: gives 1e+08 ParaView frames in 100 s; at most 1e+07 frames"});
+  expect_refused_in_time(dir, {"run", "--scenario", "bed", "--duration", "0.01", "--vtk", "--vtk-interval", "1e13",
+                               "--out", out},
+                         {"--vtk-interval = 1e+13 s: must be in [dt, 10^12 dt]"});
+  // A row of series.csv every 1e300 s: before, every step.
+  cli_test::write_file(dir / "rows.toml", "[output]\ninterval_s = 1e300\n");
+  expect_refused_in_time(dir, {"run", (dir / "rows.toml").string(), "--balls", "2", "--frequency", "16", "--duration",
+                               "0.001", "--out", out},
+                         {"output.interval_s = 1e+300 s: must be at most 10^12 time steps of dt = 1e-06 s"});
+  // A synced checkpoint every step, or more often than every 100 steps.
+  for (const char* every : {"1e-300", "1e-5"})
+    expect_refused_in_time(dir, with({"--checkpoint-interval", every}),
+                           {"--checkpoint-interval = ", "must be from 100 to 10^12 time steps of dt = 1e-06 s, i.e. "
+                                                        "in [0.0001, 1e+06] s"});
+  // A chirp that would run for decades; a run of more than 10^12 steps.
+  expect_refused_in_time(dir, {"onset", "--balls", "2", "--amplitude", "1e-3", "--protocol", "chirp", "--chirp-rate",
+                               "1e-9", "--json"},
+                         {"--chirp-rate = 1e-09 Hz/s: a chirp from fmin = 6 Hz to fmax = 22 Hz takes 1.6e+16 steps",
+                          "at most 10^12 allowed: must be >= 1.6e-05 Hz/s"});
+  cli_test::write_file(dir / "chirp.toml", "[onset]\nprotocol = \"chirp\"\nchirp_rate_hz_s = 1e-9\n");
+  expect_refused_in_time(dir, {"onset", (dir / "chirp.toml").string(), "--balls", "2", "--json"},
+                         {"onset.chirp_rate_hz_s = 1e-09 Hz/s"});
+  expect_refused_in_time(dir, {"sweep", "--balls", "2", "--amplitudes", "1e-3", "--protocols", "chirp",
+                               "--chirp-rate", "1e-9", "--out", out},
+                         {"--chirp-rate = 1e-09 Hz/s"});
+  expect_refused_in_time(dir, {"run", "--balls", "2", "--amplitude", "1e-3", "--frequency", "16", "--duration", "2e6",
+                               "--no-figures", "--out", out},
+                         {"at most 10^12 steps"});
+}
+
+// Class 5: a FIFO as a scenario or --experiment file blocked the open for
+// ever; only regular files are read.
+TEST(CliBounds, OnlyRegularFilesAreRead) {
+  ScratchDir dir;
+  const fs::path fifo = dir / "pipe.toml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string out = (dir / "o").string();
+  expect_refused_in_time(dir, {"run", fifo.string(), "--out", out},
+                         {"scenario = " + fifo.string() + ": not a regular file (a folder, FIFO or device)"});
+  expect_refused_in_time(dir, {"onset", fifo.string(), "--json"}, {"not a regular file"});
+  expect_refused_in_time(dir, {"reproduce", "--experiment", fifo.string(), "--out", out},
+                         {"--experiment = " + fifo.string() + ": not a regular file"});
+  expect_refused_in_time(dir, {"run", "/dev/zero", "--out", out}, {"scenario = /dev/zero: not a regular file"});
+  expect_refused_in_time(dir, {"run", dir.path().string(), "--out", out}, {"scenario = " + dir.path().string()});
+}
+
 }  // namespace

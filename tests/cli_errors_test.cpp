@@ -233,7 +233,7 @@ TEST(CliErrors, BoundedWork) {
     SCOPED_TRACE(duration);
     EXPECT_EQ(run.code, 2) << run.err;
     EXPECT_EQ(cli_test::count_lines(run.err), 1) << run.err;
-    EXPECT_NE(run.err.find("at most 2^53"), std::string::npos) << run.err;
+    EXPECT_NE(run.err.find("at most 10^12 steps"), std::string::npos) << run.err;
   }
 }
 
@@ -337,7 +337,7 @@ TEST(CliErrors, BoundedInputs) {
   EXPECT_NE(collide.err.find("--dissipation ([contact] dissipation_s) = 16 s"), std::string::npos) << collide.err;
   const auto zero = cli_test::run({"run", "/dev/zero", "--out", (dir / "z").string()}, dir.path());
   EXPECT_EQ(zero.code, 2) << zero.err;
-  EXPECT_NE(zero.err.find("scenario = /dev/zero: longer than 1048576 bytes"), std::string::npos) << zero.err;
+  EXPECT_NE(zero.err.find("scenario = /dev/zero: not a regular file"), std::string::npos) << zero.err;
   EXPECT_FALSE(fs::exists(dir / "z"));
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(30));
 }

@@ -34,6 +34,7 @@
 #include "entry.hpp"
 #include "shakedem/base/error.hpp"
 #include "shakedem/base/folder_lock.hpp"
+#include "shakedem/engine/steps.hpp"
 #include "shakedem/experiment/bed/bed.hpp"
 #include "shakedem/experiment/bed/box.hpp"
 #include "shakedem/experiment/column/column.hpp"
@@ -240,7 +241,9 @@ class PySimulation {
   // Ctrl-C stops within kCheckSteps steps and raises KeyboardInterrupt.
   std::int64_t step(std::int64_t n, const std::function<void(py::object)>& observer, std::int64_t every,
                     py::object self) {
-    if (n < 0) parameter_fail("n", static_cast<double>(n), "steps", "must be an integer >= 0");
+    if (n < 0 || n > kMaxRunSteps)
+      parameter_fail("n", static_cast<double>(n), "steps",
+                     "must be an integer in [0, 10^12] (the most steps of one run)");
     if (every < 1) parameter_fail("every", static_cast<double>(every), "steps", "must be an integer >= 1");
     constexpr std::int64_t kCheckSteps = 1000;  // steps between two looks at Ctrl-C
     const std::int64_t chunk = observer ? every : n;

@@ -1,6 +1,6 @@
-"""Bounds before work from Python (issue 33, class 4): a scenario nested
+"""Bounds before work from Python (issue 33, classes 4 and 5): a scenario nested
 deeper than the TOML parser's recursion survives raises instead of killing the
-interpreter."""
+interpreter; Simulation.step refuses more steps than one run may take."""
 import pytest
 
 import shakedem
@@ -16,3 +16,10 @@ def test_check_scenario_refuses_deep_nesting_instead_of_crashing():
         _core.check_scenario(key)
     _core.check_scenario(_core.default_scenario_toml("bed"))  # an ordinary scenario still passes
 
+
+def test_step_is_capped_at_the_most_steps_of_one_run():
+    sim = shakedem.Simulation(frequency_hz=15.0, count=2, amplitude_m=1e-3, protocol="paper")
+    with pytest.raises(shakedem.ParameterError, match=r"n = 1e\+18 steps: must be an integer in \[0, 10\^12\]"):
+        sim.step(10**18)
+    assert sim.steps == 0
+    assert sim.step(10) == 10

@@ -5,7 +5,9 @@
 // place, and two writers never share a temporary file.
 #pragma once
 
+#include <fcntl.h>  // open
 #include <stdlib.h>  // mkstemps
+#include <sys/stat.h>  // fstat
 #include <unistd.h>  // fsync, close
 
 #include <algorithm>
@@ -137,17 +139,29 @@ inline std::string read_prefix(const std::filesystem::path& path, std::int64_t m
 }
 
 // A whole input file the user named with `what` (an option or key): a
-// ParameterError if it is missing, a folder, unreadable, or longer than
-// max_bytes (a device such as /dev/zero is refused instead of read for ever).
+// ParameterError if it is missing, unreadable, not a regular file (a folder,
+// a FIFO that would block the open for ever, a device such as /dev/zero), or
+// longer than max_bytes. Opened without blocking and checked on the open
+// descriptor, so a FIFO put in the file's place cannot block either.
 inline std::string read_input_file(const std::filesystem::path& path, std::string_view what,
                                    std::int64_t max_bytes) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec) || !std::filesystem::exists(path, ec))
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0)
     throw ParameterError(fmt::format("{} = {}: cannot read the file (missing or not a file)", what, path.string()));
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw ParameterError(fmt::format("{} = {}: cannot read the file (missing or not a file)", what, path.string()));
-  std::fclose(f);
-  std::string text = read_prefix(path, max_bytes + 1);
+  struct stat st {};
+  const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+  std::string text;
+  char buf[1 << 16];
+  while (regular && static_cast<std::int64_t>(text.size()) <= max_bytes) {
+    const ssize_t got = ::read(fd, buf, sizeof buf);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) break;
+    text.append(buf, static_cast<std::size_t>(got));
+  }
+  ::close(fd);
+  if (!regular)
+    throw ParameterError(fmt::format("{} = {}: not a regular file (a folder, FIFO or device); give a file", what,
+                                     path.string()));
   if (static_cast<std::int64_t>(text.size()) > max_bytes)
     throw ParameterError(fmt::format("{} = {}: longer than {} bytes, the most such a file may have", what,
                                      path.string(), max_bytes));

@@ -192,14 +192,13 @@ class Simulation {
 
   // Steps that cover `duration_s`: ceil(duration / dt), ignoring the rounding
   // of the division (0.05 s / 1e-6 s is 50000 steps, not 50001).
-  // A duration that is negative, not finite, or more than 2^53 steps long (the
-  // count a double holds exactly; 2^53 steps of 10 ns would be 3 years) is a
-  // ParameterError.
+  // A duration that is negative, not finite, or more than kMaxRunSteps steps
+  // long is a ParameterError.
   std::int64_t steps_for(double duration_s) const {
     const std::int64_t steps = steps_in(duration_s, opt_.dt_s);
-    if (steps < 0)
+    if (steps < 0 || steps > kMaxRunSteps)
       throw ParameterError(fmt::format("duration = {:g} s at dt = {:g} s is {:g} steps; allowed: a finite duration "
-                                       ">= 0 of at most 2^53 = 9.0e15 steps",
+                                       ">= 0 of at most 10^12 steps",
                                        duration_s, opt_.dt_s, duration_s / opt_.dt_s));
     return steps;
   }

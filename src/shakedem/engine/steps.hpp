@@ -7,6 +7,12 @@
 
 namespace shakedem {
 
+// The most steps one run may take: 10^12 steps are days of computing for the
+// smallest column (some 10^7 steps/s) and years for a bed; a duration, an
+// onset search or a Python step() asking for more is refused (issue 33), not
+// left to run for decades.
+inline constexpr std::int64_t kMaxRunSteps = 1'000'000'000'000;
+
 // The steps of dt [s] in duration_s [s]: the nearest integer when the quotient
 // lies within 1e-9 (relative) of it, so that a duration written as a multiple
 // of dt is exactly that many steps, else its ceiling (the run covers the

@@ -16,8 +16,13 @@
 
 #include "shakedem/base/checkpoint.hpp"
 #include "shakedem/engine/simulation.hpp"
+#include "shakedem/engine/steps.hpp"
 
 namespace shakedem {
+
+// The fewest steps between two scheduled checkpoints: each is a synced file
+// of the whole state (a checkpoint every step made a run I/O-bound, issue 33).
+inline constexpr std::int64_t kMinCheckpointSteps = 100;
 
 struct CheckpointPlan {
   std::filesystem::path file;                          // empty: no checkpoints
@@ -33,9 +38,12 @@ class Checkpointer {
     if (plan_.active() && plan_.interval_s > 0.0) {
       require_positive("--checkpoint-interval", plan_.interval_s, "s");
       const double q = plan_.interval_s / dt_s;
-      if (!(q <= 0x1p53))
-        parameter_fail("--checkpoint-interval", plan_.interval_s, "s", "must be at most 2^53 time steps");
-      every_ = std::max<std::int64_t>(1, std::llround(q));
+      if (!(q >= static_cast<double>(kMinCheckpointSteps) && q <= static_cast<double>(kMaxRunSteps)))
+        parameter_fail("--checkpoint-interval", plan_.interval_s, "s",
+                       fmt::format("must be from {} to 10^12 time steps of dt = {:g} s, i.e. in [{:g}, {:g}] s",
+                                   kMinCheckpointSteps, dt_s, static_cast<double>(kMinCheckpointSteps) * dt_s,
+                                   static_cast<double>(kMaxRunSteps) * dt_s));
+      every_ = std::llround(q);
     }
   }
   bool active() const { return plan_.active(); }
