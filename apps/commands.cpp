@@ -103,6 +103,15 @@ void check_run_steps(std::string_view name, double duration_s, double dt_s) {
                                static_cast<double>(kMaxRunSteps) * dt_s));
 }
 
+void check_drive_frequency(std::string_view name, double f_hz, double dt_s) {
+  require_positive(name, f_hz, "Hz");
+  const double lowest = 1.0 / (static_cast<double>(kMaxRunSteps) * dt_s);
+  if (!(f_hz >= lowest))
+    parameter_fail(name, f_hz, "Hz",
+                   fmt::format("must be >= {:g} Hz (one period within the longest run, 10^12 steps of dt = {:g} s)",
+                               lowest, dt_s));
+}
+
 void check_chirp_length(const Scenario& s, const CLI::Option* o_chirp) {
   const OnsetOptions& o = s.onset;
   if (o.duration_s > 0.0) return;  // the run's length is the duration, checked as such

@@ -151,6 +151,11 @@ void check_chirp_length(const Scenario& s, const CLI::Option* o_chirp);
 // before anything is settled or written.
 void check_run_steps(std::string_view name, double duration_s, double dt_s);
 
+// A drive frequency `name` = f: finite, > 0, and one period within the
+// longest run (kMaxRunSteps steps of dt), so that the period and the ramp
+// derived from it are finite numbers ("drive.ramp_time_s = inf" before).
+void check_drive_frequency(std::string_view name, double f_hz, double dt_s);
+
 // --threads: OpenMP threads of a bed run, at most kMaxThreads (engine/options.hpp).
 void check_threads(int threads);
 

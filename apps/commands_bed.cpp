@@ -2,6 +2,7 @@
 // a bed scenario (Commands::onset_bed, run_bed_series).
 #include <fmt/format.h>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -112,6 +113,11 @@ BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& /*so*/) con
     m.bed.container = container;
   }
   if (given(o_seed)) {
+    // The parser clamps an integer above 2^63 - 1 to it: the text as typed, refused.
+    const std::string typed = o_seed->results().empty() ? "" : o_seed->results().front();
+    std::int64_t exact = 0;
+    if (std::from_chars(typed.data(), typed.data() + typed.size(), exact).ec == std::errc::result_out_of_range)
+      throw ParameterError(fmt::format("--seed = {}: must be an integer in [0, 2^63 - 1]", escaped(typed)));
     if (seed < 0) parameter_fail("--seed", static_cast<double>(seed), "", "must be an integer >= 0");
     m.bed.seed = static_cast<std::uint64_t>(seed);
   }
@@ -162,7 +168,8 @@ BedOnsetOptions BedOptions::onset(const Scenario& s, const ScenarioOptions& so) 
   } catch (const ParameterError& e) {
     rethrow_named(e, {{"bed_onset.fmin_hz", so.o_fmin}, {"bed_onset.fmax_hz", so.o_fmax},
                       {"bed_onset.tolerance_hz", so.o_tol}, {"bed_onset.scan_step_hz", o_scan},
-                      {"bed_onset.airborne_threshold", o_airborne}});
+                      {"bed_onset.airborne_threshold", o_airborne}, {"bed_onset.observe_periods", o_observe},
+                      {"bed_onset.ramp_periods", o_ramp_periods}});
   }
   return o;
 }
@@ -349,7 +356,14 @@ int Commands::onset_bed(const Scenario& s) {
 int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
   const BedModel m = run_bed_.model(s, run_sc_);
   const double f = o_run_frequency_->count() > 0 ? run_frequency_hz_ : s.bed_run.frequency_hz;
-  require_positive(o_run_frequency_->count() > 0 ? "--frequency" : "bed_run.frequency_hz", f, "Hz");
+  check_drive_frequency(o_run_frequency_->count() > 0 ? "--frequency" : "bed_run.frequency_hz", f, m.sim.dt_s);
+  // Before settling: the run's length in steps and in periods (a row of bed.csv each).
+  const char* duration_name = run_sc_.o_duration->count() > 0 ? "--duration" : "bed_run.duration_s";
+  check_run_steps(duration_name, s.bed_run.duration_s, m.sim.dt_s);
+  if (!(s.bed_run.duration_s * f <= kMaxBedPeriods))
+    parameter_fail(duration_name, s.bed_run.duration_s, "s",
+                   fmt::format("is {:.3g} drive periods at f = {:g} Hz; at most {:g} periods (a row of bed.csv each)",
+                               s.bed_run.duration_s * f, f, kMaxBedPeriods));
   // A resumed run: ParaView frames as the checkpoint says.
   const double vtk_interval = plan.resume ? plan.resume->f64("run.vtk_interval_s") : run_vtk_ ? run_vtk_interval_s_ : 0;
   if (vtk_interval > 0) check_vtk_interval(vtk_interval, m.sim.dt_s, s.bed_run.duration_s);

@@ -309,7 +309,8 @@ int Commands::collide() {
   try {
     finalize(s);
   } catch (const ParameterError& e) {
-    rethrow_named(e, {{"collision.speeds_m_s", o_collide_speeds_}, {"collision.speed_m_s", o_collide_speed_}});
+    rethrow_named(e, {{"collision.speeds_m_s", o_collide_speeds_}, {"collision.speed_m_s", o_collide_speed_},
+                      {"collision.radius_m", collide_opts_.o_radius}});
   }
   CheckpointPlan plan;
   if (given(o_collide_out_)) plan.file = std::filesystem::path(collide_out_) / "checkpoint";

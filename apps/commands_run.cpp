@@ -155,7 +155,7 @@ int Commands::run_series() {
     throw ParameterError("--frequency: required for a column run (the drive frequency f [Hz], > 0)");
   if (run_sc_.o_duration->count() == 0)
     throw ParameterError("--duration: required for a column run (the run length [s], > 0)");
-  require_positive("--frequency", run_frequency_hz_, "Hz");
+  check_drive_frequency("--frequency", run_frequency_hz_, s.model.sim.dt_s);
   const double duration = s.onset.duration_s;
   std::vector<double> snapshots;
   if (o_run_snapshots_->count() > 0) {

@@ -200,3 +200,56 @@ TEST(CliBounds, OnlyRegularFilesAreRead) {
 }
 
 }  // namespace
+
+namespace {
+
+// Class 9: refusals name what the user typed, with its unit and what is
+// allowed, exit 2 (not 1 or 3), and a bed's checks come before its settling.
+TEST(CliBounds, RefusalsNameWhatWasTyped) {
+  ScratchDir dir;
+  const std::string out = (dir / "o").string();
+  // Before: "drive.ramp_time_s = inf s", "dt_s = 0 s".
+  expect_refused_in_time(dir, {"run", "--balls", "2", "--amplitude", "1e-3", "--frequency", "1e-320", "--duration",
+                               "0.01", "--out", out},
+                         {"--frequency = 9.99989e-321 Hz: must be >= 1e-06 Hz (one period within the longest run"});
+  expect_refused_in_time(dir, {"run", "--scenario", "bed", "--frequency", "1e-320", "--duration", "0.01", "--out", out},
+                         {"--frequency = 9.99989e-321 Hz: must be >= 5e-07 Hz"});
+  expect_refused_in_time(dir, {"collide", "--radius", "1e-300"}, {"--radius = 1e-300 m: must be >= 1e-09 m"});
+  cli_test::write_file(dir / "c.toml", "[collision]\nradius_m = 1e-300\n");
+  expect_refused_in_time(dir, {"collide", (dir / "c.toml").string()}, {"collision.radius_m = 1e-300 m"});
+  // Before: silently clamped to 2^63 - 1.
+  for (const char* seed : {"9223372036854775808", "99999999999999999999"})
+    expect_refused_in_time(dir, {"run", "--scenario", "bed", "--seed", seed, "--duration", "0.01", "--out", out},
+                           {std::string("--seed = ") + seed + ": must be an integer in [0, 2^63 - 1]"});
+}
+
+// Class 9: bad bed input that was exit 1 ("internal error") or exit 3 (after
+// settling), or that came only after the settling, is exit 2 at once.
+TEST(CliBounds, BedInputIsCheckedBeforeSettling) {
+  ScratchDir dir;
+  const std::string out = (dir / "o").string();
+  const std::string cache = (dir / "cache").string();
+  auto bed_file = [&](const std::string& toml) {
+    cli_test::write_file(dir / "b.toml", toml);
+    return (dir / "b.toml").string();
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  expect_refused_in_time(dir, {"run", bed_file("[bed]\nfill_fraction = 1e-320\n"), "--cache-dir", cache, "--out", out},
+                         {"bed.fill_fraction = 9.99989e-321: must be in [0.001, 0.5)"});
+  expect_refused_in_time(dir, {"run", bed_file("[bed]\ncheck_time_s = 1e300\n"), "--cache-dir", cache, "--out", out},
+                         {"bed.check_time_s = 1e+300 s: must be <= bed.settle_max_time_s = 10 s"});
+  expect_refused_in_time(dir,
+                         {"onset", "--scenario", "bed", "--observe-periods", "1e9", "--cache-dir", cache, "--json"},
+                         {"--observe-periods = 1e+09 periods: the envelope and the observation together must be at "
+                          "most 1e+06 periods"});
+  expect_refused_in_time(dir, {"run", "--scenario", "bed", "--duration", "1e300", "--cache-dir", cache, "--out", out},
+                         {"--duration = 1e+300 s: must be at most 10^12 steps of dt = 2e-06 s"});
+  expect_refused_in_time(dir, {"run", "--scenario", "bed", "--duration", "1e6", "--cache-dir", cache, "--out", out},
+                         {"--duration = 1e+06 s: is 2e+07 drive periods at f = 20 Hz; at most 1e+06 periods"});
+  expect_refused_in_time(dir, {"run", bed_file("[bed_run]\nduration_s = 1e300\n"), "--cache-dir", cache, "--out", out},
+                         {"bed_run.duration_s = 1e+300 s"});
+  EXPECT_FALSE(fs::exists(dir / "cache")) << "a bed was settled before the refusal";
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(20));
+}
+
+}  // namespace

@@ -55,12 +55,24 @@ void validate(const BedSpec& b) {
     keyword_fail("bed.container", b.container, "a cylinder needs dimension = 3 (a 2D bed lies in a box)");
   b.material.validate("bed.material");
   require_open_range("bed.fill_fraction", b.fill_fraction, "", 0.0, 0.5);
+  if (!(b.fill_fraction >= kMinFillFraction))
+    parameter_fail("bed.fill_fraction", b.fill_fraction, "",
+                   fmt::format("must be in [{:g}, 0.5) (the fill's height is the bed's / fill_fraction)",
+                               kMinFillFraction));
   require_positive("bed.settle_energy_fraction", b.settle_energy_fraction, "");
   require_positive("bed.settle_check_s", b.settle_check_s, "s");
   require_positive("bed.settle_max_time_s", b.settle_max_time_s, "s");
   require_non_negative("bed.pour_drag_per_s", b.pour_drag_per_s, "1/s");
   require_non_negative("bed.relax_drag_per_s", b.relax_drag_per_s, "1/s");
   require_non_negative("bed.check_time_s", b.check_time_s, "s");
+  // Each settling phase stops at settle_max_time_s: a longer check or check interval can never end at rest.
+  if (!(b.check_time_s <= b.settle_max_time_s))
+    parameter_fail("bed.check_time_s", b.check_time_s, "s",
+                   fmt::format("must be <= bed.settle_max_time_s = {:g} s (the check is a settling phase)",
+                               b.settle_max_time_s));
+  if (!(b.settle_check_s <= b.settle_max_time_s))
+    parameter_fail("bed.settle_check_s", b.settle_check_s, "s",
+                   fmt::format("must be <= bed.settle_max_time_s = {:g} s", b.settle_max_time_s));
   if (b.compaction_periods < 0)
     parameter_fail("bed.compaction_periods", b.compaction_periods, "", "must be an integer >= 0 (0: no compaction)");
   if (b.compaction_periods > 0) {
@@ -411,6 +423,11 @@ void BedOnsetOptions::validate() const {
   require_positive("bed_onset.tolerance_hz", tolerance_hz, "Hz");
   require_positive("bed_onset.ramp_periods", ramp_periods, "periods");
   require_positive("bed_onset.observe_periods", observe_periods, "periods");
+  if (!(ramp_periods + observe_periods <= kMaxBedPeriods))
+    parameter_fail(ramp_periods > observe_periods ? "bed_onset.ramp_periods" : "bed_onset.observe_periods",
+                   std::max(ramp_periods, observe_periods), "periods",
+                   fmt::format("the envelope and the observation together must be at most {:g} periods",
+                               kMaxBedPeriods));
   if (!(airborne_threshold >= 0.0 && airborne_threshold < 1.0))
     parameter_fail("bed_onset.airborne_threshold", airborne_threshold, "", "must be in [0, 1)");
   if (samples_per_period < 1)

@@ -33,6 +33,12 @@ inline constexpr int kBedCacheFormat = 6;
 
 // The largest bed one process takes (10^7 grains: some GB; see docs for beyond).
 inline constexpr int kMaxBedGrains = 10000000;
+// The most drive periods of one bed run or onset run: each is a row of
+// bed.csv held in memory (--observe-periods 1e9 was std::bad_alloc, issue 33).
+inline constexpr double kMaxBedPeriods = 1e6;
+// The thinnest random fill: the grains are poured from a height of about
+// their solid height / fill_fraction (1e-320 gave an infinite height).
+inline constexpr double kMinFillFraction = 1e-3;
 
 struct BedSpec {
   int dimension = 2;               // 2: discs in the x-y plane (y up); 3: spheres (z up)
