@@ -268,6 +268,8 @@ Scenario ScenarioOptions::load(bool column_range, bool bed) const {
                       {"onset.duration_s", bed ? nullptr : o_duration}});
   }
   if (given(o_duration)) check_run_steps("--duration", duration_s, s.model.sim.dt_s);
+  if (column_range && !bed)
+    check_drive_frequency(given(o_fmin) ? "--fmin" : "onset.fmin_hz", s.onset.fmin_hz, s.model.sim.dt_s);
   if (bed) return s;
   if (s.onset.protocol == Protocol::chirp) check_chirp_length(s, o_chirp);
   // dt against the contact time now, so that nothing is written for a bad dt.

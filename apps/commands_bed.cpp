@@ -140,6 +140,8 @@ BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& /*so*/) con
     m.sim.threads = threads;
   }
   m.cache_dir = cache_dir;
+  check_run_steps(given(o_settle_max) ? "--settle-max-time" : "bed.settle_max_time_s", m.bed.settle_max_time_s,
+                  m.sim.dt_s);
   try {
     shakedem::validate(m.bed);
   } catch (const ParameterError& e) {

@@ -30,6 +30,11 @@ ColumnRun run_column(const Scenario& s, double frequency_hz, const std::filesyst
                      const std::vector<double>& snapshots_s, double vtk_interval_s,
                      const std::atomic<bool>* interrupted, CheckpointPlan ck) {
   const ProtocolRun pr = protocol_run(s.onset, s.amplitude_m, frequency_hz);
+  // A row interval past every allowed run length once overflowed the step count into "every step".
+  if (!(s.output_interval_s / s.model.sim.dt_s <= static_cast<double>(kMaxRunSteps)))
+    parameter_fail("output.interval_s", s.output_interval_s, "s",
+                   fmt::format("must be at most 10^12 time steps of dt = {:g} s ({:g} s)", s.model.sim.dt_s,
+                               static_cast<double>(kMaxRunSteps) * s.model.sim.dt_s));
   make_result_dir(dir, "--out");
   ScenarioFile scenario(dir, s);
   std::string frames_text = std::string(kFramesCsvHeader) + "\n";

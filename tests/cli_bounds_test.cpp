@@ -253,3 +253,24 @@ TEST(CliBounds, BedInputIsCheckedBeforeSettling) {
 }
 
 }  // namespace
+
+namespace {
+
+// Class 9, more variants found by probing: a tiny --dt, --fmin or a huge
+// --settle-max-time were refused naming a derived "output.interval_s",
+// "duration = inf s" or "duration = 1e+300 s"; now the option typed.
+TEST(CliBounds, DerivedQuantitiesAreNamedByTheirInput) {
+  ScratchDir dir;
+  const std::string out = (dir / "o").string();
+  expect_refused_in_time(dir, {"onset", "--balls", "2", "--amplitude", "1e-3", "--protocol", "paper", "--fmin",
+                               "1e-320", "--json"},
+                         {"--fmin = 9.99989e-321 Hz: must be >= 1e-06 Hz"});
+  expect_refused_in_time(dir, {"run", "--balls", "2", "--amplitude", "1e-3", "--frequency", "16", "--duration", "0.01",
+                               "--dt", "1e-320", "--out", out},
+                         {"--duration = 0.01 s: must be at most 10^12 steps of dt = 9.99989e-321 s"});
+  expect_refused_in_time(dir, {"run", "--scenario", "bed", "--settle-max-time", "1e300", "--cache-dir",
+                               (dir / "cache").string(), "--duration", "0.01", "--out", out},
+                         {"--settle-max-time = 1e+300 s: must be at most 10^12 steps of dt = 2e-06 s"});
+}
+
+}  // namespace

@@ -11,7 +11,6 @@
 
 #include "shakedem/model/restitution_theory.hpp"
 #include "shakedem/engine/neighbor/pair_search_choice.hpp"
-#include "shakedem/engine/steps.hpp"
 #include "shakedem/io/json.hpp"
 #include "shakedem/io/toml_nesting.hpp"
 
@@ -545,11 +544,6 @@ void finalize(Scenario& s) {
   require_positive("gravity.g_m_s2", sim.gravity_m_s2, "m/s^2");
   require_non_negative("tube.clearance_m", c.tube_clearance_m, "m");
   require_positive("output.interval_s", s.output_interval_s, "s");
-  // A row interval past every allowed run length once overflowed the step count into "every step".
-  if (sim.dt_s > 0.0 && !(s.output_interval_s / sim.dt_s <= static_cast<double>(kMaxRunSteps)))
-    parameter_fail("output.interval_s", s.output_interval_s, "s",
-                   fmt::format("must be at most 10^12 time steps of dt = {:g} s ({:g} s)", sim.dt_s,
-                               static_cast<double>(kMaxRunSteps) * sim.dt_s));
   require_non_negative("contact.restitution", s.restitution, "");
   if (s.restitution > 1.0) parameter_fail("contact.restitution", s.restitution, "", "must be in (0, 1]");
   if (sim.contact.normal == LinearDashpot::keyword) {
