@@ -255,7 +255,7 @@ TEST(Scenario, LoadFromFile) {
       ADD_FAILURE() << missing << " accepted";
     } catch (const ParameterError& e) {
       EXPECT_TRUE(contains(e.what(), missing.string())) << e.what();
-      EXPECT_TRUE(contains(e.what(), "cannot read")) << e.what();
+      EXPECT_TRUE(contains(e.what(), missing == dir ? "not a regular file" : "cannot read")) << e.what();
     }
   }
   std::filesystem::remove_all(dir);
