@@ -31,6 +31,11 @@ ColumnRun run_column(const Scenario& s, double frequency_hz, const std::filesyst
                      const std::vector<double>& snapshots_s, double vtk_interval_s,
                      const std::atomic<bool>* interrupted, CheckpointPlan ck, bool force) {
   const ProtocolRun pr = protocol_run(s.onset, s.amplitude_m, frequency_hz);
+  // A row interval past every allowed run length once overflowed the step count into "every step".
+  if (!(s.output_interval_s / s.model.sim.dt_s <= static_cast<double>(kMaxRunSteps)))
+    parameter_fail("output.interval_s", s.output_interval_s, "s",
+                   fmt::format("must be at most 10^12 time steps of dt = {:g} s ({:g} s)", s.model.sim.dt_s,
+                               static_cast<double>(kMaxRunSteps) * s.model.sim.dt_s));
   open_result_folder(dir, ck.resume ? "--resume" : "--out", kColumnRunFolder,
                      ck.resume ? FolderOpen::resume : FolderOpen::fresh, force);
   ScenarioFile scenario(dir, s);
@@ -164,7 +169,7 @@ int Commands::run_series() {
     throw ParameterError("--frequency: required for a column run (the drive frequency f [Hz], > 0)");
   if (run_sc_.o_duration->count() == 0)
     throw ParameterError("--duration: required for a column run (the run length [s], > 0)");
-  require_positive("--frequency", run_frequency_hz_, "Hz");
+  check_drive_frequency("--frequency", run_frequency_hz_, s.model.sim.dt_s);
   const double duration = s.onset.duration_s;
   std::vector<double> snapshots;
   if (o_run_snapshots_->count() > 0) {
@@ -175,14 +180,10 @@ int Commands::run_series() {
   } else {
     snapshots = default_snapshots(duration);
   }
-  if (run_vtk_) {
-    require_positive("--vtk-interval", run_vtk_interval_s_, "s");
-    if (run_vtk_interval_s_ < s.model.sim.dt_s)
-      parameter_fail("--vtk-interval", run_vtk_interval_s_, "s",
-                     fmt::format("must be >= the time step dt = {:g} s", s.model.sim.dt_s));
-  }
+  if (run_vtk_) check_vtk_interval(run_vtk_interval_s_, s.model.sim.dt_s, duration);
   const std::filesystem::path dir(run_out_);
   CheckpointPlan plan = checkpoint_plan(dir);
+  (void)Checkpointer(plan, s.model.sim.dt_s);  // its interval checked before the folder is made
   if (o_run_snapshots_->count() == 0) mark_default_snapshots(plan);
   const ColumnRun run = run_column(s, run_frequency_hz_, dir, snapshots, run_vtk_ ? run_vtk_interval_s_ : 0.0,
                                    &interrupted_, plan, force_);
@@ -254,7 +255,7 @@ int Commands::resume_run() {
   if (o_run_checkpoint_->count() == 0) plan.interval_s = r.f64("run.checkpoint_interval_s");
   plan.resume = &r;
   if (run_bed_.o_threads->count() > 0) {
-    if (run_bed_.threads < 0) parameter_fail("--threads", run_bed_.threads, "", "must be an integer >= 0");
+    check_threads(run_bed_.threads);
     s.model.sim.threads = run_bed_.threads;
   }
   fmt::print(stderr, "shakedem: resuming {} from t = {:.9g} s to {:.9g} s\n", dir.string(), saved_at, run_duration(s));

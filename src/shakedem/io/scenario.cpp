@@ -12,6 +12,7 @@
 #include "shakedem/model/restitution_theory.hpp"
 #include "shakedem/engine/neighbor/pair_search_choice.hpp"
 #include "shakedem/io/json.hpp"
+#include "shakedem/io/toml_nesting.hpp"
 
 namespace shakedem {
 
@@ -259,10 +260,10 @@ std::vector<Key> hand_written_keys() {
       Key{COL_BED, "integrator", "threads", "",
           [](Scenario& s, const toml::node& n, const std::string& k) {
             const auto v = n.as_integer();
-            if (!v || v->get() < 0 || v->get() > 1024)
+            if (!v || v->get() < 0 || v->get() > kMaxThreads)
               throw ParameterError(fmt::format(
-                  "{} = {}: must be an integer number of threads in [0, 1024] (0: all cores, 1: serial)", k,
-                  node_text(n)));
+                  "{} = {}: must be an integer number of threads in [0, {}] (0: all cores, 1: serial)", k,
+                  node_text(n), kMaxThreads));
             s.model.sim.threads = static_cast<int>(v->get());
           },
           [](const Scenario& s) { return fmt::format("{}", s.model.sim.threads); },
@@ -470,6 +471,11 @@ void apply(Scenario& s, const toml::table& root, const std::string& experiment) 
 Scenario parse_scenario(std::string_view text, const std::string& source_name) {
   Scenario s = default_scenario();
   s.source = source_name;
+  // Before the parser, whose recursion a deep enough nesting overflows.
+  if (const TomlNesting deep = toml_nesting(text); deep.depth > kMaxTomlNesting)
+    throw ParameterError(fmt::format("{}:{}: nested {} levels deep (table headers, dotted keys, inline tables and "
+                                     "arrays together); at most {} allowed",
+                                     source_name, deep.line, deep.depth, kMaxTomlNesting));
   try {
     const toml::table root = toml::parse(text, source_name);
     const std::string experiment = experiment_of(root);
@@ -492,6 +498,9 @@ Scenario load_scenario(const std::filesystem::path& path) {
 }
 
 namespace {
+// The smallest grain of a collision (collide --radius 1e-300 ended in "dt_s = 0").
+constexpr double kMinCollisionRadiusM = 1e-9;
+
 // Impact speeds far below the grains' speed of sound sqrt(Y / rho): Hertz's
 // quasi-static contact (and its theory's integration) holds only there.
 void require_below_sound(const std::string& key, double v, const Material& m) {
@@ -513,6 +522,11 @@ void validate_collision(const CollisionScenario& c, const Material& m) {
     require_positive(fmt::format("collision.speeds_m_s[{}]", i), c.speeds_m_s[i], "m/s"),
         require_below_sound(fmt::format("collision.speeds_m_s[{}]", i), c.speeds_m_s[i], m);
   require_positive("collision.radius_m", c.radius_m, "m");
+  if (!(c.radius_m >= kMinCollisionRadiusM))
+    parameter_fail("collision.radius_m", c.radius_m, "m",
+                   fmt::format("must be >= {:g} m (a nanometre: below it no continuum contact holds, and the "
+                               "contact time underflows the time step)",
+                               kMinCollisionRadiusM));
   if (!(c.steps_per_contact >= 10.0 && c.steps_per_contact <= 1e7))
     parameter_fail("collision.steps_per_contact", c.steps_per_contact, "", "must be in [10, 1e7]");
 }
