@@ -15,6 +15,8 @@
 
 #include <fmt/format.h>
 
+#include "shakedem/base/escape.hpp"
+
 namespace shakedem {
 
 class ParameterError : public std::invalid_argument {
@@ -36,18 +38,10 @@ class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Text a user typed, for a message: printable ASCII as it is, every other
-// byte as \xNN, cut after 200 bytes (a message is one line, whatever the input).
-inline std::string escaped(std::string_view text) {
-  std::string out;
-  for (std::size_t k = 0; k < text.size() && k < 200; ++k) {
-    const auto c = static_cast<unsigned char>(text[k]);
-    if (c >= 0x20 && c < 0x7f) out += static_cast<char>(c);
-    else out += fmt::format("\\x{:02x}", c);
-  }
-  if (text.size() > 200) out += "...";
-  return out;
-}
+// Text a user typed, for a message: escape::message's visible escapes (control
+// characters, DEL, C1, U+2028/U+2029, broken UTF-8), cut after 200 bytes (a message
+// is one line, whatever the input).
+inline std::string escaped(std::string_view text) { return escape::message(text, 200); }
 
 // "key = value unit: allowed". `unit` may be empty for dimensionless values.
 inline std::string parameter_message(std::string_view key, double value, std::string_view unit,
