@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "shakedem/base/escape.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -49,7 +50,7 @@ cli::FolderReport draw_or_explain(const std::filesystem::path& dir, const std::o
 
 void print_figures(const cli::FolderReport& rep) {
   for (const Figure& f : rep.figures) fmt::print("figure {}.png, {}.svg: {}\n", f.name, f.name, f.title);
-  fmt::print("report {}\n", rep.index.string());
+  fmt::print("report {}\n", escape::path(rep.index));
 }
 
 namespace {
@@ -487,7 +488,7 @@ int Commands::sweep() {
   const SweepOutcome out = sweep_with_progress(s, plan, interrupted_);
   if (out.worker) return 0;  // a rank > 0 of mpirun: rank 0 reports
   fmt::print("{} points ({} computed, {} reused) in {:.1f} s -> {}\n", out.rows.size(), out.computed, out.reused,
-             out.wall_time_s, (plan.out / "onset.csv").string());
+             out.wall_time_s, escape::path(plan.out / "onset.csv"));
   if (out.cancelled) {
     fmt::print(stderr, "shakedem: interrupted; finished points are saved, rerun to complete\n");
     return 130;
@@ -513,12 +514,12 @@ int Commands::reproduce() {
   if (is_cluster_worker()) return sweep_with_progress(s, plan, interrupted_).cancelled ? 130 : 0;
   print_startup(check_column(s.model), s.model.sim.dt_s);
   fmt::print(stderr, "reproducing the paper: N = 2, 20; {} amplitudes; protocols ramp, paper, chirp -> {}\n",
-             plan.amplitudes_m.size(), plan.out.string());
+             plan.amplitudes_m.size(), escape::path(plan.out));
   const auto t0 = std::chrono::steady_clock::now();
   const SweepOutcome out = sweep_with_progress(s, plan, interrupted_);
   write_file_atomically(plan.out / "README.md", reproduce_readme(s, out));
   fmt::print("{} points ({} computed, {} reused) in {:.1f} s -> {}\n", out.rows.size(), out.computed, out.reused,
-             out.wall_time_s, (plan.out / "README.md").string());
+             out.wall_time_s, escape::path(plan.out / "README.md"));
   ReproduceInfo info;
   info.version = SHAKEDEM_GIT_DESCRIBE;
   info.date_utc = utc_now();
@@ -569,8 +570,8 @@ int Commands::plot() {
                                        plot_experiment_, plot_dir_, collision ? "collision" : "bed"));
     const std::filesystem::path dir(plot_dir_);
     for (const Figure& f : collision ? plot_collision_folder(dir) : plot_bed_folder(dir))
-      fmt::print("figure {}.png, {}.svg: {}\n", (dir / f.name).string(), (dir / f.name).string(), f.title);
-    fmt::print("report {}\n", (dir / "index.html").string());
+      fmt::print("figure {}.png, {}.svg: {}\n", escape::path(dir / f.name), escape::path(dir / f.name), f.title);
+    fmt::print("report {}\n", escape::path(dir / "index.html"));
     return 0;
   }
   std::optional<std::filesystem::path> experiment;

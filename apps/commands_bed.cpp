@@ -10,6 +10,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "shakedem/base/escape.hpp"
 #include "report_bed.hpp"
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/geometry/drive.hpp"
@@ -192,7 +193,7 @@ SettledBed settled_bed_logged(const BedModel& m, const std::atomic<bool>* cancel
              "bed: {}D, {} grains, R = {:g}-{:g} m, W = {:g} m: {} {} (settled in {:.4g} s simulated, kinetic energy "
              "per grain {:.3g} m g R; {:.2f} s wall); z_cm = {:.6g} m, packing fraction {}\n",
              m.bed.dimension, m.bed.grains, m.bed.radius_m, m.bed.radius_max_m, m.bed.width_m,
-             b.from_cache ? "loaded" : "settled and saved", b.cache_file.string(), b.settle_time_s,
+             b.from_cache ? "loaded" : "settled and saved", escape::path(b.cache_file), b.settle_time_s,
              b.kinetic_energy_per_grain_j / mgr, wall, centre_of_mass_height(b), packing);
   return b;
 }
@@ -207,7 +208,7 @@ void draw_bed_figures_or_explain(const std::filesystem::path& dir, std::FILE* ou
                                  bool several, const std::string& script, Draw&& draw) {
   try {
     for (const Figure& f : draw())
-      fmt::print(out, "figure {}.png, {}.svg: {}\n", (dir / f.name).string(), (dir / f.name).string(), f.title);
+      fmt::print(out, "figure {}.png, {}.svg: {}\n", escape::path(dir / f.name), escape::path(dir / f.name), f.title);
   } catch (const ToolError& e) {
     throw ToolError(fmt::format("{}\n{} in {} {} saved; draw {} with gnuplot -c plots/{} there", e.what(), tables,
                                 dir.string(), several ? "are" : "is", several ? "them" : "it", script));
@@ -241,7 +242,7 @@ void write_bed_onset_folder(const std::filesystem::path& dir, const BedModel& m,
   }
   if (hi - lo < 1e-3) lo = std::max(0.0, lo - 0.05), hi = std::min(3.0, hi + 0.05);
   write_file_atomically(dir / "rigid_bed.csv", rigid_bed_csv(lo, hi, 400));
-  fmt::print(stderr, "wrote {} and {}\n", (dir / "bed_onset.csv").string(), (dir / "rigid_bed.csv").string());
+  fmt::print(stderr, "wrote {} and {}\n", escape::path(dir / "bed_onset.csv"), escape::path(dir / "rigid_bed.csv"));
   json::Object info;
   info.str("command", "onset").str("experiment", "bed").str("version", SHAKEDEM_GIT_DESCRIBE);
   add_bed_onset_facts(info, m, r, o)
@@ -409,14 +410,14 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
   print_startup(r.report, m.sim.dt_s);
   if (r.resumed_at_step > 0)
     fmt::print("resumed at step {} (t = {:.9g} s)\n", r.resumed_at_step, static_cast<double>(r.resumed_at_step) * m.sim.dt_s);
-  if (r.checkpoints > 0) fmt::print("checkpoint at step {} in {}\n", r.steps, plan.file.string());
+  if (r.checkpoints > 0) fmt::print("checkpoint at step {} in {}\n", r.steps, escape::path(plan.file));
   const double gamma = drive_gamma(s.amplitude_m, f, m.sim.gravity_m_s2);
   fmt::print(
       "bed driven at f = {:g} Hz, A = {:g} m (Gamma = {:.4f}, envelope {:g} periods), {:g} s: {} periods to "
       "{} ({} steps, {:.2f} s)\n",
-      f, s.amplitude_m, gamma, o.ramp_periods, duration, r.periods.size(), (dir / "bed.csv").string(), r.steps, wall);
+      f, s.amplitude_m, gamma, o.ramp_periods, duration, r.periods.size(), escape::path(dir / "bed.csv"), r.steps, wall);
   fmt::print("top layer: {} grains; settled z_cm = {:.6g} m\n", r.top_layer_grains, r.settled_com_height_m);
-  if (vtk) fmt::print("{} ParaView frames to {}\n", vtk->frames(), vtk->pvd_path().string());
+  if (vtk) fmt::print("{} ParaView frames to {}\n", vtk->frames(), escape::path(vtk->pvd_path()));
   json::Object info;
   info.str("command", "run")
       .str("experiment", "bed")
@@ -448,7 +449,7 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
   write_bed_index(dir, title, {});
   if (r.interrupted) {
     fmt::print(stderr, "shakedem: interrupted; the periods up to then are kept; continue with `shakedem run --resume {}`\n",
-               dir.string());
+               escape::path(dir));
     return 130;
   }
   if (!run_no_figures_ && !r.periods.empty())

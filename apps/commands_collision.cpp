@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "shakedem/base/escape.hpp"
 #include "report_collision.hpp"
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/base/checkpoint.hpp"
@@ -251,29 +252,29 @@ int Commands::collision_experiment(const Scenario& s, const std::string* out, bo
     if (theory) write_file_atomically(dir / "collision_theory.csv", collision_theory_csv(used));
     write_file_atomically(dir / "run.json", collision_run_json(used, points, wall_s, interrupted));
     write_collision_index(dir, used, {});
-    fmt::print(info, "{} collisions to {}\n", points.size(), (dir / "collision.csv").string());
+    fmt::print(info, "{} collisions to {}\n", points.size(), escape::path(dir / "collision.csv"));
     if (checkpoints > 0)
       fmt::print(info, "checkpoint after {} of {} collisions in {}\n", points.size(), speeds.size(),
-                 ck.file.string());
+                 escape::path(ck.file));
     if (figures && !interrupted) {
       try {
         const std::vector<Figure> figs = draw_collision_figures(dir, used);
         write_collision_index(dir, used, figs);
         for (const Figure& f : figs)
-          fmt::print(info, "figure {}.png, {}.svg: {}\n", (dir / f.name).string(), (dir / f.name).string(), f.title);
+          fmt::print(info, "figure {}.png, {}.svg: {}\n", escape::path(dir / f.name), escape::path(dir / f.name), f.title);
       } catch (const ToolError& e) {
         throw ToolError(fmt::format("{}\ncollision.csv in {} is saved; redraw with `shakedem plot {}`", e.what(),
                                     dir.string(), dir.string()));
       }
     }
-    fmt::print(info, "report {}\n", (dir / "index.html").string());
+    fmt::print(info, "report {}\n", escape::path(dir / "index.html"));
   }
   if (interrupted) {
     if (out)
       fmt::print(stderr,
                  "shakedem: interrupted; the collisions up to then are kept; continue with `shakedem run "
                  "--resume {}`\n",
-                 dir.string());
+                 escape::path(dir));
     else
       fmt::print(stderr, "shakedem: interrupted; the collisions up to then are kept\n");
     return 130;

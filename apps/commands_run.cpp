@@ -11,6 +11,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "shakedem/base/escape.hpp"
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/base/checkpoint.hpp"
 #include "shakedem/io/frames_csv.hpp"
@@ -106,12 +107,12 @@ int finish_column(const ColumnRun& run, const std::filesystem::path& dir, double
   if (sum.resumed_at_step > 0)
     fmt::print("resumed at step {} (t = {:.9g} s)\n", sum.resumed_at_step,
                static_cast<double>(sum.resumed_at_step) * dt_s);
-  fmt::print("{} rows to {}\n", sum.rows, (dir / "series.csv").string());
+  fmt::print("{} rows to {}\n", sum.rows, escape::path(dir / "series.csv"));
   if (run.summary.snapshot_frames > 0)
-    fmt::print("{} snapshots to {}\n", run.summary.snapshot_frames, (dir / "frames.csv").string());
+    fmt::print("{} snapshots to {}\n", run.summary.snapshot_frames, escape::path(dir / "frames.csv"));
   if (run.summary.vtk_frames > 0)
-    fmt::print("{} ParaView frames to {}\n", run.summary.vtk_frames, (dir / run.summary.vtk_pvd).string());
-  if (sum.checkpoints > 0) fmt::print("checkpoint at step {} in {}\n", sum.steps, (dir / "checkpoint").string());
+    fmt::print("{} ParaView frames to {}\n", run.summary.vtk_frames, escape::path(dir / run.summary.vtk_pvd));
+  if (sum.checkpoints > 0) fmt::print("checkpoint at step {} in {}\n", sum.steps, escape::path(dir / "checkpoint"));
   if (sum.first_separation.detached)
     fmt::print("top grain first separated at t = {:.6f} s (phase {:.3f} rad, plate acceleration {:.4f} m/s^2)\n",
                sum.first_separation.time_s, sum.first_separation.phase_rad,
@@ -121,7 +122,7 @@ int finish_column(const ColumnRun& run, const std::filesystem::path& dir, double
   if (sum.interrupted) {
     fmt::print(stderr,
                "shakedem: interrupted; the rows up to then are kept; continue with `shakedem run --resume {}`\n",
-               dir.string());
+               escape::path(dir));
     return 130;
   }
   print_figures(draw_or_explain(dir, std::nullopt, figures));
@@ -227,7 +228,7 @@ int Commands::resume_run() {
     if (o_run_checkpoint_->count() == 0) plan.interval_s = r.f64("run.checkpoint_interval_s");
     plan.resume = &r;
     const std::size_t done = r.f64s("collision.speed_m_s").size();
-    fmt::print(stderr, "shakedem: resuming {} after {} of {} collisions\n", dir.string(), done,
+    fmt::print(stderr, "shakedem: resuming {} after {} of {} collisions\n", escape::path(dir), done,
                s.collision.speeds().size());
     run_out_ = dir.string();
     return collision_experiment(s, &run_out_, false, !run_no_figures_, plan);
@@ -247,7 +248,7 @@ int Commands::resume_run() {
     if (run_bed_.threads < 0) parameter_fail("--threads", run_bed_.threads, "", "must be an integer >= 0");
     s.model.sim.threads = run_bed_.threads;
   }
-  fmt::print(stderr, "shakedem: resuming {} from t = {:.9g} s to {:.9g} s\n", dir.string(), saved_at, run_duration(s));
+  fmt::print(stderr, "shakedem: resuming {} from t = {:.9g} s to {:.9g} s\n", escape::path(dir), saved_at, run_duration(s));
   if (experiment == kExperimentBed) {
     run_out_ = dir.string();
     return run_bed_series(s, plan);

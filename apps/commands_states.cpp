@@ -17,6 +17,7 @@
 #include <set>
 
 #include "commands.hpp"
+#include "shakedem/base/escape.hpp"
 #include "report.hpp"
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/base/parse.hpp"
@@ -379,7 +380,7 @@ int Commands::states() {
   if (!writer) return interrupted_.load() ? 130 : 0;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fmt::print("{} points ({} computed, {} reused{}) in {:.1f} s -> {}\n", slots.size(), done, reused,
-             failures.empty() ? "" : fmt::format(", {} failed", failures.size()), wall, (dir / "states.csv").string());
+             failures.empty() ? "" : fmt::format(", {} failed", failures.size()), wall, escape::path(dir / "states.csv"));
   if (interrupted_.load()) {
     fmt::print(stderr, "shakedem: interrupted; finished points are saved, rerun to complete\n");
     return 130;
@@ -399,11 +400,11 @@ int Commands::states() {
     const char* y = systems.size() == 1 && held.size() > 1 ? (hold_f ? "frequency_hz" : "amplitude_m") : "layers";
     figures = draw_states_figures(dir, sizes_text, bed, fixed, y);
     for (const Figure& f : figures)
-      fmt::print("figure {}.png, {}.svg: {}\n", (dir / f.name).string(), (dir / f.name).string(), f.title);
+      fmt::print("figure {}.png, {}.svg: {}\n", escape::path(dir / f.name), escape::path(dir / f.name), f.title);
   }
   const std::string what = fmt::format("a {} of N = {} grains", bed ? "bed" : "column", sizes_text);
   write_file_atomically(dir / "index.html", states_index_html(dir, what + ", " + fixed, figures, bed, hold_f));
-  fmt::print("report {}\n", (dir / "index.html").string());
+  fmt::print("report {}\n", escape::path(dir / "index.html"));
   if (!failures.empty())  // exit 3, the finished points kept: a rerun computes only the failed ones
     throw SimulationError(fmt::format("{} of {} points failed (the others are in {}; a rerun computes only the "
                                       "failed ones); the first: {}",

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "option_errors.hpp"
 #include "shakedem/base/error.hpp"
+#include "shakedem/base/escape.hpp"
 #include "shakedem/io/gnuplot.hpp"
 #include "shakedem/io/point_pool.hpp"
 
@@ -18,8 +19,16 @@ namespace shakedem::cli {
 
 namespace {
 // One line on stderr; under mpirun from rank 0 only (every rank meets the same bad input).
+// Whatever a message quotes (a path, a value typed) it stays one line: escape::message.
 void say(const std::string& line) {
-  if (!is_cluster_worker()) fmt::print(stderr, "shakedem: {}\n", line);
+  if (!is_cluster_worker()) fmt::print(stderr, "shakedem: {}\n", escape::message(line));
+}
+// A tool's failure: its first line, then what the tool printed, each line escaped.
+void say_lines(const std::string& text) {
+  std::size_t from = 0;
+  for (std::size_t at; (at = text.find('\n', from)) != std::string::npos; from = at + 1)
+    if (at > from) say(text.substr(from, at - from));
+  if (from < text.size() || from == 0) say(text.substr(from));
 }
 }  // namespace
 
@@ -57,7 +66,7 @@ int run_program(int argc, const char* const* argv, const std::atomic<bool>& inte
     say(fmt::format("simulation stopped: {}", e.what()));
     return 3;
   } catch (const ToolError& e) {
-    say(e.what());
+    say_lines(e.what());
     return interrupted.load() ? interrupted_code() : 4;  // Ctrl-C while drawing stops gnuplot too
   } catch (const Cancelled&) {
     say("interrupted");

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "shakedem/base/atomic_file.hpp"
+#include "shakedem/base/escape.hpp"
 #include "shakedem/io/frames_csv.hpp"
 #include "shakedem/io/gnuplot.hpp"
 #include "shakedem/io/run_summary.hpp"
@@ -183,19 +184,7 @@ std::string read_text(const fs::path& p) {
   return s.str();
 }
 
-std::string html_escape(std::string_view s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+std::string html_escape(std::string_view s) { return escape::html(s); }
 
 namespace {
 

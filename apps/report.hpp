@@ -24,7 +24,7 @@ std::vector<std::string> onset_reading(const std::vector<OnsetRow>& rows, double
 
 // A whole file as text ("" if it cannot be read).
 std::string read_text(const std::filesystem::path& p);
-// Text made safe for HTML (& < > ").
+// Text made safe for HTML (escape::html: & < > " ' and control characters).
 std::string html_escape(std::string_view s);
 
 struct FolderReport {

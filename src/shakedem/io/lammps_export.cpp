@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "shakedem/base/error.hpp"
+#include "shakedem/base/escape.hpp"
 #include "shakedem/engine/steps.hpp"
 #include "shakedem/model/material.hpp"
 
@@ -219,7 +220,7 @@ LammpsDeck lammps_column_deck(const Scenario& s, const Drive& drive, double dura
       "{} s\n# Scenario: {}. Mapping: docs/lammps.md. Target: LAMMPS 29 Sep 2021 (Debian 12).\n",
       n, dim, drive.keyword(), num(a), num(drive.frequency_hz(0.0)),
       drive.ramp_time_s() > 0.0 ? fmt::format(", envelope {} s", num(drive.ramp_time_s())) : "", num(duration_s),
-      deck.steps, num(sim.dt_s), s.source);
+      deck.steps, num(sim.dt_s), escape::lammps_comment(s.source));
   in += common_head(dim, m, granular_model(pair, c.material, sim.contact), g, sim.dt_s,
                     sim.skin_fraction * r, c.inertia == InertiaShape::disc);
   in += floor_commands(floor, wall_model, dim);

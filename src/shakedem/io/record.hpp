@@ -14,16 +14,13 @@
 
 #include <fmt/format.h>
 
+#include "shakedem/base/escape.hpp"
 #include "shakedem/io/json.hpp"
 
 namespace shakedem {
 
-// A CSV cell in double quotes, inner quotes doubled.
-inline std::string csv_quote(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
+// A CSV cell in double quotes, inner quotes doubled, on one line (escape::csv_field).
+inline std::string csv_quote(std::string_view s) { return escape::csv_field(s, true); }
 
 class Record {
  public:
@@ -39,10 +36,10 @@ class Record {
     json_.boolean(key, v);
     return cell(key, v ? "true" : "false");
   }
-  // A keyword: as it is in the CSV (quoted only if it holds a comma, a quote or a line break).
+  // A keyword: as it is in the CSV (quoted only if it holds a comma or a quote; escape::csv_field).
   Record& word(std::string_view key, std::string_view v) {
     json_.str(key, v);
-    return cell(key, v.find_first_of(",\"\r\n") == std::string_view::npos ? std::string(v) : csv_quote(v));
+    return cell(key, escape::csv_field(v));
   }
   // Free text: always quoted in the CSV.
   Record& text(std::string_view key, std::string_view v) {

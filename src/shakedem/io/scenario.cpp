@@ -1,6 +1,7 @@
 #include "shakedem/io/scenario.hpp"
 
 #include "shakedem/base/atomic_file.hpp"
+#include "shakedem/base/escape.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -93,7 +94,7 @@ int read_integer(const toml::node& n, const std::string& key, long long lo, long
 }
 
 std::string fmt_num(double v) { return fmt::format("{}", v); }
-std::string fmt_text(const std::string& v) { return json::quote(v); }
+std::string fmt_text(const std::string& v) { return escape::toml_string(v); }
 
 // The experiments a key belongs to, as bits.
 enum ExperimentBits : unsigned { kColumnBit = 1, kBedBit = 2, kCollisionBit = 4, kAllBits = 7 };
@@ -570,7 +571,7 @@ std::string scenario_fingerprint(const Scenario& s) {
 
 std::string to_toml(const Scenario& s) {
   std::string out = fmt::format("# shakedem scenario (SI units; each key's unit is in its name)\n# source: {}\n",
-                                s.source);
+                                escape::toml_comment(s.source));
   const char* last = "";
   for (const Key& k : schema()) {
     if (!(k.only & experiment_bit(s.experiment))) continue;
