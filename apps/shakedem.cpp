@@ -11,15 +11,16 @@
 namespace {
 std::atomic<bool> g_interrupted{false};
 volatile std::sig_atomic_t g_signal = 0;
-// SIGINT (Ctrl-C) and SIGTERM (kill, a batch system's time limit): the run
-// stops at its next check, keeps what finished and writes its checkpoint.
+// SIGINT (Ctrl-C), SIGTERM (kill, a batch system's time limit) and SIGHUP (the
+// terminal or ssh session closed; handled as SIGTERM): the run stops at its next
+// check, keeps what finished and writes its checkpoint.
 extern "C" void on_signal(int sig) {
   g_signal = sig;
   g_interrupted.store(true);
   std::signal(sig, SIG_DFL);  // a second one ends the program at once
 }
-// 130 for SIGINT, 143 for SIGTERM (128 + the signal, as shells report it).
-int interrupted_code() { return g_signal == SIGTERM ? 143 : 130; }
+// 130 for SIGINT, 143 for SIGTERM and SIGHUP (128 + SIGTERM, as shells report it).
+int interrupted_code() { return g_signal == SIGTERM || g_signal == SIGHUP ? 143 : 130; }
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -29,5 +30,6 @@ int main(int argc, char** argv) {
   return shakedem::cli::run_program(argc, argv, g_interrupted, interrupted_code, [] {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
+    std::signal(SIGHUP, on_signal);
   });
 }

@@ -88,24 +88,13 @@ TEST(CliResume, ColumnSplitAndResumedEqualsOneRun) {
 // The time [s] of the checkpoint an interrupted run left: its run.json's steps x dt = 1e-6 s.
 double steps_of(const fs::path& run_json) { return cli_test::parse_json(read_file(run_json))["steps"].number(); }
 
-// Sends `sig` to the run `pid` writing into `folder` once it holds the folder
-// (then its handlers are installed) and has stepped a while.
-void signal_once_running(const fs::path& folder, pid_t pid, int sig) {
-  const auto t0 = std::chrono::steady_clock::now();
-  while (read_file(folder / ".shakedem.lock").find("pid") == std::string::npos &&
-         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  ASSERT_EQ(::kill(pid, sig), 0);
-}
-
 void interrupt_then_resume(int sig, int code) {
   ScratchDir dir;
   const fs::path cut = dir / "cut";
   const pid_t pid =
       cli_test::spawn(with(kColumn, {"--duration", "60", "--out", cut.string()}), dir / "stdout", dir / "stderr");
   ASSERT_GT(pid, 0);
-  signal_once_running(cut, pid, sig);
+  ASSERT_TRUE(cli_test::signal_once_running(cut, pid, sig));
   EXPECT_EQ(cli_test::wait_for(pid), code) << read_file(dir / "stderr");
   ASSERT_TRUE(fs::exists(cut / "checkpoint")) << read_file(dir / "stderr");
   EXPECT_NE(read_file(dir / "stderr").find("--resume"), std::string::npos) << read_file(dir / "stderr");
@@ -183,7 +172,7 @@ TEST(CliResume, CollisionInterruptedAndResumedEqualsOneRun) {
   const pid_t pid = cli_test::spawn({"run", file.string(), "--out", cut.string(), "--no-figures"}, dir / "stdout",
                                     dir / "stderr");
   ASSERT_GT(pid, 0);
-  signal_once_running(cut, pid, SIGINT);
+  ASSERT_TRUE(cli_test::signal_once_running(cut, pid, SIGINT));
   ASSERT_EQ(cli_test::wait_for(pid), 130) << "the run ended before the signal? " << read_file(dir / "stderr");
   ASSERT_TRUE(fs::exists(cut / "checkpoint")) << read_file(dir / "stderr");
   EXPECT_NE(read_file(dir / "stderr").find("--resume"), std::string::npos) << read_file(dir / "stderr");

@@ -11,6 +11,7 @@
 #include <csignal>
 
 #include <cctype>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <variant>
 #include <vector>
 
@@ -102,6 +104,17 @@ inline int wait_for(pid_t pid) {
   int status = 0;
   ::waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// Sends `sig` to the run `pid` writing into `folder` once it holds the folder
+// (then its handlers are installed) and has stepped a while; false if kill failed.
+inline bool signal_once_running(const fs::path& folder, pid_t pid, int sig) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (read_file(folder / ".shakedem.lock").find("pid") == std::string::npos &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  return ::kill(pid, sig) == 0;
 }
 
 // Runs SHAKEDEM_CLI with `args` (no shell), stdout and stderr to files in `scratch`.
