@@ -38,6 +38,11 @@ int run_program(int argc, const char* const* argv, const std::atomic<bool>& inte
   app.set_version_flag("--version", std::string(SHAKEDEM_VERSION) + " (" + SHAKEDEM_GIT_DESCRIBE + ")");
   app.require_subcommand(1);
   Commands commands(app, interrupted);
+  // gnuplot stops with an interrupt while this call runs (the flag is the caller's).
+  struct GnuplotInterrupt {
+    explicit GnuplotInterrupt(const std::atomic<bool>* f) { set_gnuplot_interrupt(f); }
+    ~GnuplotInterrupt() { set_gnuplot_interrupt(nullptr); }
+  } gnuplot_interrupt(&interrupted);
 
   try {
     app.parse(argc, argv);

@@ -4,13 +4,18 @@
 # Gamma over the depths it was measured for, named in the key).
 #
 # Run in the folder (shakedem copies this script to DIR/plots/):
-#   gnuplot -c plots/states_diagram.gp layers "bed of N = 2000 grains, f = 25 Hz"
+#   gnuplot -c plots/states_diagram.gp layers "bed of N = 2000 grains, f = 25 Hz" 3 "$(cut -d, -f1 ...)"
 # ARG1 the column of states.csv on the vertical axis: layers, frequency_hz or
-# amplitude_m; ARG2 the title's system and drive.
+# amplitude_m; ARG2 the title's system and drive; ARG3 the number of rows of
+# published_boundaries.csv, ARG4 their labels (its first field), separated by the
+# byte 0x1f. (shakedem counts them: the script starts no other program.)
 # Writes states_diagram.{png,svg}.
 
 YCOL = (ARGC >= 1 && ARG1 ne "") ? ARG1 : "layers"
 WHAT = (ARGC >= 2) ? ARG2 : ""
+NB = (ARGC >= 3 && ARG3 ne "") ? int(ARG3 + 0) : 0
+NAMES = (ARGC >= 4) ? ARG4 : ""
+SEP = "\037"
 YLABEL = YCOL eq "frequency_hz" ? "drive frequency f [Hz]" : \
          YCOL eq "amplitude_m" ? "plate amplitude A [m]" : "depth F = N d^{D-1} / S [layers]"
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
@@ -26,9 +31,10 @@ YHI = STATS_max
 PAD = (YHI > YLO) ? 0.08 * (YHI - YLO) : (YLO != 0 ? 0.5 * abs(YLO) : 1)
 set yrange [YLO - PAD : YHI + 2.5 * PAD]
 # The published thresholds, one key entry each (its label, the CSV's first field).
-NB = int(system("test -s published_boundaries.csv && awk 'END { print NR - 1 }' published_boundaries.csv || echo 0"))
 DASH(i) = i + 1  # a number: "dashtype (...)" would read a dash pattern
-boundary_name(i) = system(sprintf("awk -F, 'NR == %d { print $1 }' published_boundaries.csv", i + 1))
+# The i-th label (from 1) of NAMES.
+name_at(s, i) = (i <= 1) ? (strstrt(s, SEP) > 0 ? s[1:strstrt(s, SEP) - 1] : s) : name_at(s[strstrt(s, SEP) + 1:], i - 1)
+boundary_name(i) = name_at(NAMES, i)
 
 set grid lt 1 lw 0.5 lc rgb "#d4d4d4"
 set border lw 1.2

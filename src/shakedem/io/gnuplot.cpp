@@ -4,18 +4,22 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <string_view>
 
 #include <fmt/format.h>
 
 #include "shakedem/base/error.hpp"
+#include "shakedem/base/escape.hpp"
 
 extern char** environ;
 
@@ -23,14 +27,65 @@ namespace shakedem {
 
 namespace {
 
+std::atomic<const std::atomic<bool>*> g_interrupted{nullptr};
+
 struct SpawnResult {
   bool started = false;
   int error = 0;  // errno when it did not start
   int status = -1;
   std::string output;  // stdout and stderr together
   bool timed_out = false;
+  bool interrupted = false;  // a signal to us ended the wait
 };
 
+// PATH's absolute entries: a relative one (".", an empty entry, "plots") would be
+// resolved in the folder gnuplot runs in, the result folder, where anything may lie.
+std::vector<std::string> absolute_path_entries() {
+  std::vector<std::string> out;
+  const char* env = std::getenv("PATH");
+  const std::string path = env ? env : "";
+  std::size_t from = 0;
+  for (;;) {
+    const std::size_t at = path.find(':', from);
+    const std::string entry = path.substr(from, at == std::string::npos ? std::string::npos : at - from);
+    if (entry.starts_with('/')) out.push_back(entry);
+    if (at == std::string::npos) break;
+    from = at + 1;
+  }
+  return out;
+}
+
+// The child's environment: ours with PATH holding only its absolute entries (what
+// gnuplot starts, and what that starts, is never looked up in the result folder).
+std::vector<std::string> child_environment() {
+  std::vector<std::string> env;
+  for (char** e = environ; e && *e; ++e)
+    if (!std::string_view(*e).starts_with("PATH=")) env.emplace_back(*e);
+  std::string path = "PATH=";
+  for (const std::string& entry : absolute_path_entries()) path += (path.size() > 5 ? ":" : "") + entry;
+  env.push_back(path);
+  return env;
+}
+
+// The program at an absolute path: `program` itself if absolute, else the first
+// executable regular file of that name in PATH's absolute entries; "" if none.
+std::string resolve_program(const std::string& program) {
+  const auto runnable = [](const std::string& p) {
+    struct stat st {};
+    return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(p.c_str(), X_OK) == 0;
+  };
+  if (program.starts_with('/')) return runnable(program) ? program : "";
+  if (program.empty() || program.find('/') != std::string::npos) return "";
+  for (const std::string& dir : absolute_path_entries()) {
+    const std::string candidate = dir + (dir.ends_with('/') ? "" : "/") + program;
+    if (runnable(candidate)) return candidate;
+  }
+  return "";
+}
+
+// Runs argv (argv[0] an absolute path) in its own process group, so that a timeout
+// or an interrupt (a signal that ends our wait for it) stops it with everything it
+// started.
 SpawnResult spawn_and_wait(const std::vector<std::string>& argv, const std::filesystem::path* workdir,
                            double timeout_s) {
   SpawnResult r;
@@ -45,28 +100,50 @@ SpawnResult spawn_and_wait(const std::vector<std::string>& argv, const std::file
   posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
   posix_spawn_file_actions_adddup2(&actions, fds[1], 2);
   if (workdir) posix_spawn_file_actions_addchdir_np(&actions, workdir->c_str());
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);  // its own group, led by itself
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  std::vector<std::string> env_text = child_environment();
+  std::vector<char*> env;
+  for (std::string& e : env_text) env.push_back(e.data());
+  env.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+  const int rc = posix_spawn(&pid, args[0], &actions, &attr, args.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
   close(fds[1]);
   if (rc != 0) {
     close(fds[0]);
     r.error = rc;
     return r;
   }
-  // Its output until it closes the pipe, or the deadline: then it is killed.
+  const auto stop = [&] {  // the group while its leader is not reaped: its id cannot be reused yet
+    if (::kill(-pid, SIGKILL) != 0) ::kill(pid, SIGKILL);
+  };
+  // Its output until every process of it closes the pipe, or the deadline: then they are killed.
   char buf[4096];
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   for (;;) {
     const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
     pollfd p{fds[0], POLLIN, 0};
     const int ready = left > 0 ? poll(&p, 1, static_cast<int>(std::min(left * 1000.0 + 1.0, 60000.0))) : 0;
-    if (ready < 0 && errno == EINTR) continue;
+    if (ready < 0 && errno == EINTR) {
+      // A signal: if it interrupts the program (Ctrl-C, SIGTERM, SIGHUP), gnuplot, in
+      // its own group, did not get the terminal's; it stops with us.
+      const std::atomic<bool>* flag = g_interrupted.load();
+      if (flag && flag->load()) {
+        stop();
+        r.interrupted = true;
+        break;
+      }
+      continue;
+    }
     if (ready == 0 && left <= 0) {
-      kill(pid, SIGKILL);
+      stop();
       r.timed_out = true;
       break;
     }
@@ -78,7 +155,7 @@ SpawnResult spawn_and_wait(const std::vector<std::string>& argv, const std::file
   close(fds[0]);
   while (waitpid(pid, &r.status, 0) < 0 && errno == EINTR) {
   }
-  // posix_spawnp reports a missing program as exit code 127 of the child.
+  // A program that could not be executed is exit code 127 of the child.
   if (WIFEXITED(r.status) && WEXITSTATUS(r.status) == 127 && r.output.empty()) {
     r.error = ENOENT;
     return r;
@@ -87,14 +164,23 @@ SpawnResult spawn_and_wait(const std::vector<std::string>& argv, const std::file
   return r;
 }
 
+// How a finished gnuplot ended, for a message.
+std::string ending(int status) {
+  if (WIFSIGNALED(status))
+    return fmt::format("killed by signal {} ({})", WTERMSIG(status), sigabbrev_np(WTERMSIG(status)) ? sigabbrev_np(WTERMSIG(status)) : "?");
+  return fmt::format("exit code {}", WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+}
+
 std::string missing_message() {
   return fmt::format(
       "gnuplot ({}) not found: install it (Debian: apt-get install gnuplot-nox; `make run` does) or set "
-      "SHAKEDEM_GNUPLOT to its path",
-      gnuplot_program());
+      "SHAKEDEM_GNUPLOT to its path (a name is looked up in PATH's absolute folders only)",
+      escape::message(gnuplot_program()));
 }
 
 }  // namespace
+
+void set_gnuplot_interrupt(const std::atomic<bool>* flag) { g_interrupted.store(flag); }
 
 std::string gnuplot_program() {
   const char* env = std::getenv("SHAKEDEM_GNUPLOT");
@@ -120,13 +206,17 @@ double gnuplot_timeout_s() {
 }
 
 bool gnuplot_available() {
-  const SpawnResult r = spawn_and_wait({gnuplot_program(), "--version"}, nullptr, gnuplot_timeout_s());
+  const std::string program = resolve_program(gnuplot_program());
+  if (program.empty()) return false;
+  const SpawnResult r = spawn_and_wait({program, "--version"}, nullptr, gnuplot_timeout_s());
   return r.started && WIFEXITED(r.status) && WEXITSTATUS(r.status) == 0;
 }
 
 void run_gnuplot(const std::filesystem::path& workdir, const std::string& prelude, const std::filesystem::path& script,
                  const std::vector<std::string>& args) {
-  std::vector<std::string> argv{gnuplot_program()};
+  const std::string program = resolve_program(gnuplot_program());
+  if (program.empty()) throw ToolError(missing_message());
+  std::vector<std::string> argv{program};
   if (!prelude.empty()) argv.push_back("-e"), argv.push_back(prelude);
   argv.push_back("-c");
   argv.push_back(script.string());
@@ -135,13 +225,15 @@ void run_gnuplot(const std::filesystem::path& workdir, const std::string& prelud
   const SpawnResult r = spawn_and_wait(argv, &workdir, timeout);
   if (r.timed_out)
     throw ToolError(fmt::format("gnuplot ({}) did not finish {} in {:g} s and was stopped (SHAKEDEM_GNUPLOT_TIMEOUT)",
-                                gnuplot_program(), script.string(), timeout));
+                                escape::path(program), escape::path(script), timeout));
+  if (r.interrupted) throw ToolError(fmt::format("gnuplot ({}) stopped: interrupted", escape::path(program)));
   if (!r.started) {
     if (r.error == ENOENT) throw ToolError(missing_message());
-    throw ToolError(fmt::format("cannot start gnuplot ({}): {}", gnuplot_program(), std::strerror(r.error)));
+    throw ToolError(fmt::format("cannot start gnuplot ({}): {}", escape::path(program), std::strerror(r.error)));
   }
   if (!WIFEXITED(r.status) || WEXITSTATUS(r.status) != 0)
-    throw ToolError(fmt::format("gnuplot failed on {} in {}:\n{}", script.string(), workdir.string(), r.output));
+    throw ToolError(fmt::format("gnuplot ({}) failed on {} in {} ({}){}{}", escape::path(program), escape::path(script),
+                                escape::path(workdir), ending(r.status), r.output.empty() ? "" : ":\n", r.output));
 }
 
 }  // namespace shakedem

@@ -1,15 +1,20 @@
 // gnuplot as a subprocess. No shell: the program and its arguments are passed
-// as an argument vector (posix_spawnp), the working folder is set for the
+// as an argument vector (posix_spawn), the working folder is set for the
 // child only, and file names never enter gnuplot's command language (the
-// scripts read fixed names relative to that folder; values arrive as ARG1..).
+// scripts read fixed names relative to that folder; values arrive as ARG1..;
+// the scripts call no other program).
 //
 // The program is `gnuplot` on PATH, or $SHAKEDEM_GNUPLOT if set: an absolute
 // path or a name looked up in PATH (a relative path would be resolved in the
-// result folder, where gnuplot runs: refused, exit 2). A gnuplot that has not
-// finished after $SHAKEDEM_GNUPLOT_TIMEOUT seconds (default 120) is killed
-// and the figures are reported as not drawn (exit 4; the tables are kept).
+// result folder, where gnuplot runs: refused, exit 2). PATH's relative entries
+// (".", an empty one, "plots") are skipped: the program is started by its
+// absolute path, and the child's PATH holds only the absolute entries. It runs
+// in its own process group: a gnuplot that has not finished after
+// $SHAKEDEM_GNUPLOT_TIMEOUT seconds (default 120) is killed with everything it
+// started, and the figures are reported as not drawn (exit 4; the tables are kept).
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -26,6 +31,9 @@ class ToolError : public std::runtime_error {
 // The gnuplot program name or path used; a ParameterError for a relative
 // SHAKEDEM_GNUPLOT.
 std::string gnuplot_program();
+// The program's interrupt flag (set by its SIGINT, SIGTERM, SIGHUP handler): a
+// gnuplot running when it is set is stopped with its process group.
+void set_gnuplot_interrupt(const std::atomic<bool>* flag);
 // The longest a gnuplot run may take [s].
 double gnuplot_timeout_s();
 // True if gnuplot starts (`gnuplot --version` succeeds).

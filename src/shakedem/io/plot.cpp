@@ -1,6 +1,9 @@
 #include "shakedem/io/plot.hpp"
 
 #include <algorithm>
+#include <fstream>
+#include <iterator>
+#include <utility>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -56,6 +59,21 @@ std::string join(const std::vector<std::string>& v) {
   std::string out;
   for (const std::string& s : v) out += (out.empty() ? "" : " ") + s;
   return out;
+}
+
+// The rows of published_boundaries.csv after its header and their first fields,
+// joined by the byte 0x1f (states_diagram.gp's ARG3 and ARG4; what its awk did).
+std::pair<int, std::string> published_labels(const std::filesystem::path& csv) {
+  std::ifstream in(csv, std::ios::binary);
+  std::string line, labels;
+  int rows = 0;
+  if (!in || !std::getline(in, line)) return {0, ""};
+  while (std::getline(in, line)) {
+    std::string label = line.substr(0, line.find(','));
+    std::erase_if(label, [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+    labels += (rows++ ? "\x1f" : "") + label;
+  }
+  return {rows, labels};
 }
 
 }  // namespace
@@ -139,7 +157,8 @@ std::vector<Figure> draw_states_figures(const std::filesystem::path& dir, const 
   ns.erase(std::remove(ns.begin(), ns.end(), ','), ns.end());
   const std::string system = fmt::format("{} of N = {}", bed ? "bed" : "column", grains);
   draw(dir, "states.gp", {ns, fixed, bed ? "bed" : "column"}, {"states_bifurcation"});
-  draw(dir, "states_diagram.gp", {y_column, system + ", " + fixed}, {"states_diagram"});
+  const auto [count, labels] = published_labels(dir / "published_boundaries.csv");
+  draw(dir, "states_diagram.gp", {y_column, system + ", " + fixed, std::to_string(count), labels}, {"states_diagram"});
   draw(dir, "states_spectrum.gp", {ns, system + ", " + fixed}, {"states_spectrum"});
   std::vector<Figure> out{
       {"states_diagram", fmt::format("State diagram of the {}, with the published thresholds", system)},
