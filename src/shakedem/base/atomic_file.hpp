@@ -6,6 +6,7 @@
 #pragma once
 
 #include <stdlib.h>  // mkstemps
+#include <sys/stat.h>  // fchmod, umask
 #include <unistd.h>  // fsync, close
 
 #include <algorithm>
@@ -49,6 +50,9 @@ class TempFile {
       throw OutputError(
           fmt::format("cannot write a temporary file beside {}: {}", target.string(), std::strerror(errno)));
     path_ = name;
+    // The mode of any file the user creates, 0666 less the umask (mkstemps gives 0600).
+    static const mode_t mode = [] { const mode_t m = ::umask(0); ::umask(m); return 0666 & ~m; }();
+    (void)::fchmod(fd, mode);  // if it fails, the file stays private
     file_ = ::fdopen(fd, "w");
     if (!file_) {
       ::close(fd);
