@@ -41,10 +41,15 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 SweepOutcome run_sweep(const Scenario& scenario, const SweepPlan& plan, const std::atomic<bool>& cancel,
                        const std::function<void(int, int, const OnsetRow&)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
+  // Each point once (`--balls 2,2` is one column size), in the plan's order.
   std::vector<Point> points;
   for (int n : plan.balls)
     for (double a : plan.amplitudes_m)
-      for (Protocol p : plan.protocols) points.push_back({n, a, p});
+      for (Protocol p : plan.protocols)
+        if (std::none_of(points.begin(), points.end(), [&](const Point& q) {
+              return q.balls == n && q.amplitude == a && q.protocol == p;
+            }))
+          points.push_back({n, a, p});
   // A point's result travels as its onset.csv row (shortest round-trip numbers), so that
   // a row computed on another rank is the one computed here.
   const auto compute = [&](std::size_t k) {
