@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "shakedem/base/escape.hpp"
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/io/lammps_export.hpp"
 
@@ -33,6 +34,19 @@ std::string readme(const LammpsDeck& d, const std::string& what, const std::stri
   return r;
 }
 
+// A deck's drive period spans at least one time step, and the deck runs at least one.
+void check_deck_frequency(const char* key, double f, double dt) {
+  if (!(1.0 / f >= dt))
+    parameter_fail(key, f, "Hz",
+                   fmt::format("a drive period must span at least one time step: at most 1/dt = {:g} Hz (dt = {:g} s)",
+                               1.0 / dt, dt));
+}
+void check_deck_steps(const LammpsDeck& d, const char* key, double duration_s, double dt) {
+  if (d.steps < 1)
+    parameter_fail(key, duration_s, "s",
+                   fmt::format("the deck would run 0 steps of dt = {:g} s; it must run at least one (>= {:g} s)", dt, dt));
+}
+
 }  // namespace
 
 int Commands::export_lammps() {
@@ -49,6 +63,7 @@ int Commands::export_lammps() {
     const BedModel m = a.bed.model(s, a.sc);
     const double f = given_f ? a.frequency_hz : s.bed_run.frequency_hz;
     require_positive(given_f ? "--frequency" : "bed_run.frequency_hz", f, "Hz");
+    check_deck_frequency(given_f ? "--frequency" : "bed_run.frequency_hz", f, m.sim.dt_s);
     const ProtocolRun pr = bed_protocol_run(s.bed_onset, s.amplitude_m, f);
     if (a.output_interval_s < m.sim.dt_s)
       parameter_fail("--output-interval", a.output_interval_s, "s",
@@ -57,11 +72,14 @@ int Commands::export_lammps() {
     make_result_dir(dir, "--out");
     const SettledBed b = settled_bed_logged(m, &interrupted_);
     deck = lammps_bed_deck(m, b, pr.drive, s.bed_run.duration_s, a.output_interval_s);
+    check_deck_steps(deck, "bed_run.duration_s", s.bed_run.duration_s, m.sim.dt_s);
     what = fmt::format("A bed of {} grains", b.size());
   } else {
     if (!given_f) throw ParameterError("--frequency: required for a column (the drive frequency f [Hz], > 0)");
+    check_deck_frequency("--frequency", a.frequency_hz, s.model.sim.dt_s);
     const ProtocolRun pr = protocol_run(s.onset, s.amplitude_m, a.frequency_hz);
     deck = lammps_column_deck(s, pr.drive, pr.duration_s);
+    check_deck_steps(deck, "the run's duration (onset protocol)", pr.duration_s, s.model.sim.dt_s);
     make_result_dir(std::filesystem::path(a.out), "--out");
     what = fmt::format("The column of {} grains", s.model.column.balls);
   }
@@ -70,7 +88,7 @@ int Commands::export_lammps() {
   write_file_atomically(dir / "README.md", readme(deck, what, "shakedem export lammps"));
   write_file_atomically(dir / "in.shakedem", deck.input);
   fmt::print("{}: {} steps -> {} (run: cd {} && lmp -in in.shakedem)\n", what, deck.steps,
-             (dir / "in.shakedem").string(), dir.string());
+             escape::path(dir / "in.shakedem"), escape::path(dir));
   for (const std::string& n : deck.notes) fmt::print("  note: {}\n", n);
   return 0;
 }
