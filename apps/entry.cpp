@@ -1,9 +1,13 @@
 #include "entry.hpp"
 
 #include <csignal>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <iostream>
 #include <string>
+#include <system_error>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -30,10 +34,32 @@ void say_lines(const std::string& text) {
     if (at > from) say(text.substr(from, at - from));
   if (from < text.size() || from == 0) say(text.substr(from));
 }
+// The program's output reached stdout: everything printed is flushed, and no write
+// failed (a full disk, `> /dev/full`).
+bool stdout_written() {
+  std::cout.flush();
+  const bool ok = std::fflush(stdout) == 0 && !std::ferror(stdout) && std::cout.good();
+  return ok;
+}
+
+int run_parsed(int argc, const char* const* argv, const std::atomic<bool>& interrupted, int (*interrupted_code)(),
+               void (*after_parse)());
+
 }  // namespace
 
 int run_program(int argc, const char* const* argv, const std::atomic<bool>& interrupted, int (*interrupted_code)(),
                 void (*after_parse)()) {
+  const int code = run_parsed(argc, argv, interrupted, interrupted_code, after_parse);
+  errno = 0;
+  if (stdout_written()) return code;
+  say(fmt::format("cannot write the output (stdout){}{}", errno ? ": " : "", errno ? std::strerror(errno) : ""));
+  return code == 0 ? 2 : code;
+}
+
+namespace {
+
+int run_parsed(int argc, const char* const* argv, const std::atomic<bool>& interrupted, int (*interrupted_code)(),
+               void (*after_parse)()) {
   CLI::App app{"shakedem: discrete element laboratory for vibrated granular matter (SI units throughout)"};
   app.set_version_flag("--version", std::string(SHAKEDEM_VERSION) + " (" + SHAKEDEM_GIT_DESCRIBE + ")");
   app.require_subcommand(1);
@@ -76,10 +102,16 @@ int run_program(int argc, const char* const* argv, const std::atomic<bool>& inte
   } catch (const Cancelled&) {
     say("interrupted");
     return interrupted_code();
+  } catch (const std::system_error& e) {
+    if (std::ferror(stdout)) return 2;  // a failed write of the output: run_program says so
+    say(fmt::format("internal error: {}", e.what()));
+    return 1;
   } catch (const std::exception& e) {
     say(fmt::format("internal error: {}", e.what()));
     return 1;
   }
 }
+
+}  // namespace
 
 }  // namespace shakedem::cli
