@@ -20,6 +20,19 @@ constexpr const char* kTmpSuffix = ".tmp";
 
 std::string arg(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : ""; }
 
+// A whole figure: a PNG ending with its IEND chunk, an SVG with its closing tag.
+// gnuplot exits 0 when its output could not be written (a full disk leaves an
+// empty or cut file): such a file is not published.
+bool complete_figure(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return false;
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (file.string().ends_with(std::string(".png") + kTmpSuffix))
+    return text.size() >= 20 && text.starts_with("\x89PNG") && text.ends_with(std::string("IEND\xae\x42\x60\x82"));
+  const std::size_t end = text.rfind("</svg>");
+  return end != std::string::npos && text.find_first_not_of(" \t\r\n", end + 6) == std::string::npos;
+}
+
 // Copies the script to DIR/plots/, runs it in DIR, and renames its outputs
 // NAME.{png,svg}.tmp to NAME.{png,svg}.
 void draw(const std::filesystem::path& dir, const std::string& script, const std::vector<std::string>& args,
@@ -42,9 +55,9 @@ void draw(const std::filesystem::path& dir, const std::string& script, const std
   for (const std::string& name : outputs)
     for (const char* ext : {".png", ".svg"}) {
       const fs::path tmp = dir / (name + ext + kTmpSuffix);
-      if (!fs::exists(tmp)) {
+      if (!complete_figure(tmp)) {
         clean();
-        throw ToolError(fmt::format("gnuplot did not write {} (plots/{})", (dir / (name + ext)).string(), script));
+        throw ToolError(fmt::format("gnuplot did not write {} whole (plots/{})", (dir / (name + ext)).string(), script));
       }
       fs::rename(tmp, dir / (name + ext));
     }
