@@ -4,6 +4,8 @@
 // DIR/takeoff.csv rewritten after every finished point (io/states_table.hpp),
 // DIR/scenario.toml and DIR/states_plan.txt (what a rerun must match to keep
 // the finished points), the bifurcation figure.
+#include <exception>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -394,11 +396,16 @@ int Commands::states() {
   std::string sizes_text;
   for (const auto& sys : systems) sizes_text += (sizes_text.empty() ? "" : ", ") + std::to_string(sys->grains);
   std::vector<Figure> figures;
+  std::exception_ptr not_drawn;
   const bool any_row = std::any_of(slots.begin(), slots.end(), [](const Slot& sl) { return !sl.row.empty(); });
   if (!a.no_figures && any_row) {  // (no figure of an empty table: every point failed)
     // The diagram's vertical axis: the depth, or the held drive parameter when it alone varies.
     const char* y = systems.size() == 1 && held.size() > 1 ? (hold_f ? "frequency_hz" : "amplitude_m") : "layers";
-    figures = draw_states_figures(dir, sizes_text, bed, fixed, y);
+    try {
+      figures = draw_states_figures(dir, sizes_text, bed, fixed, y);
+    } catch (const ToolError&) {  // the report is written all the same, without figures
+      not_drawn = std::current_exception();
+    }
     for (const Figure& f : figures)
       fmt::print("figure {}.png, {}.svg: {}\n", escape::path(dir / f.name), escape::path(dir / f.name), f.title);
   }
@@ -409,6 +416,7 @@ int Commands::states() {
     throw SimulationError(fmt::format("{} of {} points failed (the others are in {}; a rerun computes only the "
                                       "failed ones); the first: {}",
                                       failures.size(), todo.size(), dir.string(), failures.front()));
+  if (not_drawn) std::rethrow_exception(not_drawn);  // exit 4, the tables and the report kept
   return 0;
 }
 

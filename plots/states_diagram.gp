@@ -64,11 +64,13 @@ do for [fmt in "png svg"] {
   }
   set output "states_diagram." . fmt . suffix
   set title "state diagram: " . WHAT . " (bouncing labelled with its period n)"
+  # Every point carries a label, empty but for the bouncing ones: gnuplot 5.4 crashes
+  # (SIGSEGV) on a labels plot without one valid point (a grid of one aperiodic point).
   if (NB > 0) {
     plot for [i = 1:words(STATES)] 'states.csv' \
            using "gamma":(strcol("state") eq word(STATES, i) ? column(YCOL) : NaN) \
            with points pt PT[i] ps 1.6 lc rgb LC[i] title word(STATES, i), \
-         'states.csv' using "gamma":(strcol("state") eq "bouncing" ? column(YCOL) : NaN):(strcol("period_drive_periods")) \
+         'states.csv' using "gamma":(column(YCOL)):(strcol("state") eq "bouncing" ? strcol("period_drive_periods") : "") \
            with labels offset 0,1.1 font ",9" notitle, \
          for [i = 1:NB] 'published_boundaries.csv' every ::(i - 1)::(i - 1) \
            using "gamma":(span_lo(0)):(0):(span_hi(0) - span_lo(0)) \
@@ -77,7 +79,7 @@ do for [fmt in "png svg"] {
     plot for [i = 1:words(STATES)] 'states.csv' \
            using "gamma":(strcol("state") eq word(STATES, i) ? column(YCOL) : NaN) \
            with points pt PT[i] ps 1.6 lc rgb LC[i] title word(STATES, i), \
-         'states.csv' using "gamma":(strcol("state") eq "bouncing" ? column(YCOL) : NaN):(strcol("period_drive_periods")) \
+         'states.csv' using "gamma":(column(YCOL)):(strcol("state") eq "bouncing" ? strcol("period_drive_periods") : "") \
            with labels offset 0,1.1 font ",9" notitle
   }
   set output

@@ -99,6 +99,22 @@ TEST(CliGnuplot, StatesDiagramStartsNoAwkAndAOnePointGridIsDrawn) {
             std::string::npos);
 }
 
+TEST(CliGnuplot, StatesWritesItsReportWhenGnuplotFails) {
+  ScratchDir dir;
+  const fs::path out = dir / "st";
+  Env gp("SHAKEDEM_GNUPLOT", "/bin/false");
+  const auto r = cli_test::run({"states", "--gamma", "2,3", "--frequency", "20", "--balls", "2", "--ramp-periods", "2",
+                                "--transient-periods", "4", "--observe-periods", "8", "--out", out.string()},
+                               dir.path());
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_TRUE(fs::exists(out / "index.html")) << r.err;
+  EXPECT_TRUE(fs::exists(out / "states.csv"));
+  // No empty line in the message: gnuplot printed nothing, the exit code is named.
+  EXPECT_EQ(r.err.find("\n\n"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("shakedem: \n"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("exit code 1"), std::string::npos) << r.err;
+}
+
 // Running (a zombie waiting for its reaper is not).
 bool alive(pid_t pid) {
   if (::kill(pid, 0) != 0) return false;
