@@ -4,6 +4,8 @@
 // DIR/takeoff.csv rewritten after every finished point (io/states_table.hpp),
 // DIR/scenario.toml and DIR/states_plan.txt (what a rerun must match to keep
 // the finished points), the bifurcation figure.
+#include <exception>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -18,6 +20,7 @@
 
 #include "commands.hpp"
 #include "shakedem/base/version.hpp"
+#include "shakedem/base/escape.hpp"
 #include "report.hpp"
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/base/parse.hpp"
@@ -381,7 +384,7 @@ int Commands::states() {
   if (!writer) return interrupted_.load() ? 130 : 0;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fmt::print("{} points ({} computed, {} reused{}) in {:.1f} s -> {}\n", slots.size(), done, reused,
-             failures.empty() ? "" : fmt::format(", {} failed", failures.size()), wall, (dir / "states.csv").string());
+             failures.empty() ? "" : fmt::format(", {} failed", failures.size()), wall, escape::path(dir / "states.csv"));
   if (interrupted_.load()) {
     fmt::print(stderr, "shakedem: interrupted; finished points are saved, rerun to complete\n");
     return 130;
@@ -395,22 +398,28 @@ int Commands::states() {
   std::string sizes_text;
   for (const auto& sys : systems) sizes_text += (sizes_text.empty() ? "" : ", ") + std::to_string(sys->grains);
   std::vector<Figure> figures;
+  std::exception_ptr not_drawn;
   const bool any_row = std::any_of(slots.begin(), slots.end(), [](const Slot& sl) { return !sl.row.empty(); });
   if (!a.no_figures && any_row) {  // (no figure of an empty table: every point failed)
     // The diagram's vertical axis: the depth, or the held drive parameter when it alone varies.
     const char* y = systems.size() == 1 && held.size() > 1 ? (hold_f ? "frequency_hz" : "amplitude_m") : "layers";
-    figures = draw_states_figures(dir, sizes_text, bed, fixed, y);
+    try {
+      figures = draw_states_figures(dir, sizes_text, bed, fixed, y);
+    } catch (const ToolError&) {  // the report is written all the same, without figures
+      not_drawn = std::current_exception();
+    }
     for (const Figure& f : figures)
-      fmt::print("figure {}.png, {}.svg: {}\n", (dir / f.name).string(), (dir / f.name).string(), f.title);
+      fmt::print("figure {}.png, {}.svg: {}\n", escape::path(dir / f.name), escape::path(dir / f.name), f.title);
   }
   const std::string what = fmt::format("a {} of N = {} grains", bed ? "bed" : "column", sizes_text);
   write_file_atomically(dir / "index.html", states_index_html(dir, what + ", " + fixed, figures, bed, hold_f));
-  fmt::print("report {}\n", (dir / "index.html").string());
+  fmt::print("report {}\n", escape::path(dir / "index.html"));
   if (!failures.empty())  // exit 3, the finished points kept: a rerun computes only the failed ones
     throw SimulationError(fmt::format("{} of {} points failed (the others are in {}; a rerun computes only the "
                                       "failed ones); the first: {}",
                                       failures.size(), todo.size(), dir.string(), failures.front()));
   finish_result_folder(dir);
+  if (not_drawn) std::rethrow_exception(not_drawn);  // exit 4, the tables and the report kept
   return 0;
 }
 

@@ -1,6 +1,9 @@
 #include "shakedem/io/plot.hpp"
 
 #include <algorithm>
+#include <fstream>
+#include <iterator>
+#include <utility>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -14,6 +17,19 @@ namespace shakedem {
 namespace {
 
 std::string arg(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : ""; }
+
+// A whole figure: a PNG ending with its IEND chunk, an SVG with its closing tag.
+// gnuplot exits 0 when its output could not be written (a full disk leaves an
+// empty or cut file): such a file is not published.
+bool complete_figure(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return false;
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (file.extension() == ".png")
+    return text.size() >= 20 && text.starts_with("\x89PNG") && text.ends_with(std::string("IEND\xae\x42\x60\x82"));
+  const std::size_t end = text.rfind("</svg>");
+  return end != std::string::npos && text.find_first_not_of(" \t\r\n", end + 6) == std::string::npos;
+}
 
 // Copies the script to DIR/plots/, runs it in DIR with its outputs going to
 // a private folder DIR/.figures.XXXXXX/ (mkdtemp: new, this user's alone, so
@@ -30,8 +46,9 @@ void draw(const std::filesystem::path& dir, const std::string& script, const std
     for (const char* ext : {".png", ".svg"}) {
       const fs::path made = tmp.path() / (name + ext);
       std::error_code ec;
-      if (!fs::is_regular_file(fs::symlink_status(made, ec)) || fs::file_size(made, ec) == 0)
-        throw ToolError(fmt::format("gnuplot did not write {} (plots/{})", (dir / (name + ext)).string(), script));
+      if (!fs::is_regular_file(fs::symlink_status(made, ec)) || !complete_figure(made))
+        throw ToolError(
+            fmt::format("gnuplot did not write {} whole (plots/{})", (dir / (name + ext)).string(), script));
     }
   for (const std::string& name : outputs)
     for (const char* ext : {".png", ".svg"}) publish_file(tmp.path() / (name + ext), dir / (name + ext));
@@ -46,6 +63,21 @@ std::string join(const std::vector<std::string>& v) {
   std::string out;
   for (const std::string& s : v) out += (out.empty() ? "" : " ") + s;
   return out;
+}
+
+// The rows of published_boundaries.csv after its header and their first fields,
+// joined by the byte 0x1f (states_diagram.gp's ARG3 and ARG4; what its awk did).
+std::pair<int, std::string> published_labels(const std::filesystem::path& csv) {
+  std::ifstream in(csv, std::ios::binary);
+  std::string line, labels;
+  int rows = 0;
+  if (!in || !std::getline(in, line)) return {0, ""};
+  while (std::getline(in, line)) {
+    std::string label = line.substr(0, line.find(','));
+    std::erase_if(label, [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+    labels += (rows++ ? "\x1f" : "") + label;
+  }
+  return {rows, labels};
 }
 
 }  // namespace
@@ -129,7 +161,8 @@ std::vector<Figure> draw_states_figures(const std::filesystem::path& dir, const 
   ns.erase(std::remove(ns.begin(), ns.end(), ','), ns.end());
   const std::string system = fmt::format("{} of N = {}", bed ? "bed" : "column", grains);
   draw(dir, "states.gp", {ns, fixed, bed ? "bed" : "column"}, {"states_bifurcation"});
-  draw(dir, "states_diagram.gp", {y_column, system + ", " + fixed}, {"states_diagram"});
+  const auto [count, labels] = published_labels(dir / "published_boundaries.csv");
+  draw(dir, "states_diagram.gp", {y_column, system + ", " + fixed, std::to_string(count), labels}, {"states_diagram"});
   draw(dir, "states_spectrum.gp", {ns, system + ", " + fixed}, {"states_spectrum"});
   std::vector<Figure> out{
       {"states_diagram", fmt::format("State diagram of the {}, with the published thresholds", system)},
