@@ -63,11 +63,12 @@ set(SD ${CMAKE_SOURCE_DIR}/src/shakedem)
 add_library(shakedem_base INTERFACE)
 target_include_directories(shakedem_base INTERFACE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(shakedem_base INTERFACE fmt::fmt ZLIB::ZLIB)
-target_compile_definitions(shakedem_base INTERFACE SHAKEDEM_VERSION="${PROJECT_VERSION}"
-                                                   SHAKEDEM_GIT_DESCRIBE="${SHAKEDEM_GIT_DESCRIBE}")
+# The version in one generated source (base/version.hpp): a new commit recompiles it alone.
+configure_file(${CMAKE_SOURCE_DIR}/cmake/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONLY)
 
 # model: materials, contact laws, restitution theory.
-set(SHAKEDEM_MODEL_SOURCES ${SD}/model/model.cpp ${SD}/model/restitution_theory.cpp)
+set(SHAKEDEM_MODEL_SOURCES ${SD}/model/model.cpp ${SD}/model/restitution_theory.cpp
+                           ${CMAKE_BINARY_DIR}/generated/version.cpp)
 add_library(shakedem_model STATIC ${SHAKEDEM_MODEL_SOURCES})
 target_link_libraries(shakedem_model PUBLIC shakedem_base PRIVATE shakedem_warnings)
 

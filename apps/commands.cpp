@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "shakedem/base/version.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -520,7 +521,7 @@ int Commands::reproduce() {
   fmt::print("{} points ({} computed, {} reused) in {:.1f} s -> {}\n", out.rows.size(), out.computed, out.reused,
              out.wall_time_s, (plan.out / "README.md").string());
   ReproduceInfo info;
-  info.version = SHAKEDEM_GIT_DESCRIBE;
+  info.version = git_describe();
   info.date_utc = utc_now();
   info.points = static_cast<int>(out.rows.size());
   info.computed = out.computed;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "shakedem/base/version.hpp"
 #include "report_bed.hpp"
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/geometry/drive.hpp"
@@ -243,7 +244,7 @@ void write_bed_onset_folder(const std::filesystem::path& dir, const BedModel& m,
   write_file_atomically(dir / "rigid_bed.csv", rigid_bed_csv(lo, hi, 400));
   fmt::print(stderr, "wrote {} and {}\n", (dir / "bed_onset.csv").string(), (dir / "rigid_bed.csv").string());
   json::Object info;
-  info.str("command", "onset").str("experiment", "bed").str("version", SHAKEDEM_GIT_DESCRIBE);
+  info.str("command", "onset").str("experiment", "bed").str("version", git_describe());
   add_bed_onset_facts(info, m, r, o)
       .integer("runs", static_cast<std::int64_t>(r.runs.size()))
       .integer("steps", r.steps)
@@ -420,7 +421,7 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
   json::Object info;
   info.str("command", "run")
       .str("experiment", "bed")
-      .str("version", SHAKEDEM_GIT_DESCRIBE)
+      .str("version", git_describe())
       .integer("dimension", m.bed.dimension)
       .integer("grains", m.bed.grains)
       .num("frequency_hz", f)

@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "shakedem/base/version.hpp"
 #include "report_collision.hpp"
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/base/checkpoint.hpp"
@@ -101,7 +102,7 @@ std::string collision_run_json(const Scenario& s, const std::vector<CollisionPoi
   json::Object j;
   j.str("command", "run")
       .str("experiment", "collision")
-      .str("version", SHAKEDEM_GIT_DESCRIBE)
+      .str("version", git_describe())
       .str("date_utc", utc_now())
       .str("normal", c.normal)
       .boolean("clamp_attractive", c.clamp_attractive)

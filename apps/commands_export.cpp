@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "shakedem/base/version.hpp"
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/io/lammps_export.hpp"
 
@@ -24,7 +25,7 @@ void ExportArgs::add_to(CLI::App& cmd) {
 namespace {
 
 std::string readme(const LammpsDeck& d, const std::string& what, const std::string& command) {
-  std::string r = fmt::format("# {} for LAMMPS\n\nWritten by `{}` ({}).\n\n", what, command, SHAKEDEM_GIT_DESCRIBE);
+  std::string r = fmt::format("# {} for LAMMPS\n\nWritten by `{}` ({}).\n\n", what, command, git_describe());
   r += "```sh\nlmp -in in.shakedem                 # one process\nmpirun -np 4 lmp -in in.shakedem    # 4 MPI "
        "ranks\n```\n\n";
   r += fmt::format("The run is {} steps. {}\n\n", d.steps, d.ending);

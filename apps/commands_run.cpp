@@ -11,6 +11,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "shakedem/base/version.hpp"
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/base/checkpoint.hpp"
 #include "shakedem/io/frames_csv.hpp"
@@ -19,7 +20,7 @@
 namespace shakedem::cli {
 
 void put_run_records(CheckpointWriter& w, std::string_view experiment, const Scenario& s, double interval_s) {
-  w.put_text("run.version", SHAKEDEM_GIT_DESCRIBE);
+  w.put_text("run.version", git_describe());
   w.put_text("run.experiment", experiment);
   w.put_text("run.scenario", to_toml(s));
   w.put_text("run.scenario_source", s.source);
@@ -84,7 +85,7 @@ ColumnRun run_column(const Scenario& s, double frequency_hz, const std::filesyst
   r.vtk_pvd = vtk ? "column.pvd" : "";
   r.wall_time_s = wall;
   r.date_utc = utc_now();
-  r.version = SHAKEDEM_GIT_DESCRIBE;
+  r.version = git_describe();
   write_file_atomically(dir / "run.json", run_summary_json(r));
   return out;
 }
@@ -199,9 +200,9 @@ int Commands::resume_run() {
                     "--checkpoint-interval, or when it is interrupted)",
                     dir.string()));
   const CheckpointReader r = CheckpointReader::load(file);
-  if (r.text("run.version") != SHAKEDEM_GIT_DESCRIBE)
+  if (r.text("run.version") != git_describe())
     r.fail(fmt::format("written by shakedem {}, this is {}: continue it with that version (the bits depend on it)",
-                       r.text("run.version"), SHAKEDEM_GIT_DESCRIBE));
+                       r.text("run.version"), git_describe()));
   Scenario s = parse_scenario(r.text("run.scenario"), file.string());
   s.source = r.text("run.scenario_source");
   // The folder's scenario.toml must be the same run (a resumed run may have

@@ -17,6 +17,7 @@
 #include <set>
 
 #include "commands.hpp"
+#include "shakedem/base/version.hpp"
 #include "report.hpp"
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/base/parse.hpp"
@@ -74,7 +75,7 @@ std::string states_index_html(const std::filesystem::path& dir, const std::strin
                    "verdict are in docs/model.md, section 18; every number behind a verdict is in the table; "
                    "published boundaries with their sources are in <a href=\"published_boundaries.csv\">"
                    "published_boundaries.csv</a>.</p>\n",
-                   html_escape(SHAKEDEM_GIT_DESCRIBE));
+                   html_escape(git_describe()));
   for (const Figure& f : figures)
     h += fmt::format("<figure><img src=\"{0}.svg\" alt=\"{1}\" style=\"max-width:100%\"><figcaption>{1} "
                      "(<a href=\"{0}.png\">png</a>)</figcaption></figure>\n",
@@ -229,7 +230,7 @@ int Commands::states() {
   const std::string plan = fmt::format(
       "shakedem states\nversion {}\nhold {}\nramp_periods {}\ntransient_periods {}\nobserve_periods {}\n"
       "stress_samples {}\n",
-      SHAKEDEM_GIT_DESCRIBE, hold_f ? "frequency_hz" : "amplitude_m", a.options.ramp_periods,
+      git_describe(), hold_f ? "frequency_hz" : "amplitude_m", a.options.ramp_periods,
       a.options.transient_periods, a.options.observe_periods, a.options.stress_samples_per_period);
   std::map<std::string, std::string> old_rows, old_takeoffs, old_profiles;
   if (writer && std::filesystem::exists(dir / "states_plan.txt")) {

@@ -1,4 +1,5 @@
 #include "entry.hpp"
+#include "shakedem/base/version.hpp"
 
 #include <csignal>
 #include <cstdio>
@@ -26,7 +27,7 @@ void say(const std::string& line) {
 int run_program(int argc, const char* const* argv, const std::atomic<bool>& interrupted, int (*interrupted_code)(),
                 void (*after_parse)()) {
   CLI::App app{"shakedem: discrete element laboratory for vibrated granular matter (SI units throughout)"};
-  app.set_version_flag("--version", std::string(SHAKEDEM_VERSION) + " (" + SHAKEDEM_GIT_DESCRIBE + ")");
+  app.set_version_flag("--version", std::string(version_number()) + " (" + git_describe() + ")");
   app.require_subcommand(1);
   Commands commands(app, interrupted);
 

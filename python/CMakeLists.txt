@@ -17,8 +17,6 @@ pybind11_add_module(shakedem_python MODULE NO_EXTRAS src/core.cpp
   ${SHAKEDEM_MODEL_SOURCES} ${SHAKEDEM_ENGINE_SOURCES} ${SHAKEDEM_EXPERIMENT_SOURCES} ${SHAKEDEM_IO_SOURCES}
   ${SHAKEDEM_APPS_SOURCES})
 target_include_directories(shakedem_python PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/apps)
-target_compile_definitions(shakedem_python PRIVATE SHAKEDEM_VERSION="${PROJECT_VERSION}"
-                                                   SHAKEDEM_GIT_DESCRIBE="${SHAKEDEM_GIT_DESCRIBE}")
 target_link_libraries(shakedem_python PRIVATE fmt::fmt ZLIB::ZLIB Threads::Threads OpenMP::OpenMP_CXX CLI11::CLI11
                                               tomlplusplus::tomlplusplus shakedem_warnings)
 set(SHAKEDEM_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)

@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "entry.hpp"
+#include "shakedem/base/version.hpp"
 #include "shakedem/base/error.hpp"
 #include "shakedem/base/folder_lock.hpp"
 #include "shakedem/experiment/bed/bed.hpp"
@@ -321,7 +322,7 @@ class PySimulation {
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "shakedem's C++ core (use the package shakedem)";
-  m.attr("version") = SHAKEDEM_GIT_DESCRIBE;
+  m.attr("version") = git_describe();
   static py::exception<ParameterError> parameter_error(m, "ParameterError", PyExc_ValueError);
   static py::exception<SimulationError> simulation_error(m, "SimulationError", PyExc_RuntimeError);
   static py::exception<ToolError> tool_error(m, "ToolError", PyExc_RuntimeError);

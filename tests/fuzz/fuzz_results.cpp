@@ -43,6 +43,7 @@
 #include <vector>
 
 #include "entry.hpp"
+#include "shakedem/base/version.hpp"
 #include "fuzz_support.hpp"
 #include "report.hpp"
 #include "report_bed.hpp"
@@ -129,7 +130,7 @@ std::string with_own_version(const std::string& bytes) {
     const std::uint64_t width = kind == 3 ? 1 : 8;
     if (n > (bytes.size() - 4 - at) / width) return bytes;
     if (version && kind == 3) {
-      const std::string own = SHAKEDEM_GIT_DESCRIBE;
+      const std::string own = shakedem::git_describe();
       std::string out = bytes.substr(0, at - 8);
       const std::uint64_t size = own.size();
       out.append(reinterpret_cast<const char*>(&size), 8);
