@@ -62,8 +62,65 @@ namespace {
 
 constexpr std::size_t kMaxStatePoints = 10000;
 
-// DIR/index.html: the figures, the table of states.csv (every measure behind each
-// verdict) and, for a bed, each point's fields for ParaView.
+// A row's verdict in words, from its columns state .. verdict_threshold (docs/model.md
+// section 18.2).
+std::string verdict_in_words(const std::vector<std::string_view>& header, const std::vector<std::string_view>& row) {
+  const auto cell = [&](std::string_view name) -> std::string {
+    const auto it = std::find(header.begin(), header.end(), name);
+    const auto i = static_cast<std::size_t>(it - header.begin());
+    return i < row.size() ? std::string(row[i]) : std::string();
+  };
+  const auto number = [&](std::string_view name) {
+    const std::string c = cell(name);
+    try {
+      return c.empty() ? std::string("-") : fmt::format("{:.3g}", parse_double(c));
+    } catch (const std::invalid_argument&) {
+      return c;
+    }
+  };
+  const std::string state = cell("state"), period = cell("period_drive_periods"), measure = cell("verdict_measure");
+  const std::string value = number("verdict_value"), noise = number("verdict_noise"),
+                    threshold = number("verdict_threshold");
+  if (measure.starts_with("f") && measure.ends_with("_line_m")) {
+    const std::string line = "f/" + measure.substr(1, measure.size() - 8);
+    if (state == "bouncing" && period == measure.substr(1, measure.size() - 8))
+      return fmt::format("bouncing with period {}: the {} lines stand out of the noise, the largest {} m against a "
+                         "noise floor of {} m and the threshold {} m (false alarm 1e-3); the window tests no longer "
+                         "period",
+                         period, line, value, noise, threshold);
+    return fmt::format("{} with period {}: no {} line stands out of the noise, the largest {} m against a noise "
+                       "floor of {} m and the threshold {} m (false alarm 1e-3){}",
+                       state, period, line, value, noise, threshold,
+                       period == "1" ? "" : fmt::format(", while the f/{} lines do", period));
+  }
+  if (measure == "harmonic_fraction")
+    return state == "aperiodic"
+               ? fmt::format("aperiodic: the period lines carry {} of the centre of mass's variance, under {} "
+                             "(white noise: {}); the motion is broadband",
+                             value, threshold, noise)
+               : fmt::format("{} with period {}: the lines carry {} of the variance (at least {}; white noise: {}); "
+                             "the window is too short to test a subharmonic",
+                             state, period, value, threshold, noise);
+  if (measure == "takeoffs") return "solid: no take-off in the observed window";
+  if (measure == "airborne_fraction")
+    return fmt::format("aperiodic: no take-off, but in flight {} of the window (over {}): one flight outlasts it",
+                       value, threshold);
+  if (measure == "peak_packing")
+    return fmt::format("gas: the samples' densest packing, {} on average, is under {}", value, threshold);
+  if (measure == "inverted_fraction")
+    return fmt::format("Leidenfrost: the density is inverted in {} of the samples (at least {})", value, threshold);
+  if (measure == "roll_speed_over_thermal")
+    return fmt::format("convection: two counter-rotating rolls whose speed is {} of the thermal speed (at least {})",
+                       value, threshold);
+  if (measure == "undulation_alternation")
+    return fmt::format("undulations: the height profile reverses from period to period, alternation {} (at least "
+                       "{}), by more than a quarter of a diameter",
+                       value, threshold);
+  return fmt::format("{}: {} = {} (noise {}, threshold {})", state, measure, value, noise, threshold);
+}
+
+// DIR/index.html: the figures, each verdict in words, the table of states.csv (every
+// measure behind each verdict) and, for a bed, each point's fields for ParaView.
 std::string states_index_html(const std::filesystem::path& dir, const std::string& what,
                               const std::vector<Figure>& figures, bool bed, bool hold_frequency) {
   std::string h = "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>shakedem states</title>\n"
@@ -84,6 +141,15 @@ std::string states_index_html(const std::filesystem::path& dir, const std::strin
   std::vector<std::vector<std::string_view>> rows;
   for (std::string_view line : split_fields(csv, '\n'))
     if (!line.empty()) rows.push_back(split_fields(line));
+  if (rows.size() > 1) {
+    h += "<h2>Verdicts</h2>\n<ul>\n";
+    for (std::size_t k = 1; k < rows.size(); ++k)
+      if (rows[k].size() >= 3)
+        h += fmt::format("<li>Gamma = {}, N = {}, f = {} Hz: {}.</li>\n", html_escape(std::string(rows[k][0])),
+                         html_escape(std::string(rows[k][1])), html_escape(std::string(rows[k][2])),
+                         html_escape(verdict_in_words(rows[0], rows[k])));
+    h += "</ul>\n";
+  }
   h += "<h2>states.csv</h2>\n<table>\n";
   for (std::size_t k = 0; k < rows.size(); ++k) {
     h += "<tr>";

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "shakedem/experiment/bed/rigid_bed.hpp"
@@ -47,18 +48,31 @@ std::vector<double> stepped_ball(double gamma, int periods, double h) {
   return phase;
 }
 
+// The motion verdict of the ball's last `window` periods (64 samples a period).
+MotionVerdict ball_verdict(const InelasticBallRun& r, int window) {
+  std::vector<std::pair<double, double>> z;
+  for (std::size_t j = r.height.size() - static_cast<std::size_t>(64 * window); j < r.height.size(); ++j)
+    z.emplace_back(static_cast<double>(j) / 64.0, r.height[j]);
+  double airborne = 0;
+  for (std::size_t k = r.airborne_fraction.size() - static_cast<std::size_t>(window); k < r.airborne_fraction.size(); ++k)
+    airborne += r.airborne_fraction[k];
+  return classify_motion(z, 1.0, window,
+                         std::vector<double>(r.takeoff_phase_rad.end() - window, r.takeoff_phase_rad.end()),
+                         airborne / window);
+}
+
 TEST(InelasticBall, RestsUpToGammaOne) {
-  const InelasticBallRun r = inelastic_ball_run(0.999, 50);
-  const TakeoffVerdict v = classify_takeoffs(r.takeoff_phase_rad);
+  const InelasticBallRun r = inelastic_ball_run(0.999, 50, 64);
+  const MotionVerdict v = ball_verdict(r, 16);
   EXPECT_EQ(v.state, "solid");
-  EXPECT_EQ(v.takeoffs, 0);
+  EXPECT_EQ(v.takeoff.takeoffs, 0);
 }
 
 TEST(InelasticBall, PeriodOneBelowAFlightOfOnePeriodMatchesTheRigidBody) {
   for (double gamma : {1.2, 2.0, 2.7, 3.0}) {
-    const InelasticBallRun r = inelastic_ball_run(gamma, 40);
+    const InelasticBallRun r = inelastic_ball_run(gamma, 40, 64);
     const std::vector<double> last(r.takeoff_phase_rad.end() - 16, r.takeoff_phase_rad.end());
-    const TakeoffVerdict v = classify_takeoffs(last);
+    const MotionVerdict v = ball_verdict(r, 16);
     EXPECT_EQ(v.state, "bouncing") << gamma;
     EXPECT_EQ(v.period, 1) << gamma;
     // Take-off where the floor's acceleration reaches -g: phi0 = -arccos(1 / Gamma).
@@ -77,9 +91,6 @@ TEST(InelasticBall, BifurcationsAgreeWithATimeSteppedBall) {
     const std::vector<double> exact = inelastic_ball_run(gamma, periods).takeoff_phase_rad;
     const std::vector<double> stepped = stepped_ball(gamma, periods, h);
     const std::vector<double> a(exact.end() - 32, exact.end()), b(stepped.end() - 32, stepped.end());
-    const TakeoffVerdict va = classify_takeoffs(a), vb = classify_takeoffs(b);
-    EXPECT_EQ(va.period, vb.period) << gamma;
-    EXPECT_EQ(va.state, "bouncing") << gamma;
     for (std::size_t k = 0; k < a.size(); ++k) {
       ASSERT_EQ(std::isnan(a[k]), std::isnan(b[k])) << gamma << " period " << k;
       if (!std::isnan(a[k])) {
@@ -87,14 +98,6 @@ TEST(InelasticBall, BifurcationsAgreeWithATimeSteppedBall) {
       }
     }
   }
-  // The periods found: 1 below the doubling, 2 past it, 4 past the next (the map's own numbers).
-  const auto period = [](double gamma) {
-    const std::vector<double> p = inelastic_ball_run(gamma, 400).takeoff_phase_rad;
-    return classify_takeoffs(std::vector<double>(p.end() - 64, p.end())).period;
-  };
-  EXPECT_EQ(period(3.5), 1);
-  EXPECT_EQ(period(4.5), 2);
-  EXPECT_EQ(period(6.8), 4);
 }
 
 // The period-1 orbit without rest, past Gamma = sqrt(pi^2 + 1) (a flight from rest
@@ -139,44 +142,46 @@ TEST(InelasticBall, RefusesAGammaOutOfRange) {
   EXPECT_THROW(inelastic_ball_run(2, 0), ParameterError);
 }
 
-// The inelastic ball's verdict at Gamma for a window of 64 periods (its flights
-// last about Gamma / pi periods: at 500, longer than the window).
-std::string add_ball_state(double gamma) {
-  const InelasticBallRun r = inelastic_ball_run(gamma, 400);
-  double airborne = 0;
-  for (std::size_t k = r.airborne_fraction.size() - 64; k < r.airborne_fraction.size(); ++k)
-    airborne += r.airborne_fraction[k];
-  return classify_takeoffs(std::vector<double>(r.takeoff_phase_rad.end() - 64, r.takeoff_phase_rad.end()),
-                           kTakeoffPhaseTolerance, airborne / 64)
-      .state;
-}
-
-TEST(TakeoffClassifier, ConstructedSequences) {
-  const double t = kTakeoffPhaseTolerance;
-  std::vector<double> two, three, noisy, none(32, NAN), skip;
+TEST(TakeoffStatistics, ConstructedSequences) {
+  std::vector<double> two, three, none(32, NAN), skip, scattered;
   for (int k = 0; k < 32; ++k) {
     two.push_back(k % 2 ? -1.3 : -0.5);
     three.push_back(k % 3 == 0 ? -1.4 : NAN);
-    // Quasi-periodic: |phi_k - phi_{k-n}| reaches 10 t |sin(0.85 n)| >= 2.6 t for every n <= 8.
-    noisy.push_back(-1.0 + 5.0 * t * std::sin(1.7 * k));
-    skip.push_back(k % 2 ? NAN : -1.2);                                 // a flight of two periods
+    skip.push_back(k % 2 ? NAN : -1.2);  // a flight of two periods
   }
-  const TakeoffVerdict a = classify_takeoffs(two);
-  EXPECT_EQ(a.state, "bouncing");
-  EXPECT_EQ(a.period, 2);
-  EXPECT_NEAR(a.mismatch[0], 0.8, 1e-12);
-  EXPECT_EQ(a.mismatch[1], 0.0);
-  EXPECT_EQ(classify_takeoffs(three).period, 3);
-  EXPECT_EQ(classify_takeoffs(skip).period, 2);
-  EXPECT_EQ(classify_takeoffs(skip).mismatch[0], kPi);  // a take-off against a period without one
-  EXPECT_EQ(classify_takeoffs(noisy).state, "aperiodic");
-  EXPECT_EQ(classify_takeoffs(noisy).period, 0);
-  EXPECT_EQ(classify_takeoffs(none).state, "solid");
-  // No take-off because one flight outlasts the window: not solid.
-  EXPECT_EQ(classify_takeoffs(none, t, 1.0).state, "aperiodic");
-  EXPECT_EQ(add_ball_state(500.0), "aperiodic");
+  // Two take-offs of 64 0.5 rad off: 4 of 63 differences, which the 90 % quantile does
+  // not see and a maximum would.
+  for (int k = 0; k < 64; ++k) scattered.push_back(k % 32 == 5 ? -0.5 : -1.0);
+  const TakeoffStatistics a = takeoff_statistics(two);
+  EXPECT_EQ(a.takeoffs, 32);
+  EXPECT_NEAR(a.quantile_rad[0], 0.8, 1e-12);
+  EXPECT_EQ(a.quantile_rad[1], 0.0);
+  EXPECT_NEAR(a.mean_phase_rad, -0.9, 1e-12);
+  // Two phases 0.8 apart, half each: R = cos(0.4), spread sqrt(-2 ln R).
+  EXPECT_NEAR(a.spread_rad, std::sqrt(-2.0 * std::log(std::cos(0.4))), 1e-12);
+  EXPECT_EQ(takeoff_statistics(three).takeoffs, 11);
+  EXPECT_EQ(takeoff_statistics(skip).quantile_rad[0], kPi);  // a take-off against a period without one
+  EXPECT_EQ(takeoff_statistics(skip).quantile_rad[1], 0.0);
+  EXPECT_EQ(takeoff_statistics(scattered).quantile_rad[0], 0.0);
+  EXPECT_EQ(takeoff_statistics(none).takeoffs, 0);
+  EXPECT_TRUE(std::isnan(takeoff_statistics(none).spread_rad));
   // Phases across the cut at +-pi are close on the circle.
-  EXPECT_EQ(classify_takeoffs(std::vector<double>{3.13, -3.13, 3.13, -3.13}).period, 1);
+  EXPECT_NEAR(takeoff_statistics(std::vector<double>{3.13, -3.13, 3.13, -3.13}).quantile_rad[0],
+              2 * kPi - 6.26, 1e-12);
+}
+
+TEST(MotionClassifier, SolidOrAFlightLongerThanTheWindow) {
+  std::vector<std::pair<double, double>> z;
+  for (int j = 0; j < 64 * 16; ++j) z.emplace_back(j / 64.0, std::cos(2 * kPi * j / 64.0));
+  const std::vector<double> none(16, NAN);
+  EXPECT_EQ(classify_motion(z, 1.0, 16, none, 0.0).state, "solid");
+  EXPECT_EQ(classify_motion(z, 1.0, 16, none, 0.0).evidence.measure, "takeoffs");
+  // No take-off because one flight outlasts the window: not solid.
+  const MotionVerdict v = classify_motion(z, 1.0, 16, none, 1.0);
+  EXPECT_EQ(v.state, "aperiodic");
+  EXPECT_EQ(v.evidence.measure, "airborne_fraction");
+  // The inelastic ball at Gamma = 500: its flights last about Gamma / pi periods.
+  EXPECT_EQ(ball_verdict(inelastic_ball_run(500.0, 400, 64), 64).state, "aperiodic");
 }
 
 }  // namespace

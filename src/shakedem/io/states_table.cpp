@@ -15,17 +15,25 @@ std::string num(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "";
 }  // namespace
 
 std::string states_csv_row(const StatePoint& p) {
-  const TakeoffVerdict& v = p.verdict;
+  const MotionVerdict& v = p.verdict;
+  const TakeoffStatistics& t = v.takeoff;
   const double ratio = p.com_amplitude_f_m > 0 ? p.com_amplitude_f2_m / p.com_amplitude_f_m : NAN;
   double peak = NAN, at = NAN;
   for (std::size_t k = 0; k < p.packing_profile.size(); ++k)
     if (!(p.packing_profile[k] <= peak)) peak = p.packing_profile[k], at = (static_cast<double>(k) + 0.5) * p.profile_bin_m;
   const Circulation& c = p.circulation;
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                     point_key(p), num(p.amplitude_m), num(p.layers), p.state, v.period, num(ratio), num(p.com_amplitude_f_m),
-                     num(p.com_amplitude_f2_m), num(p.com_amplitude_f4_m), v.takeoffs, num(v.mean_phase_rad),
-                     num(v.mismatch[0]), num(v.mismatch[1]), num(v.mismatch[2]), num(p.airborne_fraction), num(peak),
-                     num(at), num(p.peak_packing), num(p.inversion_contrast), num(p.inverted_fraction), num(c.left_m2_s), num(c.right_m2_s), num(c.roll_speed_m_s),
+  std::string lines;
+  for (const LineFamily& f : v.spectrum.families)
+    fmt::format_to(std::back_inserter(lines), ",{},{}", num(f.tested ? f.power_over_noise : NAN),
+                   num(f.tested ? f.threshold : NAN));
+  return fmt::format("{},{},{},{},{},{},{},{},{},{}{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                     point_key(p), num(p.amplitude_m), num(p.layers), p.state, v.period, p.evidence.measure,
+                     num(p.evidence.value), num(p.evidence.noise), num(p.evidence.threshold),
+                     num(v.spectrum.harmonic_fraction), lines, num(ratio), num(p.com_amplitude_f_m),
+                     num(p.com_amplitude_f2_m), num(p.com_amplitude_f4_m), t.takeoffs, num(t.mean_phase_rad),
+                     num(t.spread_rad), num(t.quantile_rad[0]), num(t.quantile_rad[1]), num(t.quantile_rad[2]),
+                     num(p.airborne_fraction), num(peak), num(at), num(p.peak_packing), num(p.inversion_contrast),
+                     num(p.inverted_fraction), num(c.left_m2_s), num(c.right_m2_s), num(c.roll_speed_m_s),
                      num(c.thermal_speed_m_s), num(p.undulation.alternation), num(p.undulation.amplitude_m),
                      p.ball.state, p.ball.period, p.steps, num(p.wall_time_s));
 }

@@ -1,11 +1,20 @@
 // The tables of `shakedem states` (one row per point; docs/model.md section 18):
 //   states.csv: gamma, grains (N), frequency_hz, amplitude_m, layers (a bed's
-//     depth N d^(D-1) / S, a column's N), state (solid, bouncing,
-//     aperiodic; a bed's leidenfrost or gas first), period_drive_periods
-//     (of the take-off: 1, 2, ...; 0 aperiodic or solid), subharmonic_ratio
-//     (|c(f/2)| / |c(f)| of the centre of mass height), com_amplitude_f_m,
-//     com_amplitude_f2_m, com_amplitude_f4_m, takeoffs, takeoff_phase_mean_rad,
-//     mismatch_p1_rad, mismatch_p2_rad, mismatch_p4_rad, airborne_fraction,
+//     depth N d^(D-1) / S, a column's N), state (solid, bouncing, aperiodic; a
+//     bed's gas, convection, leidenfrost or undulations first), period_drive_periods
+//     (of the centre of mass: 1, 2, 4, 8; 0 aperiodic or solid), verdict_measure,
+//     verdict_value, verdict_noise, verdict_threshold (what decided the state: a
+//     column of this table, or fN_line_m, the amplitude of the f/N lines' most
+//     significant one [m], its band's noise floor [m] and the amplitude its
+//     threshold asks [m]; the noise empty where none is estimated),
+//     harmonic_fraction (the variance on the period lines), f2_power_over_noise,
+//     f2_threshold, f4_..., f8_... (each family's most significant line: its power
+//     over its band's median and the factor its false-alarm probability asks; empty
+//     where the window does not test it), subharmonic_ratio (|c(f/2)| / |c(f)| of the
+//     centre of mass height), com_amplitude_f_m, com_amplitude_f2_m,
+//     com_amplitude_f4_m, takeoffs, takeoff_phase_mean_rad, takeoff_spread_rad (the
+//     circular standard deviation), takeoff_q90_p1_rad, takeoff_q90_p2_rad,
+//     takeoff_q90_p4_rad (the 90 % quantile of |phi_k - phi_{k-n}|), airborne_fraction,
 //     max_packing (a bed's densest bin; empty for a column), densest_height_m
 //     (its height above the floor; both of the time average), peak_packing (each
 //     sample's densest bin, averaged over the samples), inversion_contrast (the
@@ -41,10 +50,12 @@
 namespace shakedem {
 
 inline constexpr const char* kStatesCsvHeader =
-    "gamma,grains,frequency_hz,amplitude_m,layers,state,period_drive_periods,subharmonic_ratio,com_amplitude_f_m,"
-    "com_amplitude_f2_m,com_amplitude_f4_m,takeoffs,takeoff_phase_mean_rad,mismatch_p1_rad,mismatch_p2_rad,"
-    "mismatch_p4_rad,airborne_fraction,max_packing,densest_height_m,peak_packing,inversion_contrast,"
-    "inverted_fraction,circulation_left_m2_s,"
+    "gamma,grains,frequency_hz,amplitude_m,layers,state,period_drive_periods,verdict_measure,verdict_value,"
+    "verdict_noise,verdict_threshold,harmonic_fraction,f2_power_over_noise,f2_threshold,f4_power_over_noise,"
+    "f4_threshold,f8_power_over_noise,f8_threshold,subharmonic_ratio,com_amplitude_f_m,"
+    "com_amplitude_f2_m,com_amplitude_f4_m,takeoffs,takeoff_phase_mean_rad,takeoff_spread_rad,takeoff_q90_p1_rad,"
+    "takeoff_q90_p2_rad,takeoff_q90_p4_rad,airborne_fraction,max_packing,densest_height_m,peak_packing,"
+    "inversion_contrast,inverted_fraction,circulation_left_m2_s,"
     "circulation_right_m2_s,roll_speed_m_s,thermal_speed_m_s,undulation_alternation,undulation_amplitude_m,"
     "inelastic_ball_state,inelastic_ball_period,steps,"
     "wall_time_s";

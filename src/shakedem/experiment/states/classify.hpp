@@ -1,81 +1,116 @@
-// The state of a vibrated column or bed from its take-off phases: solid, or
-// bouncing with a period of n drive periods (1, 2, 3, 4, ...), or aperiodic (docs/model.md,
-// section 18, with the sources of each criterion).
-//
-// Input: per observed drive period k (phases in [2 pi k - pi, 2 pi k + pi)),
-// the phase of the first take-off of the grains from the floor [rad], NaN if
-// they did not leave it in that period.
+// The state of a vibrated column or bed from its motion (docs/model.md, section 18.2,
+// with the sources of each criterion):
 //   solid       no take-off in any observed period (and not in flight most of
 //               the window: one flight longer than it is aperiodic);
-//   bouncing n  the sequence repeats after n periods: for every k >= n,
-//               |phi_k - phi_{k-n}| (on the circle) <= tolerance, a period
-//               without take-off matching only another without;
-//               n is the smallest of 1 .. kMaxTakeoffPeriod that does (the
-//               take-off map's period, as in the bifurcation diagram of the
-//               inelastic ball: Mehta & Luck, PRL 65, 393 (1990));
-//   aperiodic   none of them does (period 0 in the tables).
-// The mismatch max_k |phi_k - phi_{k-n}| of n = 1, 2, 4 is reported beside the
-// verdict (pi where a take-off meets a period without one).
+//   bouncing n  the period of the centre of mass height z(t) by its periodogram
+//               against the window's own noise (period.hpp): n = 1, 2, 4, 8;
+//   aperiodic   a broadband motion: its period lines carry under half of its
+//               variance (period 0 in the tables).
+// The take-off phases (per observed period k, phases in [2 pi k - pi, 2 pi k + pi),
+// NaN where the grains did not leave the floor) are reported beside the verdict by
+// their distribution: the circular mean and spread, and the 90 % quantile of
+// |phi_k - phi_{k-n}| on the circle for n = 1, 2, 4 (pi where a take-off meets a
+// period without one, 0 for two without), the period of the take-off map as in the
+// inelastic ball's bifurcation diagram (Mehta & Luck, PRL 65, 393 (1990)).
 #pragma once
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include <fmt/format.h>
+
+#include "shakedem/experiment/states/period.hpp"
 #include "shakedem/observe/fields.hpp"
 
 namespace shakedem {
 
-// shakedem's choice: a take-off phase repeats if within 1 % of a period
-// (0.0628 rad). The inelastic ball repeats to round-off; a column's take-off
-// wanders by its inner collisions, so the mismatches are in the tables.
-inline constexpr double kTakeoffPhaseTolerance = 0.02 * std::numbers::pi;
-// The longest period tested [drive periods].
-inline constexpr int kMaxTakeoffPeriod = 8;
+// What decided a verdict: the measure's name (a column of states.csv or a line of
+// the spectrum), its value, its noise (NaN where none is estimated) and the threshold
+// it was held against.
+struct Evidence {
+  std::string measure;
+  double value = NAN, noise = NAN, threshold = NAN;
+};
 
-struct TakeoffVerdict {
-  std::string state;                 // "solid", "bouncing", "aperiodic"
-  int period = 0;                    // drive periods: 1 .. kMaxTakeoffPeriod; 0 for aperiodic and solid
-  std::array<double, 3> mismatch{};  // for n = 1, 2, 4 [rad]
+// The quantile of the take-off phase differences reported beside the verdict [-].
+inline constexpr double kTakeoffQuantile = 0.9;
+
+struct TakeoffStatistics {
   int takeoffs = 0;                  // periods with a take-off
-  double mean_phase_rad = NAN;       // circular mean of the take-off phases [rad]
+  double mean_phase_rad = NAN;       // circular mean [rad]
+  double spread_rad = NAN;           // circular standard deviation sqrt(-2 ln R) [rad]
+  std::array<double, 3> quantile_rad{NAN, NAN, NAN};  // of |phi_k - phi_{k-n}|, n = 1, 2, 4 [rad]
+};
+
+struct MotionVerdict {
+  std::string state;       // "solid", "bouncing", "aperiodic"
+  int period = 0;          // drive periods: 1, 2, 4, 8; 0 for aperiodic and solid
+  PeriodSpectrum spectrum;
+  TakeoffStatistics takeoff;
+  Evidence evidence;
 };
 
 inline double circular_distance(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * std::numbers::pi)); }
 
-// airborne_fraction: the window's fraction in flight; without a take-off, a
-// window mostly in flight (one flight longer than it) is aperiodic, not solid.
-inline TakeoffVerdict classify_takeoffs(const std::vector<double>& phase, double tolerance = kTakeoffPhaseTolerance,
-                                        double airborne_fraction = 0.0) {
-  TakeoffVerdict v;
+inline TakeoffStatistics takeoff_statistics(const std::vector<double>& phase) {
+  TakeoffStatistics s;
   double sx = 0, sy = 0;
   for (double p : phase)
-    if (!std::isnan(p)) ++v.takeoffs, sx += std::cos(p), sy += std::sin(p);
-  if (v.takeoffs > 0) v.mean_phase_rad = std::atan2(sy, sx);
-  const auto mismatch = [&](std::size_t n) -> double {
-    if (phase.size() <= n) return NAN;
-    double m = 0;
+    if (!std::isnan(p)) ++s.takeoffs, sx += std::cos(p), sy += std::sin(p);
+  if (s.takeoffs > 0) {
+    s.mean_phase_rad = std::atan2(sy, sx);
+    const double r = std::hypot(sx, sy) / s.takeoffs;
+    s.spread_rad = std::sqrt(std::max(0.0, -2.0 * std::log(r)));
+  }
+  const std::array<std::size_t, 3> lags{1, 2, 4};
+  for (std::size_t i = 0; i < lags.size(); ++i) {
+    const std::size_t n = lags[i];
+    if (phase.size() <= n) continue;
+    std::vector<double> d;
     for (std::size_t k = n; k < phase.size(); ++k) {
       const bool a = std::isnan(phase[k]), b = std::isnan(phase[k - n]);
-      m = std::max(m, a && b ? 0.0 : (a || b) ? std::numbers::pi : circular_distance(phase[k], phase[k - n]));
+      d.push_back(a && b ? 0.0 : (a || b) ? std::numbers::pi : circular_distance(phase[k], phase[k - n]));
     }
-    return m;
-  };
-  v.mismatch = {mismatch(1), mismatch(2), mismatch(4)};
-  if (v.takeoffs == 0) {
+    const auto at = static_cast<std::size_t>(std::ceil(kTakeoffQuantile * static_cast<double>(d.size()))) - 1;
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(at), d.end());
+    s.quantile_rad[i] = d[at];
+  }
+  return s;
+}
+
+// samples: (t, z) of the observed window of `periods` drive periods at frequency f;
+// airborne_fraction: the window's fraction in flight (without a take-off, a window
+// mostly in flight, one flight longer than it, is aperiodic, not solid).
+inline MotionVerdict classify_motion(const std::vector<std::pair<double, double>>& samples, double frequency,
+                                     int periods, const std::vector<double>& takeoff_phase,
+                                     double airborne_fraction) {
+  MotionVerdict v;
+  v.takeoff = takeoff_statistics(takeoff_phase);
+  v.spectrum = period_spectrum(samples, frequency, periods);
+  if (v.takeoff.takeoffs == 0) {
     v.state = airborne_fraction > 0.5 ? "aperiodic" : "solid";
+    v.evidence = airborne_fraction > 0.5 ? Evidence{"airborne_fraction", airborne_fraction, NAN, 0.5}
+                                         : Evidence{"takeoffs", 0.0, NAN, 1.0};
     return v;
   }
-  for (int n = 1; n <= kMaxTakeoffPeriod; ++n)
-    if (mismatch(static_cast<std::size_t>(n)) <= tolerance) {
-      v.state = "bouncing";
-      v.period = n;
-      return v;
-    }
-  v.state = "aperiodic";
+  const PeriodSpectrum& s = v.spectrum;
+  v.period = s.period;
+  v.state = s.period > 0 ? "bouncing" : "aperiodic";
+  if (s.period == 0 || s.line_divisor == 1) {  // broadband, or no subharmonic the window can test
+    v.evidence = {"harmonic_fraction", s.harmonic_fraction, s.noise_harmonic_fraction, kMinHarmonicFraction};
+    return v;
+  }
+  // The family that decided: the next doubling's lines, absent; at the longest period
+  // tested, its own lines, present.
+  const int divisor = std::min(2 * s.period, s.line_divisor);
+  const LineFamily& f = s.families[static_cast<std::size_t>(std::countr_zero(static_cast<unsigned>(divisor)) - 1)];
+  v.evidence = {fmt::format("f{}_line_m", divisor), f.amplitude, f.noise, std::sqrt(f.threshold) * f.noise};
   return v;
 }
 

@@ -21,6 +21,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "shakedem/base/error.hpp"
@@ -33,21 +34,45 @@ struct InelasticBallRun {
   // phase, wrapped to [-pi, pi) [rad]; NaN in a period without one.
   std::vector<double> takeoff_phase_rad;
   std::vector<double> airborne_fraction;  // per period: the fraction of it in flight [-]
+  // Its height above the floor's mean position [A], samples_per_period a period at
+  // phases 2 pi j / samples_per_period - pi (empty if none asked).
+  std::vector<double> height;
 };
 
 // The largest Gamma the map is computed for (a flight of at most ~Gamma / pi periods) [-].
 inline constexpr double kInelasticBallMaxGamma = 1000.0;
 
 // `periods` drive periods of the ball, starting at rest at phi = -pi.
-inline InelasticBallRun inelastic_ball_run(double gamma, int periods) {
+inline InelasticBallRun inelastic_ball_run(double gamma, int periods, int samples_per_period = 0) {
   if (!(gamma >= 0.0 && gamma <= kInelasticBallMaxGamma))
     parameter_fail("gamma", gamma, "", fmt::format("must be in [0, {:g}]", kInelasticBallMaxGamma));
   if (periods < 1 || periods > 1000000) parameter_fail("periods", periods, "", "must be an integer in [1, 1e6]");
+  if (samples_per_period < 0 || samples_per_period > 100000)
+    parameter_fail("samples_per_period", samples_per_period, "", "must be an integer in [0, 1e5]");
   constexpr double kPi = std::numbers::pi, k2Pi = 2.0 * std::numbers::pi;
   InelasticBallRun run;
   run.takeoff_phase_rad.assign(static_cast<std::size_t>(periods), NAN);
   run.airborne_fraction.assign(static_cast<std::size_t>(periods), 0.0);
-  if (gamma <= 1.0) return run;  // the floor never pulls away faster than g
+  std::vector<std::pair<double, double>> flights;  // [take-off, landing) phases
+  // The height at the samples: on the floor, or on the flight's parabola.
+  const auto sample = [&] {
+    if (samples_per_period == 0) return;
+    const long count = static_cast<long>(periods) * samples_per_period;
+    run.height.resize(static_cast<std::size_t>(count));
+    std::size_t f = 0;
+    for (long j = 0; j < count; ++j) {
+      const double phi = k2Pi * static_cast<double>(j) / samples_per_period - kPi;
+      while (f < flights.size() && flights[f].second <= phi) ++f;
+      const bool flying = f < flights.size() && flights[f].first <= phi;
+      const double p0 = flying ? flights[f].first : 0.0;
+      run.height[static_cast<std::size_t>(j)] =
+          flying ? std::cos(p0) - std::sin(p0) * (phi - p0) - (phi - p0) * (phi - p0) / (2.0 * gamma) : std::cos(phi);
+    }
+  };
+  if (gamma <= 1.0) {  // the floor never pulls away faster than g
+    sample();
+    return run;
+  }
   const double phic = std::acos(1.0 / gamma);
   const double end = k2Pi * periods - kPi;  // the last period's end
   // Window k holds phases [2 pi k - pi, 2 pi k + pi).
@@ -88,6 +113,7 @@ inline InelasticBallRun inelastic_ball_run(double gamma, int periods) {
     }
     const double p1 = 0.5 * (lo + hi);
     fly(p0, std::min(p1, end));
+    flights.emplace_back(p0, p1);
     if (std::cos(p1) > 1.0 / gamma && p1 - p0 > kStep) {
       p0 = p1;  // lands where the floor still falls faster than g: off again at once
     } else {
@@ -97,6 +123,7 @@ inline InelasticBallRun inelastic_ball_run(double gamma, int periods) {
       p0 = next;
     }
   }
+  sample();
   return run;
 }
 

@@ -38,11 +38,16 @@ void validate(const StatesOptions& o) {
 void add_inelastic_ball(StatePoint& p, const StatesOptions& o) {
   // Its transient: ball_periods, and never fewer than 336 before the observed window.
   const int periods = std::max(o.ball_periods, o.observe_periods + 336);
-  const InelasticBallRun ball = inelastic_ball_run(p.gamma, periods);
+  const InelasticBallRun ball = inelastic_ball_run(p.gamma, periods, o.samples_per_period);
   p.ball_takeoff_phase_rad.assign(ball.takeoff_phase_rad.end() - o.observe_periods, ball.takeoff_phase_rad.end());
   double airborne = 0;
   for (auto it = ball.airborne_fraction.end() - o.observe_periods; it != ball.airborne_fraction.end(); ++it) airborne += *it;
-  p.ball = classify_takeoffs(p.ball_takeoff_phase_rad, o.tolerance_rad, airborne / o.observe_periods);
+  // Its height over the same window, against time in drive periods.
+  std::vector<std::pair<double, double>> height;
+  const std::size_t first = ball.height.size() - static_cast<std::size_t>(o.observe_periods * o.samples_per_period);
+  for (std::size_t j = first; j < ball.height.size(); ++j)
+    height.emplace_back(static_cast<double>(j) / o.samples_per_period, ball.height[j]);
+  p.ball = classify_motion(height, 1.0, o.observe_periods, p.ball_takeoff_phase_rad, airborne / o.observe_periods);
 }
 
 namespace {
@@ -236,8 +241,9 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
   p.com_amplitude_f4_m = scale * std::abs(c4);
   p.airborne_fraction =
       observed_steps > 0 ? static_cast<double>(airborne_steps) / static_cast<double>(observed_steps) : 0;
-  p.verdict = classify_takeoffs(p.takeoff_phase_rad, o.tolerance_rad, p.airborne_fraction);
+  p.verdict = classify_motion(samples, frequency_hz, o.observe_periods, p.takeoff_phase_rad, p.airborne_fraction);
   p.state = p.verdict.state;
+  p.evidence = p.verdict.evidence;
   const auto all_samples = static_cast<std::int64_t>(own.samples);  // the phase bins' counts together
   if (!profiles.empty() && all_samples > 0) {
     // The time average, then each phase bin's own, all cut above the highest grain seen.
@@ -259,6 +265,8 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
     p.inversion_contrast = 0;
     for (const auto& phase : profiles) p.inversion_contrast = std::max(p.inversion_contrast, inversion_contrast(phase));
     const std::string v = classify_profile(own);
+    if (v == "gas") p.evidence = {"peak_packing", p.peak_packing, NAN, kGasMaxPacking};
+    if (v == "leidenfrost") p.evidence = {"inverted_fraction", p.inverted_fraction, NAN, kLeidenfrostMinFraction};
     if (!v.empty()) p.state = v;
   }
   if (grid) {
@@ -270,9 +278,14 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
     });
     p.undulation = undulation(heights);
     // Convection before Leidenfrost, undulations after it; a gas stays a gas.
-    if (p.state != "gas" && classify_convection(p.circulation)) p.state = "convection";
-    else if ((p.state == p.verdict.state) && classify_undulation(p.undulation, 2.0 * grid->width))
+    if (p.state != "gas" && classify_convection(p.circulation)) {
+      p.state = "convection";
+      p.evidence = {"roll_speed_over_thermal", p.circulation.roll_speed_m_s / p.circulation.thermal_speed_m_s, NAN,
+                    kConvectionMinRatio};
+    } else if ((p.state == p.verdict.state) && classify_undulation(p.undulation, 2.0 * grid->width)) {
       p.state = "undulations";
+      p.evidence = {"undulation_alternation", p.undulation.alternation, NAN, kUndulationMinAlternation};
+    }
   }
   p.steps = sim.step_count();
 }

@@ -16,7 +16,8 @@
 //     over the M samples of the observed periods (a whole number of 4 periods,
 //     so each is a bin of the discrete transform);
 //   - the airborne fraction: the observed steps without plate contact.
-// The state follows from the take-off phases (states/classify.hpp).
+// The state follows from the take-off and the period of z(t) (states/classify.hpp,
+// states/period.hpp).
 //
 // A bed (experiment/bed/) is observed the same way, its take-off being that
 // of the whole bed (no grain touching the floor), and with its packing
@@ -55,7 +56,6 @@ struct StatesOptions {
   int stress_samples_per_period = 4;
   int ball_periods = 400;          // the inelastic ball's run (at least observe_periods + 336); its last observe_periods are classified
   double min_flight_periods = 0.05;  // shortest flight taken for a take-off [drive periods] (shakedem's choice)
-  double tolerance_rad = kTakeoffPhaseTolerance;
   const std::atomic<bool>* cancel = nullptr;  // set -> the point stops, Cancelled
 };
 void validate(const StatesOptions& o);
@@ -64,11 +64,12 @@ struct StatePoint {
   double gamma = 0, frequency_hz = 0, amplitude_m = 0;
   int grains = 0;                           // N: the column's balls or the bed's grains
   double layers = NAN;                      // a bed's depth in layers (bed.hpp `layers`); a column's N [-]
-  TakeoffVerdict verdict{};
+  MotionVerdict verdict{};                  // the motion's: take-off and the period of z(t)
   std::vector<double> takeoff_phase_rad;  // per observed period (NaN: none)
   double com_amplitude_f_m = 0, com_amplitude_f2_m = 0, com_amplitude_f4_m = 0;  // [m]
   double airborne_fraction = 0;                                               // [-]
-  std::string state;                        // the verdict: the profile's (bed), else the take-off's
+  std::string state;                        // the verdict: the profile's or flow's (bed), else the motion's
+  Evidence evidence;                        // what decided `state`
   std::vector<double> packing_profile;      // bed: packing fraction per height bin [-]
   // bed: the same per phase bin k of the drive, phases [2 pi k / K - pi, 2 pi (k + 1) / K - pi) [-]
   std::vector<std::vector<double>> phase_packing_profiles;
@@ -81,7 +82,7 @@ struct StatePoint {
   double area_per_mass = NAN;               // bed: sum of grain areas (2D; volumes in 3D) / their mass [m^2/kg]
   Circulation circulation{};                // bed: of the time-averaged mean flow
   Undulation undulation{};                  // bed: the height profile's alternation at f/2
-  TakeoffVerdict ball{};                    // the inelastic ball at the same Gamma
+  MotionVerdict ball{};                     // the inelastic ball at the same Gamma, from its height
   std::vector<double> ball_takeoff_phase_rad;  // its last observe_periods
   std::int64_t steps = 0;
   double wall_time_s = 0;
