@@ -51,7 +51,7 @@ TEST(PhysicsStates, ANearlyInelasticGrainBouncesAsTheInelasticBall) {
     add_inelastic_ball(p, o);
     const double lag = w * contact_time(s, a * w);
     std::printf("Gamma %.2f: column %s %d (mean phase %.4f rad), ball %s %d; w t_c = %.3f rad, f/2 ratio %.3g\n", gamma,
-                p.verdict.state.c_str(), p.verdict.period, p.verdict.mean_phase_rad, p.ball.state.c_str(),
+                p.verdict.state.c_str(), p.verdict.period, p.verdict.takeoff.mean_phase_rad, p.ball.state.c_str(),
                 p.ball.period, lag, p.com_amplitude_f2_m / p.com_amplitude_f_m);
     EXPECT_EQ(p.verdict.state, "bouncing") << gamma;
     EXPECT_EQ(p.verdict.period, p.ball.period) << gamma;
