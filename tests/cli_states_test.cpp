@@ -2,6 +2,7 @@
 // finished points, the same rows whatever --jobs, and bad input (exit 2).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -211,6 +212,14 @@ TEST(CliStates, TwoAxesAndTheStateDiagram) {
     points.push_back(f[0] + "," + f[1] + "," + f[2] + "," + f[4]);  // gamma, grains, f, layers
   }
   EXPECT_EQ(points, (std::vector<std::string>{"1.5,1,40,1", "3,1,40,1", "1.5,2,40,2", "3,2,40,2"}));
+  // Every row: as many fields as the header, and the measure that decided its state.
+  const auto header = cli_test::split(rows[0], ',');
+  const auto measure = static_cast<std::size_t>(std::find(header.begin(), header.end(), "verdict_measure") - header.begin());
+  ASSERT_LT(measure, header.size());
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    EXPECT_EQ(cli_test::split(rows[k], ',').size(), header.size()) << rows[k];
+    EXPECT_FALSE(cli_test::split(rows[k], ',')[measure].empty()) << rows[k];
+  }
   for (const std::string& line : cli_test::lines_of(read_file(out / "takeoff.csv"))) {
     if (line.find(",column,") == std::string::npos) continue;
     EXPECT_TRUE(line.find(",1,40,") != std::string::npos || line.find(",2,40,") != std::string::npos) << line;
@@ -228,6 +237,9 @@ TEST(CliStates, TwoAxesAndTheStateDiagram) {
   const std::string index = read_file(out / "index.html");
   for (const std::string& link : figure_test::local_links(index)) EXPECT_TRUE(fs::exists(out / link)) << link;
   EXPECT_NE(index.find("states_diagram.svg"), std::string::npos);
+  // Each verdict in words: one item per point.
+  EXPECT_NE(index.find("<h2>Verdicts</h2>"), std::string::npos);
+  EXPECT_NE(index.find("<li>Gamma = 3, N = 2, f = 40 Hz: "), std::string::npos) << index;
 }
 
 // A point whose simulation stops (a spring so soft that the column's impacts at
