@@ -30,7 +30,7 @@
 // sample, contact at stress_samples_per_period), and its height profile at the start of each
 // period (its alternation: undulations). The verdicts, first that applies: gas,
 // convection, Leidenfrost, undulations (classify_profile, classify_convection,
-// classify_undulation), then the take-off's.
+// classify_undulation), then the motion's (classify_motion).
 #pragma once
 
 #include <atomic>
