@@ -157,8 +157,12 @@ TEST(CliGnuplot, AFigureCutByAFullDiskIsNotPublished) {
   EXPECT_NE(r.code, 0) << r.out;
   for (const auto& e : fs::directory_iterator(out)) {
     const fs::path p = e.path();
-    if (p.extension() == ".png") EXPECT_TRUE(figure_test::png_info(p).valid) << p << " published cut";
-    if (p.extension() == ".svg") EXPECT_NE(read_file(p).find("</svg>"), std::string::npos) << p << " published cut";
+    if (p.extension() == ".png") {
+      EXPECT_TRUE(figure_test::png_info(p).valid) << p << " published cut";
+    }
+    if (p.extension() == ".svg") {
+      EXPECT_NE(read_file(p).find("</svg>"), std::string::npos) << p << " published cut";
+    }
   }
 }
 

@@ -38,7 +38,9 @@ TEST(CliOutput, FilesTakeTheModeOfTheUmask) {
   ScratchDir dir;
   for (const mode_t mask : {mode_t{022}, mode_t{027}}) {
     const mode_t old = ::umask(mask);  // the program inherits it
-    const fs::path out = dir / ("r" + std::to_string(mask));
+    std::string name = "r";
+    name += std::to_string(mask);  // not "r" + to_string: g++ 12 warns of an overlap there (-Wrestrict)
+    const fs::path out = dir / name;
     const auto r = cli_test::run({"run", "--balls", "2", "--amplitude", "1e-3", "--frequency", "16", "--duration",
                                   "0.02", "--out", out.string()},
                                  dir.path());
@@ -46,7 +48,9 @@ TEST(CliOutput, FilesTakeTheModeOfTheUmask) {
     ASSERT_TRUE(r.code == 0 || r.code == 4) << r.err;
     for (const char* f : {"series.csv", "run.json", "scenario.toml", "index.html"})
       EXPECT_EQ(mode_of(out / f), 0666 & ~mask) << f << " with umask 0" << std::oct << mask;
-    if (r.code == 0) EXPECT_EQ(mode_of(out / "run_heights.png"), 0666 & ~mask);
+    if (r.code == 0) {
+      EXPECT_EQ(mode_of(out / "run_heights.png"), 0666 & ~mask);
+    }
   }
 }
 

@@ -25,14 +25,15 @@ using cli_test::read_file;
 using cli_test::ScratchDir;
 
 // Every table and frame below `a` equals its namesake below `b` (run.json
-// aside: it holds the wall time; figures are not drawn), and `b` has no file
-// `a` lacks but the checkpoint.
+// aside: it holds the wall time; figures are not drawn; the folder's lock and
+// its list of files, bookkeeping), and `b` has no file `a` lacks but the checkpoint.
 void expect_same_folder(const fs::path& a, const fs::path& b, int at_least = 4) {
   int files = 0;
   for (const auto& e : fs::recursive_directory_iterator(a)) {
     if (!e.is_regular_file()) continue;
     const fs::path rel = fs::relative(e.path(), a);
-    if (rel == "run.json" || rel == "checkpoint" || rel == ".shakedem.lock" || rel.extension() == ".png" ||
+    if (rel == "run.json" || rel == "checkpoint" || rel == ".shakedem.lock" || rel == ".shakedem-files" ||
+        rel.extension() == ".png" ||
         rel.extension() == ".svg" || rel.extension() == ".html" || rel.extension() == ".gp")
       continue;
     ++files;
@@ -47,7 +48,8 @@ void expect_same_folder(const fs::path& a, const fs::path& b, int at_least = 4) 
     EXPECT_TRUE(text(e.path()) == text(b / rel)) << rel << " differs";
   }
   for (const auto& e : fs::recursive_directory_iterator(b))
-    if (e.is_regular_file() && e.path().filename() != "checkpoint" && e.path().filename() != ".shakedem.lock") {
+    if (e.is_regular_file() && e.path().filename() != "checkpoint" && e.path().filename() != ".shakedem.lock" &&
+        e.path().filename() != ".shakedem-files") {
       EXPECT_TRUE(fs::exists(a / fs::relative(e.path(), b))) << e.path();
     }
   EXPECT_GE(files, at_least);

@@ -113,7 +113,9 @@ TEST(UnitEscape, CsvFieldIsOneFieldOnOneLine) {
   // Inside the quotes, every quote is doubled.
   const std::string inner = f.substr(1, f.size() - 2);
   for (std::size_t k = 0; k < inner.size(); ++k)
-    if (inner[k] == '"') ASSERT_EQ(inner[++k], '"') << inner;
+    if (inner[k] == '"') {
+      ASSERT_EQ(inner[++k], '"') << inner;
+    }
 }
 
 TEST(UnitEscape, HtmlHasNoMarkupAndNoControls) {
