@@ -119,11 +119,23 @@ inline PeriodSpectrum period_spectrum(const std::vector<std::pair<double, double
     mean_square += x[j] * x[j] / static_cast<double>(M);
   }
   const int last_bin = static_cast<int>(M / 2) - 1;
-  const auto power = [&](int m) {  // |c_m|^2
-    std::complex<double> c{};
+  // |c_m|^2, each bin once. The phase factor exp(-i w t_j) advances by one rotation a
+  // sample (the samples are evenly spaced), taken afresh from t_j every kAnchor samples
+  // so that its rounding stays near 1e-16 (a polar a sample cost a long window minutes).
+  constexpr std::size_t kAnchor = 256;
+  const double dt_sample = M > 1 ? (samples[M - 1].first - samples[0].first) / static_cast<double>(M - 1) : 0.0;
+  std::vector<double> powers(static_cast<std::size_t>(last_bin) + 2, -1.0);
+  const auto power = [&](int m) {
+    double& cached = powers[static_cast<std::size_t>(m)];
+    if (cached >= 0.0) return cached;
     const double w = 2.0 * std::numbers::pi * frequency * m / periods;
-    for (std::size_t j = 0; j < M; ++j) c += x[j] * std::polar(1.0, -w * samples[j].first);
-    return std::norm(2.0 * c / static_cast<double>(M));
+    const std::complex<double> step = std::polar(1.0, -w * dt_sample);
+    std::complex<double> c{}, turn{};
+    for (std::size_t j = 0; j < M; ++j) {
+      turn = j % kAnchor == 0 ? std::polar(1.0, -w * samples[j].first) : turn * step;
+      c += x[j] * turn;
+    }
+    return cached = std::norm(2.0 * c / static_cast<double>(M));
   };
   double harmonic = 0;
   for (int m = spacing; m <= last_bin; m += spacing) harmonic += 0.5 * power(m);
