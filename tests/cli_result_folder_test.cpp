@@ -209,6 +209,7 @@ TEST(CliResultFolder, ABedResumesWithItsOwnCache) {
   ScratchDir dir;
   const fs::path out = dir / "bed", cache = dir / "mycache", cwd = dir / "elsewhere";
   fs::create_directories(cwd);
+  const InFolder in_cwd(cwd);  // a default cache would be ./results/cache here
   const auto first = cli_test::run({"run", "--scenario", "bed", "--grains", "20", "--frequency", "20", "--duration",
                                     "0.05", "--checkpoint-interval", "0.05", "--no-figures", "--cache-dir",
                                     cache.string(), "--out", out.string()},
