@@ -198,6 +198,7 @@ class PySimulation {
       build_column(*sim, spec, column_equilibrium_overlaps(spec, s.model.sim.gravity_m_s2));
       sim->initialize();
       sim_ = std::move(sim);
+      frequency_hz_ = frequency_hz;
     } else if (s.experiment == kExperimentBed) {
       const double f = given ? frequency_hz : s.bed_run.frequency_hz;
       require_positive(given ? "frequency_hz" : "bed_run.frequency_hz", f, "Hz");
@@ -219,11 +220,14 @@ class PySimulation {
       }
       if (m.bed.dimension == 3) sim_ = make_bed<3>(m, b, pr.drive);
       else sim_ = make_bed<2>(m, b, pr.drive);
+      frequency_hz_ = f;
     } else {
       throw ParameterError(fmt::format("experiment.kind = {}: a Simulation is built from a column or bed scenario "
                                        "(a collision: shakedem.run)",
                                        s.experiment));
     }
+    experiment_ = s.experiment;
+    amplitude_m_ = s.amplitude_m;
     const std::size_t n = size(), d = static_cast<std::size_t>(dimension()), r = d == 3 ? 3 : 1;
     pos_ = py::array_t<double>({n, d});
     vel_ = py::array_t<double>({n, d});
@@ -238,6 +242,9 @@ class PySimulation {
   double time() const { return std::visit([](const auto& p) { return p->time(); }, sim_); }
   double dt() const { return std::visit([](const auto& p) { return p->dt(); }, sim_); }
   std::int64_t step_count() const { return std::visit([](const auto& p) { return p->step_count(); }, sim_); }
+  double frequency_hz() const { return frequency_hz_; }
+  double amplitude_m() const { return amplitude_m_; }
+  const std::string& experiment() const { return experiment_; }
   double kinetic_energy() const { return std::visit([](const auto& p) { return p->kinetic_energy(); }, sim_); }
 
   // n steps; observer(self) after every `every` steps (and after the last).
@@ -320,6 +327,8 @@ class PySimulation {
         sim_);
   }
   py::array pos_, vel_, force_, angvel_;
+  std::string experiment_;
+  double frequency_hz_ = 0, amplitude_m_ = 0;
   std::variant<std::unique_ptr<Simulation<2>>, std::unique_ptr<Simulation<3>>> sim_;
 };
 
@@ -364,6 +373,10 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("time_s", &PySimulation::time)
       .def_property_readonly("dt_s", &PySimulation::dt)
       .def_property_readonly("steps", &PySimulation::step_count)
+      .def_property_readonly("step_count", &PySimulation::step_count)
+      .def_property_readonly("experiment", &PySimulation::experiment)
+      .def_property_readonly("frequency_hz", &PySimulation::frequency_hz)
+      .def_property_readonly("amplitude_m", &PySimulation::amplitude_m)
       .def_property_readonly("kinetic_energy_j", &PySimulation::kinetic_energy)
       .def(
           "step",
