@@ -202,3 +202,123 @@ def test_the_example_notebook_draws_fig9(tmp_path):
     outputs = [o for c in nb["cells"] if c["cell_type"] == "code" for o in c["outputs"]]
     assert not [o for o in outputs if o["output_type"] == "error"]
     assert sum("image/png" in o.get("data", {}) for o in outputs) == 1
+
+
+# Issue 35: the command line's names, numpy values, __all__, Simulation's properties, load(), as_frame.
+
+def test_the_command_lines_names_and_numpy_values_give_the_same_onset_to_the_last_digit():
+    keys = shakedem.onset(count=2, amplitude_m=1e-3, protocol="paper")
+    cli_names = shakedem.onset(balls=np.int64(2), amplitude=np.float32(1e-3), protocol="paper")
+    assert without_wall_time(cli_names) == without_wall_time(keys)
+    zero_d = shakedem.onset(balls=np.array(2), amplitude_m=np.array(1e-3), protocol=np.str_("paper"))
+    assert without_wall_time(zero_d) == without_wall_time(keys)
+    # The same names in a scenario dict, and the table of aliases.
+    sc = shakedem.scenario("column")
+    sc["grains"]["count"] = np.int32(2)
+    sc["plate"]["amplitude_m"] = np.float64(1e-3)
+    assert without_wall_time(shakedem.onset(sc, protocol="paper")) == without_wall_time(keys)
+    assert shakedem.ALIASES["balls"] == "count" and shakedem.ALIASES["frequency"] == "frequency_hz"
+
+
+def test_an_alias_and_its_key_together_are_refused_naming_both():
+    with pytest.raises(shakedem.ParameterError, match=r"count and balls: the same setting \(count\) given twice"):
+        shakedem.onset(count=2, balls=3)
+    with pytest.raises(shakedem.ParameterError, match=r"frequency_hz and frequency"):
+        shakedem.run(frequency_hz=15, frequency=16, duration_s=0.01, count=2)
+    with pytest.raises(shakedem.ParameterError, match=r"amplitudes_m and amplitudes"):
+        shakedem.sweep(amplitudes_m=[1e-3], amplitudes=[2e-3])
+
+
+def test_every_function_takes_the_same_names(tmp_path):
+    # run: frequency= and duration= as on the command line, numpy values; the bytes of --balls ...
+    line = cli("run", "--balls", 3, "--amplitude", "2e-3", "--protocol", "paper", "--frequency", 15,
+               "--duration", 0.01, "--no-figures", "--out", tmp_path / "cmd")
+    assert line.returncode == 0, line.stderr
+    shakedem.run(balls=np.int64(3), amplitude=np.float32(2e-3), protocol="paper", frequency=np.float32(15),
+                 duration=np.float64(0.01), out=tmp_path / "py")
+    assert (tmp_path / "py" / "series.csv").read_bytes() == (tmp_path / "cmd" / "series.csv").read_bytes()
+    # sweep: balls= and count= alike, 1-d arrays for lists.
+    a = shakedem.sweep(balls=np.array([2]), amplitudes=np.array([1e-3], dtype=np.float32),
+                       protocols=np.array(["paper"]), jobs=np.int64(1))
+    b = shakedem.sweep(count=[2], amplitudes_m=[1e-3], protocols=["paper"], jobs=1)
+    assert a["onset"]["critical_frequency_hz"].tolist() == b["onset"]["critical_frequency_hz"].tolist()
+    # Simulation: frequency= and balls=.
+    sim = shakedem.Simulation(frequency=np.float32(15), balls=np.int64(3), amplitude=2e-3, protocol="paper")
+    assert sim.size == 3 and sim.frequency_hz == 15.0 and sim.amplitude_m == 2e-3
+
+
+def test_the_namespace_lists_its_public_names():
+    assert "np" not in shakedem.__all__ and "os" not in shakedem.__all__ and "json" not in shakedem.__all__
+    assert "tomli_w" not in shakedem.__all__
+    for name in ("onset", "run", "resume", "sweep", "states", "scenario", "load", "Simulation", "ALIASES"):
+        assert name in shakedem.__all__ and hasattr(shakedem, name)
+    assert not {"np", "os", "json", "tomli_w"} & set(dir(shakedem))
+    namespace = {}
+    exec("from shakedem import *", namespace)
+    assert "np" not in namespace and "load" in namespace
+
+
+def test_simulation_shows_its_state_and_parameters_as_read_only_properties():
+    names = set(dir(shakedem.Simulation))
+    for name in ("step", "time_s", "dt_s", "steps", "step_count", "size", "dimension", "frequency_hz",
+                 "amplitude_m", "experiment", "positions_m", "velocities_m_s", "forces_n", "radii_m",
+                 "angular_velocities_rad_s", "kinetic_energy_j"):
+        assert name in names, name
+    sim = shakedem.Simulation(frequency_hz=15.0, count=2, amplitude_m=1e-3, protocol="paper")
+    assert (sim.experiment, sim.dimension, sim.size, len(sim)) == ("column", 2, 2, 2)
+    assert sim.dt_s == 1e-6 and sim.time_s == 0.0 and sim.step_count == 0
+    sim.step(100)
+    assert sim.step_count == sim.steps == 100 and sim.time_s == pytest.approx(1e-4, rel=1e-12)
+    assert sim.kinetic_energy_j >= 0.0
+    with pytest.raises(AttributeError):
+        sim.time_s = 1.0
+    with pytest.raises(AttributeError):
+        sim.nothing
+
+
+def test_load_reads_a_run_folder_as_run_returns_it(tmp_path):
+    r = shakedem.run(frequency_hz=15.0, duration_s=0.01, count=2, out=tmp_path / "run")
+    back = shakedem.load(tmp_path / "run")
+    assert back["kind"] is not None and back["summary"] == r["summary"]
+    assert set(back) == set(r) | {"kind"}
+    for name, value in r.items():
+        if isinstance(value, dict) and name != "summary":
+            assert set(back[name]) == set(value)
+            for column in value:
+                np.testing.assert_array_equal(back[name][column], value[column])
+    line = [ln for ln in (tmp_path / "run" / ".shakedem-files").read_text().splitlines() if ln.startswith("kind ")]
+    assert back["kind"] == line[0].split(" ", 1)[1]
+    (tmp_path / "mine").mkdir()
+    assert shakedem.load(tmp_path / "mine") == {"folder": str(tmp_path / "mine"), "kind": None}
+    with pytest.raises(FileNotFoundError, match="not a folder"):
+        shakedem.load(tmp_path / "nowhere")
+
+
+def test_as_frame_gives_pandas_data_frames(tmp_path):
+    pd = pytest.importorskip("pandas")
+    r = shakedem.run(frequency_hz=15.0, duration_s=0.01, count=2, out=tmp_path / "run", as_frame=True)
+    assert isinstance(r["series"], pd.DataFrame) and isinstance(r["summary"], dict)
+    table = shakedem.read_table(tmp_path / "run" / "series.csv")
+    np.testing.assert_array_equal(r["series"]["time_s"].to_numpy(), table["time_s"])
+    back = shakedem.load(tmp_path / "run", as_frame=True)
+    assert isinstance(back["series"], pd.DataFrame) and list(back["series"].columns) == list(table)
+    s = shakedem.sweep(balls=[2], amplitudes_m=[1e-3], protocols=["paper"], jobs=1, as_frame=True)
+    assert isinstance(s["onset"], pd.DataFrame) and len(s["onset"]) == 1
+
+
+def test_as_frame_without_pandas_names_the_package(tmp_path, monkeypatch):
+    import builtins
+    real = builtins.__import__
+
+    def no_pandas(name, *args, **kwargs):
+        if name == "pandas":
+            raise ImportError("No module named 'pandas'")
+        return real(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_pandas)
+    with pytest.raises(ImportError, match="python3-pandas"):
+        shakedem.run(frequency_hz=15.0, duration_s=0.01, count=2, as_frame=True)
+    (tmp_path / "t.csv").write_text("a,b\n1,2\n")
+    with pytest.raises(ImportError, match="python3-pandas"):
+        shakedem.read_table(tmp_path / "t.csv", as_frame=True)
+    assert shakedem.read_table(tmp_path / "t.csv")["a"].tolist() == [1]
