@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 # The Python module (python/; `make python`) and its tests, and the example
 # notebook that a test executes (examples/fig9.ipynb).
 PYTHON_PACKAGES := pybind11-dev python3-dev python3-numpy python3-pytest python3-tomli-w python3-matplotlib \
-                   python3-nbconvert python3-ipykernel jupyter-notebook
+                   python3-pandas python3-nbconvert python3-ipykernel jupyter-notebook
 # MPI sweeps (mpirun -np K shakedem sweep/states; README: On a cluster) and their test;
 # LAMMPS, which runs the decks of `shakedem export lammps` in tests/cli_lammps_test.cpp.
 MPI_PACKAGES := libopenmpi-dev openmpi-bin lammps
