@@ -202,7 +202,7 @@ def _as_dict(sc: Any) -> dict:
     if sc is None:
         return scenario("column")
     if isinstance(sc, Mapping):
-        return copy.deepcopy(dict(sc))
+        return copy.deepcopy(_plain(sc))  # numpy values as Python's
     if isinstance(sc, (str, os.PathLike)):
         if str(sc) in _EXPERIMENTS:
             return scenario(str(sc))
