@@ -1,13 +1,19 @@
 // The frame of a column and the ParaView writer: a resting column's frame
 // (positions, contact forces that carry the weight, contacts, walls); the .vtp
-// documents are well-formed XML with one point per grain and the named arrays
-// of the right lengths; the walls are segments where the walls are; the .pvd
-// lists its files in time order.
+// documents (binary, appended, zlib-compressed as VTK's writers do) have
+// well-formed markup, one point per grain and the named arrays of the right
+// lengths, decoded here as VTK's reader decodes them, equal to the frame's
+// values in Float32; the walls are segments where the walls are; the .pvd lists
+// its files in time order.
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <numbers>
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include "figure_test_support.hpp"
 #include "shakedem/experiment/column/column.hpp"
@@ -30,14 +36,77 @@ Simulation<2> resting_column(int balls) {
   return sim;
 }
 
-// The values of the DataArray called `name` (whitespace-separated numbers).
+// A .vtp document split as VTK's reader reads it: the markup (up to the
+// appended section) and the appended bytes (after the '_').
+struct Vtp {
+  std::string markup, appended;
+  std::string tail;  // what follows the appended bytes
+};
+Vtp split_vtp(const std::string& doc) {
+  Vtp v;
+  const std::size_t at = doc.find("<AppendedData encoding=\"raw\">");
+  if (at == std::string::npos) return v;
+  v.markup = doc.substr(0, at) + "</VTKFile>\n";
+  const std::size_t us = doc.find('_', at);
+  const std::size_t end = doc.rfind("\n  </AppendedData>");
+  if (us == std::string::npos || end == std::string::npos || end < us) return v;
+  v.appended = doc.substr(us + 1, end - us - 1);
+  v.tail = doc.substr(end);
+  return v;
+}
+
+std::uint64_t u64_at(const std::string& s, std::size_t at) {
+  std::uint64_t v = 0;
+  if (at + 8 <= s.size()) std::memcpy(&v, s.data() + at, 8);
+  return v;
+}
+
+// The bytes of an appended array at `offset`: VTK's zlib block format with
+// UInt64 headers (blocks, block size, last partial block size, compressed sizes).
+std::string inflate_array(const std::string& appended, std::size_t offset, std::uint64_t* blocks_out = nullptr) {
+  const std::uint64_t blocks = u64_at(appended, offset), block = u64_at(appended, offset + 8),
+                      last = u64_at(appended, offset + 16);
+  if (blocks_out) *blocks_out = blocks;
+  std::size_t at = offset + 24 + 8 * blocks;
+  std::string out;
+  for (std::uint64_t b = 0; b < blocks; ++b) {
+    const std::uint64_t csize = u64_at(appended, offset + 24 + 8 * b);
+    const std::uint64_t size = b + 1 == blocks && last != 0 ? last : block;
+    std::string chunk(size, '\0');
+    uLongf len = static_cast<uLongf>(size);
+    if (at + csize > appended.size() ||
+        uncompress(reinterpret_cast<Bytef*>(chunk.data()), &len, reinterpret_cast<const Bytef*>(appended.data() + at),
+                   static_cast<uLong>(csize)) != Z_OK ||
+        len != size)
+      return "<bad block>";
+    out += chunk;
+    at += csize;
+  }
+  return out;
+}
+
+// The values of the DataArray called `name` (its type from the markup).
 std::vector<double> data_array(const std::string& doc, const std::string& name) {
-  const std::size_t at = doc.find("Name=\"" + name + "\"");
+  const Vtp v = split_vtp(doc);
+  const std::size_t at = v.markup.find("Name=\"" + name + "\"");
   if (at == std::string::npos) return {};
-  const std::size_t b = doc.find('>', at) + 1, e = doc.find('<', b);
+  const std::size_t open = v.markup.rfind('<', at), close = v.markup.find('>', at);
+  const std::string tag = v.markup.substr(open, close - open + 1);
+  const std::string type = figure_test::attribute(tag, "type");
+  const std::string bytes = inflate_array(v.appended, std::stoull(figure_test::attribute(tag, "offset")));
   std::vector<double> out;
-  std::istringstream in(doc.substr(b, e - b));
-  for (double v; in >> v;) out.push_back(v);
+  const auto read = [&](auto zero) {
+    using T = decltype(zero);
+    for (std::size_t k = 0; k + sizeof(T) <= bytes.size(); k += sizeof(T)) {
+      T x;
+      std::memcpy(&x, bytes.data() + k, sizeof(T));
+      out.push_back(static_cast<double>(x));
+    }
+  };
+  if (type == "Float32") read(float{});
+  else if (type == "Float64") read(double{});
+  else if (type == "Int32") read(std::int32_t{});
+  else if (type == "UInt8") read(std::uint8_t{});
   return out;
 }
 
@@ -71,39 +140,102 @@ TEST(Frame, RestingColumnCarriesItsWeight) {
 TEST(Vtk, GrainsDocumentHasOnePointPerGrainAndTheArrays) {
   const Frame f = capture_frame(resting_column(4));
   const std::string doc = vtp_grains(f);
-  EXPECT_EQ(figure_test::xml_problem(doc), "");
+  const Vtp v = split_vtp(doc);
+  EXPECT_EQ(figure_test::xml_problem(v.markup), "");
+  EXPECT_EQ(v.tail, "\n  </AppendedData>\n</VTKFile>\n");
+  EXPECT_NE(doc.find("<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\" "
+                     "compressor=\"vtkZLibDataCompressor\">"),
+            std::string::npos);
   EXPECT_EQ(attribute(doc, "NumberOfPoints"), "4");
-  EXPECT_EQ(attribute(doc, "NumberOfVerts"), "4");
-  EXPECT_EQ(data_array(doc, "radius").size(), 4u);
+  EXPECT_EQ(attribute(doc, "NumberOfVerts"), "1");  // one poly-vertex of all grains
+  EXPECT_EQ(data_array(doc, "radius"), (std::vector<double>(4, static_cast<float>(12.5e-3))));
   EXPECT_EQ(data_array(doc, "id"), (std::vector<double>{0, 1, 2, 3}));
   EXPECT_EQ(data_array(doc, "contacts"), (std::vector<double>{2, 2, 2, 1}));
   for (const char* vec : {"velocity", "angular_velocity", "contact_force", "position"})
     EXPECT_EQ(data_array(doc, vec).size(), 12u) << vec;
-  EXPECT_EQ(data_array(doc, "offsets"), (std::vector<double>{1, 2, 3, 4}));
+  EXPECT_EQ(data_array(doc, "connectivity"), (std::vector<double>{0, 1, 2, 3}));
+  EXPECT_EQ(data_array(doc, "offsets"), (std::vector<double>{4}));
   EXPECT_EQ(data_array(doc, "TimeValue"), (std::vector<double>{0.0}));
   const auto pos = data_array(doc, "position");
-  EXPECT_NEAR(pos[3 * 3 + 1], f.position[3][1], 1e-12);  // the top grain's height
+  ASSERT_EQ(pos.size(), 12u);
+  EXPECT_EQ(pos[3 * 3 + 1], static_cast<float>(f.position[3][1]));  // the top grain's height, in Float32
+  // The vectors rounded to Float32, then to 15 significant bits: within 2^-15 + 2^-24 of the value.
+  const auto force = data_array(doc, "contact_force");
+  EXPECT_NE(force[1], 0.0);
+  EXPECT_LE(std::abs(force[1] - f.contact_force[0][1]), (std::ldexp(1.0, -15) + std::ldexp(1.0, -24)) * std::abs(f.contact_force[0][1]));
+  // Every array is in the appended section: no inline values.
+  EXPECT_EQ(v.markup.find("format=\"ascii\""), std::string::npos);
+  EXPECT_EQ(v.markup.find("Float64\" Name=\"position"), std::string::npos);
+}
+
+// Arrays longer than a block (32768 bytes) are cut into blocks, the last one
+// partial; the time is exact (Float64); a non-finite value is written as 0.
+TEST(Vtk, LongArraysSpanBlocksAndDecodeExactly) {
+  Frame f = capture_frame(resting_column(2));
+  const std::size_t n = 5000;  // positions: 60000 bytes, two blocks
+  f.position.resize(n), f.velocity.resize(n), f.angular_velocity.resize(n), f.contact_force.resize(n);
+  f.radius.resize(n, 1e-3), f.contacts.resize(n, 300);
+  for (std::size_t i = 0; i < n; ++i) f.position[i] = {1e-4 * static_cast<double>(i), 0.25 + 1e-7 * i, -0.5};
+  f.velocity[7][2] = std::nan("");
+  for (std::size_t i = 0; i < n; ++i) f.velocity[i][0] = 1.0 + 1e-6 * static_cast<double>(i);
+  f.time_s = 0.1234567890123;
+  const std::string doc = vtp_grains(f);
+  const Vtp v = split_vtp(doc);
+  EXPECT_EQ(figure_test::xml_problem(v.markup), "");
+  const std::string tag = doc.substr(doc.find("Name=\"position\""));
+  std::uint64_t blocks = 0;
+  const std::string bytes = inflate_array(v.appended, std::stoull(attribute(tag, "offset")), &blocks);
+  EXPECT_EQ(blocks, 2u);
+  EXPECT_EQ(bytes.size(), 12 * n);
+  const auto pos = data_array(doc, "position");
+  ASSERT_EQ(pos.size(), 3 * n);
+  for (std::size_t i : {std::size_t{0}, std::size_t{2730}, n - 1}) {
+    EXPECT_EQ(pos[3 * i], static_cast<float>(f.position[i][0])) << i;
+    EXPECT_EQ(pos[3 * i + 1], static_cast<float>(f.position[i][1])) << i;
+  }
+  const auto vel = data_array(doc, "velocity");
+  EXPECT_EQ(vel[3 * 7 + 2], 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double want = f.velocity[i][0], got = vel[3 * i];
+    if (!(std::abs(got - want) <= (std::ldexp(1.0, -15) + std::ldexp(1.0, -24)) * want)) {
+      ADD_FAILURE() << i << ": " << got << " vs " << want;
+      break;
+    }
+    const auto bits = std::bit_cast<std::uint32_t>(static_cast<float>(got));
+    if ((bits & 0xffu) != 0) {
+      ADD_FAILURE() << i << ": the low byte of a rounded value is not 0";
+      break;
+    }
+  }
+  EXPECT_EQ(data_array(doc, "contacts")[n - 1], 255.0);  // UInt8: at most 255
+  EXPECT_EQ(data_array(doc, "TimeValue"), (std::vector<double>{0.1234567890123}));
+  EXPECT_EQ(data_array(doc, "offsets"), (std::vector<double>{static_cast<double>(n)}));
+  const auto ids = data_array(doc, "connectivity");
+  ASSERT_EQ(ids.size(), n);
+  EXPECT_EQ(ids[n - 1], static_cast<double>(n - 1));
+  // Far smaller than ASCII Float64 (about 200 bytes per grain).
+  EXPECT_LT(doc.size(), 40 * n);
 }
 
 TEST(Vtk, WallsAreSegmentsWhereTheWallsAre) {
   const Frame f = capture_frame(resting_column(2));
   const Bounds box = frame_box(f, 0.01, 0.05);
   const std::string doc = vtp_walls(f, box);
-  EXPECT_EQ(figure_test::xml_problem(doc), "");
+  EXPECT_EQ(figure_test::xml_problem(split_vtp(doc).markup), "");
   EXPECT_EQ(attribute(doc, "NumberOfLines"), "3");
   const auto p = data_array(doc, "position");
   ASSERT_EQ(p.size(), 18u);  // 3 segments x 2 points x 3 components
   // The plate: horizontal at y = 0 across the box.
   EXPECT_NEAR(p[1], 0.0, 1e-15);
   EXPECT_NEAR(p[4], 0.0, 1e-15);
-  EXPECT_NEAR(std::min(p[0], p[3]), box.lo[0], 1e-12);
-  EXPECT_NEAR(std::max(p[0], p[3]), box.hi[0], 1e-12);
+  EXPECT_NEAR(std::min(p[0], p[3]), box.lo[0], 1e-7);
+  EXPECT_NEAR(std::max(p[0], p[3]), box.hi[0], 1e-7);
   // The tube: vertical at x = -+(R + clearance), up to the top of the box.
   const double half = 12.5e-3 + 0.1e-3;
-  EXPECT_NEAR(p[6], -half, 1e-12);
-  EXPECT_NEAR(p[9], -half, 1e-12);
-  EXPECT_NEAR(p[12], half, 1e-12);
-  EXPECT_NEAR(std::max(p[7], p[10]), box.hi[1], 1e-12);
+  EXPECT_NEAR(p[6], -half, 1e-7);
+  EXPECT_NEAR(p[9], -half, 1e-7);
+  EXPECT_NEAR(p[12], half, 1e-7);
+  EXPECT_NEAR(std::max(p[7], p[10]), box.hi[1], 1e-7);
   EXPECT_EQ(data_array(doc, "wall_id"), (std::vector<double>{0, 1, 2}));
 }
 
@@ -129,7 +261,10 @@ TEST(Vtk, SeriesWritesTheFramesAndTheIndex) {
   for (const char* name : {"column/grains_000000.vtp", "column/walls_000000.vtp", "column/grains_000001.vtp",
                            "column/walls_000001.vtp", "column.pvd"}) {
     ASSERT_TRUE(figure_test::fs::exists(dir / name)) << name;
-    EXPECT_EQ(figure_test::xml_problem(figure_test::slurp(dir / name)), "") << name;
+    const std::string text = figure_test::slurp(dir / name);
+    EXPECT_EQ(figure_test::xml_problem(std::string(name).ends_with(".pvd") ? text : split_vtp(text).markup),
+              "")
+        << name;
   }
   EXPECT_NE(figure_test::slurp(dir / "column.pvd").find("timestep=\"0.01\" group=\"\" part=\"1\""), std::string::npos);
   figure_test::fs::remove_all(dir);

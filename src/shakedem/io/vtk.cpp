@@ -1,6 +1,9 @@
 #include "shakedem/io/vtk.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstring>
+#include <stdexcept>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -9,6 +12,7 @@
 #include <limits>
 
 #include <fmt/format.h>
+#include <zlib.h>
 
 #include "shakedem/base/atomic_file.hpp"
 
@@ -16,12 +20,120 @@ namespace shakedem {
 
 namespace {
 
-void header(std::string& out) {
-  out += "<?xml version=\"1.0\"?>\n"
-         "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-         "  <PolyData>\n";
+// Binary VTK XML PolyData as VTK's own writers write it (vtkXMLWriter, data
+// mode "appended", raw encoding, vtkZLibDataCompressor, header type UInt64):
+// each DataArray is format="appended" with the offset of its bytes in the one
+// <AppendedData encoding="raw"> section, counted from the first byte after its
+// '_'. An array's bytes are its values (little endian) cut into blocks of
+// kBlockBytes, each compressed on its own by zlib, after a header of UInt64s:
+// the number of blocks, the block size, the size of the last block if partial
+// (0 if full), then each block's compressed size.
+constexpr std::size_t kBlockBytes = 32768;  // vtkXMLWriter's default
+constexpr int kZlibLevel = 9;               // any level reads back; 9 is the smallest
+
+static_assert(std::endian::native == std::endian::little, "the .vtp files say byte_order=\"LittleEndian\"");
+
+void put_u64(std::string& out, std::uint64_t v) {
+  char b[8];
+  std::memcpy(b, &v, 8);
+  out.append(b, 8);
 }
-void footer(std::string& out) { out += "  </PolyData>\n</VTKFile>\n"; }
+
+// `bytes` as VTK's compressed block format.
+std::string zlib_blocks(const unsigned char* bytes, std::size_t size) {
+  const std::size_t blocks = (size + kBlockBytes - 1) / kBlockBytes;
+  std::string header, body;
+  put_u64(header, blocks);
+  put_u64(header, kBlockBytes);
+  put_u64(header, size % kBlockBytes);
+  std::vector<unsigned char> buf(compressBound(kBlockBytes));
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t len = std::min(kBlockBytes, size - b * kBlockBytes);
+    uLongf out_len = static_cast<uLongf>(buf.size());
+    if (compress2(buf.data(), &out_len, bytes + b * kBlockBytes, static_cast<uLong>(len), kZlibLevel) != Z_OK)
+      throw std::runtime_error("zlib could not compress a ParaView frame");
+    put_u64(header, out_len);
+    body.append(reinterpret_cast<const char*>(buf.data()), out_len);
+  }
+  return header + body;
+}
+
+// Non-finite values become 0, as in the ASCII files before.
+float float32(double v) {
+  const float x = static_cast<float>(v);
+  return std::isfinite(x) ? x : 0.0f;
+}
+std::vector<float> float32s(const std::vector<double>& v) {
+  std::vector<float> out(v.size());
+  std::transform(v.begin(), v.end(), out.begin(), float32);
+  return out;
+}
+std::vector<float> float32s(const std::vector<Vec3>& v) {
+  std::vector<float> out;
+  out.reserve(3 * v.size());
+  for (const Vec3& a : v)
+    for (double c : a) out.push_back(float32(c));
+  return out;
+}
+
+// Rounded (to nearest, on the magnitude) to kVectorBits significant bits of
+// the Float32's 24: a relative error of at most 2^-kVectorBits (3.1e-5). The
+// low byte of every value is then 0, which zlib stores in a fraction of a bit;
+// random low bits would not compress at all. For velocity, angular_velocity
+// and contact_force: what a picture, a colour map or a glyph needs, and the
+// files about 7 bytes per grain smaller in 3D (docs/figures.md).
+constexpr int kVectorBits = 15;
+std::vector<float> rounded(std::vector<float> v) {
+  constexpr std::uint32_t drop = 24 - kVectorBits, half = 1u << (drop - 1), mask = ~((1u << drop) - 1);
+  for (float& x : v) {
+    const std::uint32_t bits = std::bit_cast<std::uint32_t>(x);
+    const float r = std::bit_cast<float>((bits + half) & mask);
+    if (std::isfinite(r)) x = r;  // finite in: the carry may only reach the next power of 2
+  }
+  return v;
+}
+
+// One .vtp document: the markup so far (`xml`) and the appended section.
+struct PolyDoc {
+  std::string xml =
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\" "
+      "compressor=\"vtkZLibDataCompressor\">\n"
+      "  <PolyData>\n";
+  std::string appended;
+
+  // An array of `components` per tuple; its offset (for same()).
+  template <class T>
+  std::size_t array(const char* type, const char* name, int components, const std::vector<T>& v) {
+    const std::size_t offset = appended.size();
+    same(type, name, components, offset);
+    appended += zlib_blocks(reinterpret_cast<const unsigned char*>(v.data()), v.size() * sizeof(T));
+    return offset;
+  }
+  // An array whose values are those of the array at `offset` (written once:
+  // VTK's reader reads each array from its offset).
+  void same(const char* type, const char* name, int components, std::size_t offset) {
+    fmt::format_to(std::back_inserter(xml), "        <DataArray type=\"{}\" Name=\"{}\" ", type, name);
+    if (components != 1) fmt::format_to(std::back_inserter(xml), "NumberOfComponents=\"{}\" ", components);
+    fmt::format_to(std::back_inserter(xml), "format=\"appended\" offset=\"{}\"/>\n", offset);
+  }
+  void time(double t) {
+    xml += "    <FieldData>\n";
+    fmt::format_to(std::back_inserter(xml),
+                   "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"appended\" "
+                   "offset=\"{}\"/>\n",
+                   appended.size());
+    const double v = t;
+    appended += zlib_blocks(reinterpret_cast<const unsigned char*>(&v), sizeof v);
+    xml += "    </FieldData>\n";
+  }
+  std::string finish() {
+    xml += "  </PolyData>\n  <AppendedData encoding=\"raw\">\n   _";
+    xml += appended;
+    xml += "\n  </AppendedData>\n</VTKFile>\n";
+    return std::move(xml);
+  }
+};
 
 void time_field(std::string& out, double t) {
   fmt::format_to(std::back_inserter(out),
@@ -50,16 +162,6 @@ void scalars(std::string& out, const char* type, const char* name, const std::ve
     else fmt::format_to(std::back_inserter(out), " {}", a);
   }
   out += "\n        </DataArray>\n";
-}
-
-// Cells of `count` single points (verts): connectivity and offsets.
-void cells(std::string& out, const char* tag, std::size_t count, std::size_t per_cell) {
-  fmt::format_to(std::back_inserter(out), "      <{}>\n", tag);
-  out += "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n         ";
-  for (std::size_t k = 0; k < count * per_cell; ++k) fmt::format_to(std::back_inserter(out), " {}", k);
-  out += "\n        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n         ";
-  for (std::size_t k = 1; k <= count; ++k) fmt::format_to(std::back_inserter(out), " {}", k * per_cell);
-  fmt::format_to(std::back_inserter(out), "\n        </DataArray>\n      </{}>\n", tag);
 }
 
 }  // namespace
@@ -111,30 +213,34 @@ std::string vti_fields(const Fields& f, double area_per_mass, double time_s) {
 }
 
 std::string vtp_grains(const Frame& f) {
-  std::string out;
-  header(out);
-  time_field(out, f.time_s);
   const std::size_t n = f.size();
-  fmt::format_to(std::back_inserter(out),
+  PolyDoc doc;
+  doc.time(f.time_s);
+  // The grains as one cell, a poly-vertex of all points (ParaView draws it as
+  // points; Glyph takes the points): its connectivity is the ids, written once.
+  const std::size_t verts = n > 0 ? 1 : 0;
+  fmt::format_to(std::back_inserter(doc.xml),
                  "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
                  "NumberOfPolys=\"0\">\n",
-                 n, n);
-  out += "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
-  scalars(out, "Float64", "radius", f.radius);
-  vectors(out, "velocity", f.velocity);
-  vectors(out, "angular_velocity", f.angular_velocity);
-  std::vector<std::int64_t> ids(n);
-  for (std::size_t i = 0; i < n; ++i) ids[i] = static_cast<std::int64_t>(i);
-  scalars(out, "Int64", "id", ids);
-  vectors(out, "contact_force", f.contact_force);
-  scalars(out, "Int32", "contacts", f.contacts);
-  out += "      </PointData>\n      <Points>\n";
-  vectors(out, "position", f.position);
-  out += "      </Points>\n";
-  cells(out, "Verts", n, 1);
-  out += "    </Piece>\n";
-  footer(out);
-  return out;
+                 n, verts);
+  doc.xml += "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
+  doc.array("Float32", "radius", 1, float32s(f.radius));
+  doc.array("Float32", "velocity", 3, rounded(float32s(f.velocity)));
+  doc.array("Float32", "angular_velocity", 3, rounded(float32s(f.angular_velocity)));
+  std::vector<std::int32_t> ids(n);
+  for (std::size_t i = 0; i < n; ++i) ids[i] = static_cast<std::int32_t>(i);
+  const std::size_t ids_at = doc.array("Int32", "id", 1, ids);
+  doc.array("Float32", "contact_force", 3, rounded(float32s(f.contact_force)));
+  std::vector<std::uint8_t> contacts(n);
+  for (std::size_t i = 0; i < n; ++i) contacts[i] = static_cast<std::uint8_t>(std::clamp(f.contacts[i], 0, 255));
+  doc.array("UInt8", "contacts", 1, contacts);
+  doc.xml += "      </PointData>\n      <Points>\n";
+  doc.array("Float32", "position", 3, float32s(f.position));
+  doc.xml += "      </Points>\n      <Verts>\n";
+  doc.same("Int32", "connectivity", 1, ids_at);
+  doc.array("Int32", "offsets", 1, std::vector<std::int32_t>(verts, static_cast<std::int32_t>(n)));
+  doc.xml += "      </Verts>\n    </Piece>\n";
+  return doc.finish();
 }
 
 Bounds frame_box(const Frame& f, double margin, double headroom) {
@@ -170,29 +276,27 @@ std::string vtp_walls(const Frame& f, const Bounds& box) {
     ids.insert(ids.end(), mesh.cells.size() - before, static_cast<std::int32_t>(w));
   }
   const bool lines = f.dimension != 3;
-  std::string out;
-  header(out);
-  time_field(out, f.time_s);
-  fmt::format_to(std::back_inserter(out),
+  PolyDoc doc;
+  doc.time(f.time_s);
+  fmt::format_to(std::back_inserter(doc.xml),
                  "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" "
                  "NumberOfPolys=\"{}\">\n",
                  mesh.points.size(), lines ? ids.size() : 0, lines ? 0 : ids.size());
-  out += "      <CellData Scalars=\"wall_id\">\n";
-  scalars(out, "Int32", "wall_id", ids);
-  out += "      </CellData>\n      <Points>\n";
-  vectors(out, "position", mesh.points);
-  out += "      </Points>\n";
-  fmt::format_to(std::back_inserter(out), "      <{}>\n", lines ? "Lines" : "Polys");
-  out += "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n         ";
-  for (const auto& c : mesh.cells)
-    for (int k : c) fmt::format_to(std::back_inserter(out), " {}", k);
-  out += "\n        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n         ";
-  std::size_t end = 0;
-  for (const auto& c : mesh.cells) fmt::format_to(std::back_inserter(out), " {}", end += c.size());
-  fmt::format_to(std::back_inserter(out), "\n        </DataArray>\n      </{}>\n", lines ? "Lines" : "Polys");
-  out += "    </Piece>\n";
-  footer(out);
-  return out;
+  doc.xml += "      <CellData Scalars=\"wall_id\">\n";
+  doc.array("Int32", "wall_id", 1, ids);
+  doc.xml += "      </CellData>\n      <Points>\n";
+  doc.array("Float32", "position", 3, float32s(mesh.points));
+  doc.xml += "      </Points>\n";
+  fmt::format_to(std::back_inserter(doc.xml), "      <{}>\n", lines ? "Lines" : "Polys");
+  std::vector<std::int32_t> connectivity, offsets;
+  for (const auto& c : mesh.cells) {
+    for (int k : c) connectivity.push_back(static_cast<std::int32_t>(k));
+    offsets.push_back(static_cast<std::int32_t>(connectivity.size()));
+  }
+  doc.array("Int32", "connectivity", 1, connectivity);
+  doc.array("Int32", "offsets", 1, offsets);
+  fmt::format_to(std::back_inserter(doc.xml), "      </{}>\n    </Piece>\n", lines ? "Lines" : "Polys");
+  return doc.finish();
 }
 
 std::string pvd_collection(const std::vector<PvdEntry>& entries) {

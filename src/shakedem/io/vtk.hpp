@@ -1,12 +1,18 @@
-// ParaView output: VTK XML PolyData (.vtp, ASCII) per frame and one .pvd
-// collection whose timesteps are the frames' physical times [s]. A writer of
-// its own: the format is simple, the VTK library far too big a dependency.
+// ParaView output: VTK XML PolyData (.vtp) per frame and one .pvd collection
+// whose timesteps are the frames' physical times [s]. A writer of its own (the
+// VTK library is far too big a dependency) writing what VTK's own writers
+// write: version 1.0, header_type UInt64, every DataArray format="appended" in
+// one <AppendedData encoding="raw"> section, each compressed by zlib in VTK's
+// blocks (vtkZLibDataCompressor); Float32 for points and float arrays (the
+// grains' velocity, angular_velocity and contact_force rounded further to 15
+// significant bits; the time Float64), Int32 ids and cells, UInt8 contacts.
+// About 38 bytes per grain per frame for a 3D bed (docs/figures.md).
 //
 // Per frame two pieces (parts of the collection):
-//   part 0, grains_NNNNNN.vtp: one point (a vertex cell) per grain, point
+//   part 0, grains_NNNNNN.vtp: one point per grain (all one poly-vertex cell), point
 //     arrays radius [m], velocity [m/s], angular_velocity [rad/s], id,
 //     contact_force [N] (sum of contact forces, gravity excluded) and
-//     contacts (grains and walls touched; 0 = in flight);
+//     contacts (grains and walls touched, at most 255; 0 = in flight);
 //   part 1, walls_NNNNNN.vtp: each wall's surface (a line segment in 2D,
 //     quadrilaterals in 3D: a plane's rectangle, a cylinder's 48 faces),
 //     written every frame (the plate moves), cell array wall_id, clipped to
