@@ -97,6 +97,8 @@ void check_vtk_interval(double interval_s, double dt_s, double duration_s) {
                                duration_s / interval_s, duration_s, kMaxVtkFrames, duration_s / kMaxVtkFrames));
 }
 
+double default_vtk_interval(double f_hz, double dt_s) { return std::max(dt_s, 1.0 / (kVtkFramesPerPeriod * f_hz)); }
+
 void check_run_steps(std::string_view name, double duration_s, double dt_s) {
   const std::int64_t steps = steps_in(duration_s, dt_s);
   if (steps < 0 || steps > kMaxRunSteps)
@@ -334,7 +336,9 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
                                       "--duration)")
                          ->delimiter(',');
   run_->add_flag("--vtk", run_vtk_, "also write a ParaView time series: DIR/column.pvd and DIR/column/*.vtp");
-  run_->add_option("--vtk-interval", run_vtk_interval_s_, "time between ParaView frames [s]")->capture_default_str();
+  o_run_vtk_interval_ = run_->add_option("--vtk-interval", run_vtk_interval_s_,
+                                         "time between ParaView frames [s] (default 1/(20 f): 20 frames per drive "
+                                         "period of frequency f)");
   run_bed_.add_to(*run_, false);
   run_->add_flag("--no-figures", run_no_figures_, "do not draw the figures (gnuplot)");
   add_force_flag(*run_, force_);

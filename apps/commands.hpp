@@ -136,6 +136,10 @@ inline constexpr double kMaxVtkFrames = 1e7;
 // most kMaxVtkFrames frames in a run of duration_s (a huge interval once
 // overflowed into a frame every step, issue 33).
 void check_vtk_interval(double interval_s, double dt_s, double duration_s);
+// The ParaView interval without --vtk-interval: kVtkFramesPerPeriod frames per
+// drive period of f_hz, at least the time step.
+inline constexpr double kVtkFramesPerPeriod = 20;
+double default_vtk_interval(double f_hz, double dt_s);
 
 // A chirp without a duration runs from fmin to fmax at its rate: at most
 // kMaxRunSteps steps (a rate of 1e-9 Hz/s would run for decades, issue 33);
@@ -268,7 +272,8 @@ class Commands {
   CLI::Option* o_run_frequency_ = nullptr;
   std::string scenario_kind_ = "column";
   bool run_vtk_ = false, run_no_figures_ = false, reproduce_no_figures_ = false;
-  double run_vtk_interval_s_ = 0.005;
+  double run_vtk_interval_s_ = 0.0;
+  CLI::Option* o_run_vtk_interval_ = nullptr;
   double run_checkpoint_s_ = 0;
   std::string run_resume_;
   CLI::Option *o_run_out_ = nullptr, *o_run_checkpoint_ = nullptr, *o_run_resume_ = nullptr;

@@ -371,7 +371,10 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
                    fmt::format("is {:.3g} drive periods at f = {:g} Hz; at most {:g} periods (a row of bed.csv each)",
                                s.bed_run.duration_s * f, f, kMaxBedPeriods));
   // A resumed run: ParaView frames as the checkpoint says.
-  const double vtk_interval = plan.resume ? plan.resume->f64("run.vtk_interval_s") : run_vtk_ ? run_vtk_interval_s_ : 0;
+  const double vtk_interval = plan.resume                         ? plan.resume->f64("run.vtk_interval_s")
+                              : !run_vtk_                         ? 0.0
+                              : o_run_vtk_interval_->count() > 0 ? run_vtk_interval_s_
+                                                                 : default_vtk_interval(f, m.sim.dt_s);
   if (vtk_interval > 0) check_vtk_interval(vtk_interval, m.sim.dt_s, s.bed_run.duration_s);
   (void)Checkpointer(plan, m.sim.dt_s);  // its interval checked before the folder is made
   BedOnsetOptions o = s.bed_onset;

@@ -181,12 +181,15 @@ int Commands::run_series() {
   } else {
     snapshots = default_snapshots(duration);
   }
-  if (run_vtk_) check_vtk_interval(run_vtk_interval_s_, s.model.sim.dt_s, duration);
+  const double vtk_interval = !run_vtk_                         ? 0.0
+                              : o_run_vtk_interval_->count() > 0 ? run_vtk_interval_s_
+                                                                 : default_vtk_interval(run_frequency_hz_, s.model.sim.dt_s);
+  if (run_vtk_) check_vtk_interval(vtk_interval, s.model.sim.dt_s, duration);
   const std::filesystem::path dir(run_out_);
   CheckpointPlan plan = checkpoint_plan(dir);
   (void)Checkpointer(plan, s.model.sim.dt_s);  // its interval checked before the folder is made
   if (o_run_snapshots_->count() == 0) mark_default_snapshots(plan);
-  const ColumnRun run = run_column(s, run_frequency_hz_, dir, snapshots, run_vtk_ ? run_vtk_interval_s_ : 0.0,
+  const ColumnRun run = run_column(s, run_frequency_hz_, dir, snapshots, vtk_interval,
                                    &interrupted_, plan, force_);
   return finish_column(run, dir, s.model.sim.dt_s, !run_no_figures_);
 }
