@@ -93,7 +93,11 @@ TEST(CliFigures, RunDrawsItsFiguresAndWritesTheParaViewSeries) {
     const fs::path file = out / figure_test::attribute(entry, "file");
     ASSERT_TRUE(fs::exists(file)) << file;
     const std::string vtp = figure_test::slurp(file);
-    EXPECT_EQ(figure_test::xml_problem(vtp), "") << file;
+    // Binary (appended raw data after the markup): the markup is well-formed XML.
+    const std::size_t appended = vtp.find("  <AppendedData encoding=\"raw\">\n   _");
+    ASSERT_NE(appended, std::string::npos) << file;
+    EXPECT_EQ(figure_test::xml_problem(vtp.substr(0, appended) + "</VTKFile>\n"), "") << file;
+    EXPECT_TRUE(vtp.ends_with("\n  </AppendedData>\n</VTKFile>\n")) << file;
     if (part == 0) {
       EXPECT_NE(vtp.find("NumberOfPoints=\"3\""), std::string::npos) << file;
       for (const char* a : {"radius", "velocity", "angular_velocity", "id", "contact_force"})

@@ -124,6 +124,7 @@ bool float32_equal(double a, double b) { return std::abs(a - b) <= 1.2e-7 * std:
 TEST(CliParaview, ColumnFramesReadBackWithVtk) {
   ScratchDir d;
   require_vtk(d);
+  if (HasFatalFailure()) return;
   const fs::path out = d / "out";
   const auto r = run({"run", "--balls", "5", "--amplitude", "2e-3", "--frequency", "20", "--duration", "0.1",
                       "--snapshots", "0", "--vtk", "--no-figures", "--out", out.string()},
@@ -178,6 +179,7 @@ TEST(CliParaview, ColumnFramesReadBackWithVtk) {
 TEST(CliParaview, BedFramesReadBackWithVtk) {
   ScratchDir d;
   require_vtk(d);
+  if (HasFatalFailure()) return;
   const fs::path out = d / "out";
   const auto r = run({"run", "--scenario", "bed", "--dimension", "3", "--grains", "40", "--width", "0.04",
                       "--frequency", "25", "--amplitude", "1e-3", "--duration", "0.04", "--vtk", "--no-figures",
