@@ -544,6 +544,7 @@ int Commands::sweep() {
   plan.force = force_;
   const SweepOutcome out = sweep_with_progress(s, plan, interrupted_);
   if (out.worker) return 0;  // a rank > 0 of mpirun: rank 0 reports
+  finish_result_folder(plan.out);
   fmt::print("{} points ({} computed, {} reused) in {:.1f} s -> {}\n", out.rows.size(), out.computed, out.reused,
              out.wall_time_s, escape::path(plan.out / "onset.csv"));
   if (out.cancelled) {
@@ -621,6 +622,7 @@ int Commands::reproduce() {
   save_info();
   print_figures(draw_or_explain(plan.out, experiment, !reproduce_no_figures_));
   save_info();  // the run time includes the figures
+  finish_result_folder(plan.out);
   return 0;
 }
 

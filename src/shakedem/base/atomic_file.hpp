@@ -52,8 +52,7 @@ class TempFile {
       throw OutputError(
           fmt::format("cannot write a temporary file beside {}: {}", target.string(), std::strerror(errno)));
     path_ = name;
-    // The mode of any file the user creates, 0666 less the umask (mkstemps gives 0600).
-    static const mode_t mode = [] { const mode_t m = ::umask(0); ::umask(m); return 0666 & ~m; }();
+    const mode_t mode = file_mode_of_umask();
     (void)::fchmod(fd, mode);  // if it fails, the file stays private
     try {
       note_temporary(path_);  // inside a result folder: listed, so that a killed run's is removed later

@@ -92,6 +92,17 @@ inline void make_subfolder(const std::filesystem::path& dir, std::string_view na
   make_output_dir(sub, option);
 }
 
+// The mode of any file the user creates, 0666 less the umask (mkstemps gives
+// 0600), read once.
+inline mode_t file_mode_of_umask() {
+  static const mode_t mode = [] {
+    const mode_t m = ::umask(0);
+    ::umask(m);
+    return static_cast<mode_t>(0666 & ~m);
+  }();
+  return mode;
+}
+
 namespace result_folder_detail {
 
 struct Open {
@@ -159,6 +170,7 @@ inline void rewrite(Open& f, std::string_view state) {
   const int fd = ::mkstemps(name.data(), 4);
   if (fd < 0) throw OutputError(fmt::format("cannot write {}: {}", target.string(), std::strerror(errno)));
   const std::string text = text_of(f, state);
+  (void)::fchmod(fd, file_mode_of_umask());  // if it fails, the list stays private
   const bool ok = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()) && ::fsync(fd) == 0;
   ::close(fd);
   if (!ok || std::rename(name.c_str(), target.c_str()) != 0) {
