@@ -86,12 +86,14 @@ static_assert(kDrives[static_cast<std::size_t>(DriveKind::chirp)].keyword == "ch
 // (--ramp-periods 1e-320 ended in a runaway overlap at step 0).
 inline constexpr double kMinRampPeriods = 0.25;
 
+// Why an envelope lasts at least kMinRampPeriods, for the refusals' messages.
+inline constexpr std::string_view kMinRampReason =
+    "a quarter period: the envelope's own plate speed A pi / (2 T) then stays at most the drive's peak speed A w";
+
 // `name` = an envelope of `periods` drive periods: >= kMinRampPeriods.
 inline void require_ramp_periods(std::string_view name, double periods) {
   if (!(periods >= kMinRampPeriods && std::isfinite(periods)))
-    parameter_fail(name, periods, "periods",
-                   "must be >= 0.25 drive periods (a quarter period: the envelope's own plate speed A pi / (2 T) "
-                   "then stays at most the drive's peak speed A w)");
+    parameter_fail(name, periods, "periods", fmt::format("must be >= {:g} drive periods ({})", kMinRampPeriods, kMinRampReason));
 }
 
 struct DriveSpec {

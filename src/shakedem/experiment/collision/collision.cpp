@@ -99,7 +99,7 @@ CollisionStep collision_step(const CollisionSpec& spec) {
   return st;
 }
 
-void check_collision_step(const CollisionSpec& spec, std::string_view speed_key) {
+CollisionStep check_collision_step(const CollisionSpec& spec, std::string_view speed_key) {
   const CollisionStep st = collision_step(spec);
   const std::string inputs = fmt::format(
       "{} = {:g} m/s, collision.radius_m = {:g} m, grains.young_pa = {:g} Pa, grains.density_kg_m3 = {:g} kg/m^3, "
@@ -112,7 +112,7 @@ void check_collision_step(const CollisionSpec& spec, std::string_view speed_key)
         "{}: give a contact time of {:.3g} s and a time step of {:.3g} s, not finite positive numbers (one of "
         "them is out of the range a double holds): bring it towards its usual scale",
         inputs, st.contact_time_s, st.dt_s));
-  if (st.steps <= kMaxCollisionSteps) return;
+  if (st.steps <= kMaxCollisionSteps) return st;
   if (spec.dt_s > 0.0)
     throw ParameterError(fmt::format("integrator.dt_s = {:g} s: needs {:.3g} steps for 50 contact times of {:.3g} s "
                                      "(from {}); at most {:g} allowed",
@@ -140,8 +140,7 @@ CollisionResult simulate_collision(const CollisionSpec& spec) {
   opt.gravity_m_s2 = 0.0;
   opt.typical_speed_m_s = spec.speed_m_s;
   const NormalLaw law = make_normal_law(spec.contact);
-  check_collision_step(spec);
-  const CollisionStep step = collision_step(spec);
+  const CollisionStep step = check_collision_step(spec);
   opt.dt_s = step.dt_s;
 
   Simulation<2> sim(opt, {spec.material});

@@ -56,8 +56,9 @@ CollisionStep collision_step(const CollisionSpec& spec);
 
 // The step and run length finite and within kMaxCollisionSteps, else a
 // ParameterError naming the collision's inputs (scenario keys) and the
-// numbers derived from them; the speed is named speed_key.
-void check_collision_step(const CollisionSpec& spec, std::string_view speed_key = "collision.speed_m_s");
+// numbers derived from them; the speed is named speed_key. Returns the step
+// it checked.
+CollisionStep check_collision_step(const CollisionSpec& spec, std::string_view speed_key = "collision.speed_m_s");
 
 // The most steps one collision may take (a ParameterError beyond).
 inline constexpr double kMaxCollisionSteps = 1e9;

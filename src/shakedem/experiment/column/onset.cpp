@@ -28,10 +28,10 @@ std::string_view keyword(Protocol p) {
 void require_ramp_seconds(const OnsetOptions& opt, double f_hz, std::string_view f_key) {
   if (!(opt.ramp_time_s * f_hz >= kMinRampPeriods))
     parameter_fail("onset.ramp_time_s", opt.ramp_time_s, "s",
-                   fmt::format("at {} = {:g} Hz is {:.3g} drive periods; must be >= 0.25 periods, {:g} s (a quarter "
-                               "period: the envelope's own plate speed A pi / (2 T) then stays at most the drive's "
-                               "peak speed A w), or 0 for ramp_periods",
-                               f_key, f_hz, opt.ramp_time_s * f_hz, kMinRampPeriods / f_hz));
+                   fmt::format("at {} = {:g} Hz is {:.3g} drive periods; must be >= {:g} periods, {:g} s ({}), or 0 "
+                               "for ramp_periods",
+                               f_key, f_hz, opt.ramp_time_s * f_hz, kMinRampPeriods, kMinRampPeriods / f_hz,
+                               kMinRampReason));
 }
 
 void OnsetOptions::validate() const {

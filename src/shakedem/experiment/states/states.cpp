@@ -18,8 +18,7 @@ void validate(const StatesOptions& o) {
   require_non_negative("--ramp-periods", o.ramp_periods, "drive periods");
   if (o.ramp_periods > 0.0 && o.ramp_periods < kMinRampPeriods)  // 0: an abrupt start, as asked
     parameter_fail("--ramp-periods", o.ramp_periods, "drive periods",
-                   "must be 0 (an abrupt start) or >= 0.25 (a quarter period: the envelope's own plate speed "
-                   "A pi / (2 T) then stays at most the drive's peak speed A w)");
+                   fmt::format("must be 0 (an abrupt start) or >= {:g} ({})", kMinRampPeriods, kMinRampReason));
   if (o.transient_periods < 0 || o.transient_periods > 100000)
     parameter_fail("--transient-periods", o.transient_periods, "drive periods", "must be an integer in [0, 100000]");
   if (o.observe_periods < 4 || o.observe_periods > 100000 || o.observe_periods % 4 != 0)
@@ -192,8 +191,8 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
       for (std::size_t k = 0; k < kMaxBins; ++k) profiles[bin][k] += now[k];
     }
     if (grid) {
-      const std::int64_t observed_period =
-          static_cast<std::int64_t>(std::floor((w * t + std::numbers::pi) / (2.0 * std::numbers::pi))) - k0;
+      const auto period_k = static_cast<std::int64_t>(std::floor((w * t + std::numbers::pi) / (2.0 * std::numbers::pi)));
+      const std::int64_t observed_period = period_k - k0;
       const auto block = static_cast<int>(std::clamp<std::int64_t>(observed_period, 0, o.observe_periods - 1) *
                                           flow_blocks / o.observe_periods);
       while (block_now < block) block_starts[static_cast<std::size_t>(++block_now)] = mean_sums;
@@ -213,7 +212,6 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
         ++ps.stress_samples;
       }
       // The first sample from phase 0 on of each observed period: the height profile.
-      const auto period_k = static_cast<std::int64_t>(std::floor((w * t + std::numbers::pi) / (2.0 * std::numbers::pi)));
       if (phase >= 0.0 && period_k != last_profile_period && period_k >= k0 && period_k - k0 < o.observe_periods) {
         last_profile_period = period_k;
         std::vector<double>& h = heights[static_cast<std::size_t>(period_k - k0)];
