@@ -11,6 +11,7 @@
 
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/base/escape.hpp"
+#include "shakedem/base/number_text.hpp"
 #include "shakedem/io/frames_csv.hpp"
 #include "shakedem/io/gnuplot.hpp"
 #include "shakedem/io/run_summary.hpp"
@@ -255,12 +256,12 @@ std::string onset_table_html(const std::vector<OnsetRow>& rows) {
       "<th>separation at t [s]</th><th>runs</th><th>note</th></tr>\n";
   for (const OnsetRow& row : rows) {
     const OnsetResult& r = row.result;
-    if (r.detached)
+    if (const OnsetText t = onset_text(r); r.detached)
       h += fmt::format(
-          "<tr><td>{}</td><td>{:g}</td><td>{}</td><td class=\"num\">{:.3f}</td><td class=\"num\">{:.3f}</td>"
-          "<td class=\"num\">{:.4f}</td><td class=\"num\">{:.4f}</td><td class=\"num\">{}</td><td>{}</td></tr>\n",
-          r.balls, r.amplitude_m * 1e3, keyword(r.protocol), r.critical_frequency_hz, r.critical_acceleration_m_s2,
-          r.gamma, r.at_onset.time_s, r.runs, html_escape(r.note));
+          "<tr><td>{}</td><td>{:g}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
+          "<td class=\"num\">{}</td><td class=\"num\">{:.4f}</td><td class=\"num\">{}</td><td>{}</td></tr>\n",
+          r.balls, r.amplitude_m * 1e3, keyword(r.protocol), t.frequency_hz, t.acceleration_m_s2, t.gamma,
+          r.at_onset.time_s, r.runs, html_escape(r.note));
     else
       h += fmt::format(
           "<tr><td>{}</td><td>{:g}</td><td>{}</td><td colspan=\"4\">no onset in range</td><td class=\"num\">{}</td>"
@@ -497,7 +498,7 @@ FolderReport draw_folder(const fs::path& dir, const std::optional<fs::path>& exp
     }
     std::string n_text, a_text, p_text;
     for (int n : ns) n_text += (n_text.empty() ? "" : ", ") + std::to_string(n);
-    for (double a : as) a_text += (a_text.empty() ? "" : ", ") + fmt::format("{:g}", a);
+    for (double a : as) a_text += (a_text.empty() ? "" : ", ") + shortest(a);
     for (const auto& p : ps) p_text += (p_text.empty() ? "" : ", ") + p;
     for (Param& p : params) {
       if (p.key == "grains.count") p.value = n_text, p.comment = "varied over the table: " + p.comment;

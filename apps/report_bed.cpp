@@ -8,12 +8,14 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/base/error.hpp"
+#include "shakedem/base/number_text.hpp"
 #include "shakedem/geometry/drive.hpp"
 #include "shakedem/io/plot.hpp"
 #include "shakedem/io/run_summary.hpp"
@@ -54,14 +56,45 @@ std::pair<double, double> onset_from_table(const fs::path& csv) {
   return {gamma_c, low};
 }
 
+// A fact of run.json as the page shows it: a result whose precision is known
+// to that precision (the onset's frequency and Gamma_c to the bisection's last
+// bracket; the restitution to its largest deviation from the theory, that
+// deviation to 2 significant digits; the wall time to 3, as runs of the same
+// input differ by more than a millisecond; a run's Gamma = A w^2 / g of its
+// inputs to 6, as the command prints it), any other number in its shortest
+// form that reads back to the same double, text as it is.
+std::string fact_text(const std::map<std::string, std::string>& facts, const std::string& key) {
+  const std::string& v = facts.at(key);
+  auto number = [&](const char* k) {
+    const auto it = facts.find(k);
+    try {
+      return it == facts.end() ? NAN : parse_double(it->second);
+    } catch (const std::exception&) {
+      return static_cast<double>(NAN);
+    }
+  };
+  const double x = number(key.c_str());
+  if (std::isnan(x)) return v;  // text, null
+  if (key == "wall_time_s") return fmt::format("{:.3g}", x);
+  const double f_c = number("critical_frequency_hz"), f_low = number("bracket_low_hz");
+  if (key == "critical_frequency_hz") return to_precision(x, f_c - f_low);
+  if (key == "gamma" && facts.count("bracket_low_hz")) return to_precision(x, x * (1.0 - (f_low / f_c) * (f_low / f_c)));
+  if (key == "gamma") return fmt::format("{:.6g}", x);  // A w^2 / g of the inputs, as the command prints it
+  if (key == "restitution_min" || key == "restitution_max")
+    return to_precision(x, number("max_restitution_deviation_from_theory"));
+  if (key == "max_restitution_deviation_from_theory") return fmt::format("{:.2g}", x);
+  return shortest_number_text(v);
+}
+
 }  // namespace
 
 void write_folder_index(const fs::path& dir, const std::string& title, const std::vector<Figure>& figures,
                         const std::string& tables) {
   std::string facts;
   if (fs::exists(dir / "run.json"))
-    for (const auto& [k, v] : parse_flat_json(read_text(dir / "run.json"), (dir / "run.json").string()))
-      facts += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", html_escape(k), html_escape(v));
+    for (const auto& map = parse_flat_json(read_text(dir / "run.json"), (dir / "run.json").string());
+         const auto& [k, v] : map)
+      facts += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", html_escape(k), html_escape(fact_text(map, k)));
   std::string figs;
   for (const Figure& f : figures)
     figs += fmt::format("<figure><img src=\"{0}.png\" alt=\"{1}\"><figcaption>{1} (<a href=\"{0}.svg\">SVG</a>)"

@@ -16,6 +16,7 @@
 #include "report.hpp"
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/base/error.hpp"
+#include "shakedem/base/number_text.hpp"
 #include "shakedem/base/parse.hpp"
 #include "shakedem/base/version.hpp"
 #include "shakedem/io/gnuplot.hpp"
@@ -163,7 +164,7 @@ std::string points_table_html(const StatesTable& t, bool bed) {
       return fmt::format("<td{}>{}</td>", left ? " class=\"l\"" : "", html_escape(text));
     };
     const std::string measure = r.cell("verdict_measure");
-    h += "<tr>" + td(r.cell("gamma")) + td(r.cell("grains")) + td(r.number("frequency_hz", 4)) +
+    h += "<tr>" + td(shortest_number_text(r.cell("gamma"))) + td(r.cell("grains")) + td(r.number("frequency_hz", 4)) +
          td(r.number("amplitude_m", 4, 1e3));
     if (bed) h += td(r.number("layers", 4));
     h += td(state_with_period(r.cell("state"), r.cell("period_drive_periods")), true);

@@ -1,9 +1,11 @@
 #include "shakedem/io/onset_table.hpp"
 #include "shakedem/base/parse.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
+#include "shakedem/base/number_text.hpp"
 #include "shakedem/io/json.hpp"
 #include "shakedem/io/record.hpp"
 
@@ -131,16 +133,25 @@ std::vector<OnsetRow> parse_onset_csv(const std::string& text, const std::string
   return parse_onset_rows(in, name);
 }
 
+OnsetText onset_text(const OnsetResult& r) {
+  const double f = r.critical_frequency_hz, lo = r.bracket_low_hz;
+  if (!(std::isfinite(lo) && lo < f))
+    return {fmt::format("{:.3f}", f), fmt::format("{:.3f}", r.critical_acceleration_m_s2), fmt::format("{:.4f}", r.gamma)};
+  const double shrink = 1.0 - (lo / f) * (lo / f);  // A w^2 and Gamma at lo, relative to f_c's
+  return {to_precision(f, f - lo), to_precision(r.critical_acceleration_m_s2, r.critical_acceleration_m_s2 * shrink),
+          to_precision(r.gamma, r.gamma * shrink)};
+}
+
 std::string onset_markdown_table(const std::vector<OnsetRow>& rows) {
   std::string out =
       "| N | A [mm] | protocol | f_c [Hz] | A w_c^2 [m/s^2] | Gamma_c | separation at t [s] | runs | note |\n"
       "|---|---|---|---|---|---|---|---|---|\n";
   for (const OnsetRow& row : rows) {
     const OnsetResult& r = row.result;
-    if (r.detached)
-      out += fmt::format("| {} | {:g} | {} | {:.3f} | {:.3f} | {:.4f} | {:.4f} | {} | {} |\n", r.balls,
-                         r.amplitude_m * 1e3, keyword(r.protocol), r.critical_frequency_hz,
-                         r.critical_acceleration_m_s2, r.gamma, r.at_onset.time_s, r.runs, r.note);
+    if (const OnsetText t = onset_text(r); r.detached)
+      out += fmt::format("| {} | {:g} | {} | {} | {} | {} | {:.4f} | {} | {} |\n", r.balls, r.amplitude_m * 1e3,
+                         keyword(r.protocol), t.frequency_hz, t.acceleration_m_s2, t.gamma, r.at_onset.time_s, r.runs,
+                         r.note);
     else
       out += fmt::format("| {} | {:g} | {} | none in range | | | | {} | {} |\n", r.balls, r.amplitude_m * 1e3,
                          keyword(r.protocol), r.runs, r.note);

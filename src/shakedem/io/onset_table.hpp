@@ -24,6 +24,15 @@ std::vector<OnsetRow> read_onset_csv(const std::filesystem::path& path);
 // The same from text (onset_csv's output); `name` names it in messages.
 std::vector<OnsetRow> parse_onset_csv(const std::string& text, const std::string& name);
 
+// A detached point's f_c [Hz], A w_c^2 [m/s^2] and Gamma_c [-] for people, to the
+// precision the search found them: to the leading digit of the last bracket
+// [bracket_low_hz, f_c] (and of the same bracket in A w^2 and Gamma); without a
+// bracket to 3, 3 and 4 decimals.
+struct OnsetText {
+  std::string frequency_hz, acceleration_m_s2, gamma;
+};
+OnsetText onset_text(const OnsetResult& r);
+
 // Markdown tables: critical frequency, acceleration and Gamma per N, amplitude and protocol.
 std::string onset_markdown_table(const std::vector<OnsetRow>& rows);
 
