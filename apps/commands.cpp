@@ -102,6 +102,14 @@ CLI::Option* add_force_flag(CLI::App& cmd, bool& force) {
                       "is dropped). Files shakedem did not write are never touched");
 }
 
+CLI::Option* add_style_option(CLI::App& cmd, std::string& style) {
+  return cmd
+      .add_option("--style", style,
+                  "the figures' style: screen (for a monitor, 1000-1200 px wide) or paper (one column of a journal: "
+                  "8.6 cm wide, PNG at 300 dpi, SVG 325 px, 8 pt fonts, thicker lines, no title)")
+      ->capture_default_str();
+}
+
 // The material as given by --young, --poisson, --density (messages name the options).
 void validate_material_options(const Material& m) {
   require_positive("--young", m.young_pa, "Pa");
@@ -243,6 +251,7 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
   o_collide_out_ = collide_->add_option(
       "--out", collide_out_, "also write DIR: scenario.toml, run.json, collision.csv, the figure, index.html");
   collide_->add_flag("--no-figures", collide_no_figures_, "with --out: do not draw the figure (gnuplot)");
+  add_style_option(*collide_, style_);
   add_force_flag(*collide_, force_);
   collide_opts_.add_to(*collide_);
 
@@ -256,6 +265,7 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
   onset_sc_.add_to(*onset_, true, true);
   onset_->add_flag("--json", onset_json_, "print one JSON object");
   onset_bed_.add_to(*onset_, true);
+  add_style_option(*onset_, style_);
   add_force_flag(*onset_, force_);
 
   run_ = app.add_subcommand("run", "one driven column as a time series (DIR/series.csv), the bed or the collision "
@@ -285,6 +295,7 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
                                          "period of frequency f)");
   run_bed_.add_to(*run_, false);
   run_->add_flag("--no-figures", run_no_figures_, "do not draw the figures (gnuplot)");
+  add_style_option(*run_, style_);
   add_force_flag(*run_, force_);
 
   sweep_ = app.add_subcommand("sweep", "onsets over column sizes x amplitudes x protocols, in parallel");
@@ -303,12 +314,14 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
       ->capture_default_str();
   sweep_->add_option("--out", sweep_out_, "output folder DIR (onset.csv, onset.json)")->required();
   sweep_->add_option("--jobs", sweep_jobs_, "worker threads (default: all cores)");
+  add_style_option(*sweep_, style_);
   add_force_flag(*sweep_, force_);
 
   states_ = app.add_subcommand("states", "past the onset: the state of a column or a bed (solid, bouncing with its "
                                          "period, aperiodic; a bed's gas, convection, Leidenfrost, undulations) over "
                                          "a grid of Gamma, beside the completely inelastic ball");
   states_args_.add_to(*states_);
+  add_style_option(*states_, style_);
 
   export_ = app.add_subcommand("export", "write a system for another engine (lammps: an input deck and data file)");
   export_->require_subcommand(1);
@@ -325,6 +338,7 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
                          "measured onsets to overlay (CSV: balls, frequency_hz, critical_acceleration_m_s2[, "
                          "uncertainty_m_s2]; docs/experiment-data.md)");
   reproduce_->add_flag("--no-figures", reproduce_no_figures_, "do not draw the figures (gnuplot)");
+  add_style_option(*reproduce_, style_);
   add_force_flag(*reproduce_, force_);
 
   plot_ = app.add_subcommand("plot", "redraw the figures and DIR/index.html from the tables in DIR (written by "
@@ -337,6 +351,7 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
                     "measured onsets to overlay (CSV: balls, frequency_hz, critical_acceleration_m_s2[, "
                     "uncertainty_m_s2]); copied to DIR/experiment.csv. Without it DIR/experiment.csv is used if "
                     "present");
+  add_style_option(*plot_, style_);
 
   scenario_ = app.add_subcommand("scenario", "print an experiment's built-in default scenario as TOML");
   scenario_->add_option("experiment", scenario_kind_, "column (the paper's Table 1, the default), bed or collision")
@@ -344,6 +359,7 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
 }
 
 int Commands::run() {
+  set_figure_style(figure_style_from("--style", style_));  // a bad value before anything is written
   // Under mpirun only sweep, reproduce and states share their points among the ranks;
   // any other command runs on rank 0 alone.
   if (cluster().size > 1 && !*sweep_ && !*reproduce_ && !*states_) {

@@ -295,9 +295,12 @@ class Commands {
   CLI::Option *o_run_out_ = nullptr, *o_run_checkpoint_ = nullptr, *o_run_resume_ = nullptr;
   std::string reproduce_experiment_, plot_dir_, plot_experiment_;
   bool force_ = false;  // --force of run, collide, onset, sweep, reproduce (add_force_flag)
+  std::string style_ = "screen";  // --style of every command that draws (add_style_option)
 };
 
 // --force: what it allows, in every command that writes a result folder.
 CLI::Option* add_force_flag(CLI::App& cmd, bool& force);
+// --style screen|paper: the figures' style (plots/style.gp), in every command that draws.
+CLI::Option* add_style_option(CLI::App& cmd, std::string& style);
 
 }  // namespace shakedem::cli

@@ -329,7 +329,7 @@ int Commands::collide() {
 int Commands::run_collision() {
   for (const CLI::Option* o : run_->get_options())
     if (o->count() > 0 && o->get_name() != "scenario" && o->get_name() != "--out" && o->get_name() != "--no-figures" &&
-        o != o_run_checkpoint_)
+        o->get_name() != "--style" && o != o_run_checkpoint_)
       throw ParameterError(
           fmt::format("{}: not an option of a collision run ({} holds a collision; its speeds and "
                       "grains are its [collision] keys, and `shakedem collide {} --speed V --out "

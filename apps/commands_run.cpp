@@ -207,12 +207,12 @@ int Commands::resume_run() {
   // Only what leaves the bits alone may be given again.
   for (const CLI::Option* o : run_->get_options()) {
     if (o->count() == 0 || o == o_run_resume_ || o == run_sc_.o_duration || o == o_run_checkpoint_ ||
-        o == run_bed_.o_threads || o->get_name() == "--no-figures" || o->get_name() == "--cache-dir")
+        o == run_bed_.o_threads || o->get_name() == "--no-figures" || o->get_name() == "--cache-dir" || o->get_name() == "--style")
       continue;
     if (o == o_run_out_ && std::filesystem::path(run_out_) == dir) continue;
     throw ParameterError(
         fmt::format("{}: not with --resume (the run continues with the settings in {}; allowed: --duration, "
-                    "--checkpoint-interval, --threads, --cache-dir, --no-figures)",
+                    "--checkpoint-interval, --threads, --cache-dir, --no-figures, --style)",
                     o->get_name().empty() ? "the scenario file" : o->get_name(), file.string()));
   }
   if (!std::filesystem::is_regular_file(file))

@@ -468,8 +468,12 @@ FolderReport draw_folder(const fs::path& dir, const std::optional<fs::path>& exp
                ? "<p>No point of the table has an onset inside the search range: there is nothing to draw.</p>\n"
                : "<p>The figures were not drawn (run <code>shakedem plot DIR</code> with gnuplot installed).</p>\n";
     for (const Figure& f : onset_figures) h += figure_html(f, "", ++number, script_of(f.name), data_of(f.name));
-    h += "<p>Colour and filling tell the column size (N = 2 filled, N = 20 open), marker and dash the protocol; "
-         "the dashed grey line is the quasi-static threshold &Gamma; = 1 (A&omega;<sup>2</sup> = g).</p>\n";
+    h += "<p>Colour and filling tell the column size (the first filled, the next open), marker and dash the "
+         "protocol (ramp circle, paper square, chirp cross, wiggle diamond); the bars span the bisection's last "
+         "bracket, in which the onset lies (the point is its upper end, the lowest frequency seen to separate); the "
+         "dashed grey line, drawn behind the points, is the quasi-static threshold &Gamma; = 1 "
+         "(A&omega;<sup>2</sup> = g). The table gives f<sub>c</sub>, A&omega;<sub>c</sub><sup>2</sup> and "
+         "&Gamma;<sub>c</sub> to the leading digit of that bracket.</p>\n";
     h += "<h3>Reading</h3>\n" + bullets(onset_reading(rows, g, experiment ? &*experiment : nullptr));
     h += "<h3>The table</h3>\n" + onset_table_html(rows);
   }

@@ -15,6 +15,7 @@ TITLE = (ARGC >= 4) ? sprintf("bed of N = %d grains, A = %g mm, f = %g Hz (Γ = 
                               N, (ARG2 + 0.0) * 1e3, ARG3 + 0.0, ARG4 + 0.0) : ""
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
 prefix = exists("tmp_prefix") ? tmp_prefix : ""
+load "plots/style.gp"
 
 set encoding utf8
 set datafile separator comma
@@ -22,60 +23,52 @@ set datafile columnheaders
 
 mid(a, b) = 0.5 * (a + b)
 
-set grid lt 1 lw 0.5 lc rgb "#d4d4d4"
-set border lw 1.2
-set key inside left top box opaque samplen 3
-set lmargin 14
-set rmargin 4
+set grid back lt 1 lw 0.5 lc rgb "#dedede"
+set border lw 1.2 front
 
 do for [fmt in "png svg"] {
-  if (fmt eq "png") {
-    if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) {
-      set terminal pngcairo size 1100,1100 enhanced font "Sans,12" linewidth 1.5
-    } else {
-      set terminal png size 1100,1100 enhanced font "Sans,12"
-    }
-  } else {
-    set terminal svg size 1100,1100 enhanced font "Sans,12" linewidth 1.5 background "white"
-  }
+  # The paper's column: taller, one panel above the other, each named by its axis.
+  eval term(fmt, 1100, PAPER ? 1650 : 1100)
   set output prefix . "bed_periods." . fmt . suffix
-  set multiplot layout 4,1 title TITLE
+  # Four plot areas of one height (the bottom one's tic labels and axis label in the margin).
+  if (PAPER) {
+    set multiplot layout 4,1 margins 0.2, 0.97, 0.075, 0.99 spacing 0, 0.025
+  } else {
+    set multiplot layout 4,1 title TITLE margins 0.1, 0.97, 0.07, 0.91 spacing 0, 0.07
+  }
 
   unset xlabel
   set format x ""
-  set title "expansion: centre-of-mass height above the settled bed"
+  set title fig_title("expansion: centre-of-mass height above the settled bed")
   set ylabel "z_{cm} - z_{cm,settled} [mm]"
-  plot 'bed.csv' using (mid(column("t_start_s"), column("t_end_s"))):(column("expansion_m") * 1e3) \
-         with linespoints pt 7 ps 0.6 lc rgb "#1f5fa8" lw 1.5 title "expansion", \
-       0 with lines lc rgb "black" lw 1 notitle
+  plot 0 with lines lc rgb "#8c8c8c" lw 1 notitle, \
+       'bed.csv' using (mid(column("t_start_s"), column("t_end_s"))):(column("expansion_m") * 1e3) \
+         with linespoints pt 7 ps 0.6 lc rgb "#1f5fa8" lw 1.5 notitle
 
-  set key inside right bottom box opaque samplen 3
-  set title "surface fluidization: the top layer airborne"
-  set ylabel "fraction of the period [-]"
+  set title fig_title("surface fluidization: the top layer airborne")
+  set key inside right center Left reverse nobox samplen 2 spacing KEY_SPACING
+  set ylabel "airborne fraction [-]"
   set yrange [-0.02:1.02]
-  plot 'bed.csv' using (mid(column("t_start_s"), column("t_end_s"))):"airborne_fraction" \
-         with linespoints pt 7 ps 0.6 lc rgb "#c8322b" lw 1.5 title "airborne fraction", \
-       '' using "t_end_s":"envelope" \
-         with lines dt 2 lc rgb "#777777" lw 1.5 title "drive envelope at the period's end (0 to 1)"
+  plot 'bed.csv' using "t_end_s":"envelope" \
+         with lines dt 2 lc rgb "#8c8c8c" lw 1.5 title "drive envelope", \
+       '' using (mid(column("t_start_s"), column("t_end_s"))):"airborne_fraction" \
+         with linespoints pt 7 ps 0.6 lc rgb "#c8322b" lw 1.5 title "top layer"
   set autoscale y
 
-  set key inside left top box opaque samplen 3
-  set title "granular temperature (mean over the period)"
+  set title fig_title("granular temperature (mean over the period)")
   set ylabel "T_g [m^2/s^2]"
   set format y "%.2g"
   plot 'bed.csv' using (mid(column("t_start_s"), column("t_end_s"))):"granular_temperature_m2_s2" \
-         with linespoints pt 7 ps 0.6 lc rgb "#2e8b57" lw 1.5 title "granular temperature"
+         with linespoints pt 7 ps 0.6 lc rgb "#2e8b57" lw 1.5 notitle
   set format y "% g"
 
-  set key inside right top box opaque samplen 3
-  set title "contacts (grain-grain and grain-wall) per grain"
+  set title fig_title("contacts (grain-grain and grain-wall) per grain")
   set ylabel "contacts / N [-]"
-  set xlabel "time t [s] (one point per drive period, at its middle)"
+  set xlabel PAPER ? "time t [s]" : "time t [s] (one point per drive period, at its middle)"
   set format x "% g"
   plot 'bed.csv' using (mid(column("t_start_s"), column("t_end_s"))):(column("contacts_mean") / N) \
-         with linespoints pt 7 ps 0.6 lc rgb "#7b3294" lw 1.5 title "contacts per grain"
+         with linespoints pt 7 ps 0.6 lc rgb "#7b3294" lw 1.5 notitle
 
   unset multiplot
   set output
-  set key inside left top box opaque samplen 3
 }

@@ -22,45 +22,42 @@ TITLE = sprintf("onset of surface fluidization: bed of N = %d %s, A = %g mm", \
                 N, DIM == 3 ? "spheres" : "discs", AMP * 1e3)
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
 prefix = exists("tmp_prefix") ? tmp_prefix : ""
+load "plots/style.gp"
 
 set encoding utf8
 set datafile separator comma
 set datafile columnheaders
 
-set grid lt 1 lw 0.5 lc rgb "#d4d4d4"
-set border lw 1.2
-set key inside left top box opaque samplen 3
+set grid back lt 1 lw 0.5 lc rgb "#dedede"
+set border lw 1.2 front
+# The runs at rest lie along the bottom, the fluidized ones at the right: the
+# upper left is free for the key.
+set key inside left top Left reverse nobox samplen 2 spacing KEY_SPACING
 set xlabel "Γ = A ω² / g [-]"
-set ylabel "largest airborne fraction of a period, top layer [-]"
+set ylabel "airborne fraction, top layer [-]"
+set autoscale xfix
+set offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05
 set yrange [-0.02:*]
 
 do for [fmt in "png svg"] {
-  if (fmt eq "png") {
-    if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) {
-      set terminal pngcairo size 1100,700 enhanced font "Sans,12" linewidth 1.5
-    } else {
-      set terminal png size 1100,700 enhanced font "Sans,12"
-    }
-  } else {
-    set terminal svg size 1100,700 enhanced font "Sans,12" linewidth 1.5 background "white"
-  }
+  eval term(fmt, 1100, 700)
   set output prefix . "bed_onset." . fmt . suffix
-  set title TITLE
+  set title fig_title(TITLE)
   unset arrow
   unset label
   if (GC == GC) {
-    set arrow 1 from GC, graph 0 to GC, graph 1 nohead lc rgb "#c8322b" dt 2 lw 1.5
-    set label 1 sprintf(" Γ_c = %.4g", GC) at GC, graph 0.62 left tc rgb "#c8322b"
+    set arrow 1 from GC, graph 0 to GC, graph 1 nohead back lc rgb "#c8322b" dt 2 lw 1.5
+    set label 1 sprintf("Γ_c = %.4g ", GC) at GC, graph 0.5 right tc rgb "#c8322b"
   }
   if (GLOW == GLOW) {
-    set arrow 2 from GLOW, graph 0 to GLOW, graph 1 nohead lc rgb "#1f5fa8" dt 3 lw 1.2
+    set arrow 2 from GLOW, graph 0 to GLOW, graph 1 nohead back lc rgb "#1f5fa8" dt 3 lw 1.2
   }
   plot 'rigid_bed.csv' using "gamma":"flight_fraction" with lines lc rgb "#444444" lw 1.5 \
-         title "rigid, completely inelastic body on the same drive", \
+         title "rigid inelastic body", \
        THR with lines dt 2 lc rgb "#777777" lw 1.2 title sprintf("threshold %g", THR), \
        'bed_onset.csv' using "gamma":(column("fluidized") > 0 ? column("max_airborne_fraction") : NaN) \
-         with points pt 7 ps 1.3 lc rgb "#c8322b" title "run: fluidized", \
+         with points pt 7 ps 1.3 lc rgb "#c8322b" title "fluidized", \
        '' using "gamma":(column("fluidized") > 0 ? NaN : column("max_airborne_fraction")) \
-         with points pt 6 ps 1.3 lc rgb "#1f5fa8" title "run: at rest"
+         with points pt 6 ps 1.3 lc rgb "#1f5fa8" title "at rest"
   set output
 }

@@ -8,7 +8,8 @@
 #       one), ARG4 clamped or unclamped: for the title
 # ARG5  1: draw the theory curve of collision_theory.csv; 0: the law has no theory
 # Writes collision_restitution.{png,svg}: the simulated restitution at each
-# impact speed (points) and the theory's (line), speed on a log axis.
+# impact speed (points) and the theory's (line: viscoelastic Hertz, Schwager
+# and Pöschel 1998), speed on a log axis.
 
 LAW = (ARGC >= 1) ? ARG1 : ""
 RAD = (ARGC >= 2 && ARG2 ne "") ? ARG2 + 0.0 : NaN
@@ -19,34 +20,30 @@ TITLE = sprintf("head-on collision of two grains, R = %g mm, %s (%s)%s", RAD * 1
                 AD == AD ? sprintf(", A_d = %g s", AD) : "")
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
 prefix = exists("tmp_prefix") ? tmp_prefix : ""
+load "plots/style.gp"
 
 set encoding utf8
 set datafile separator comma
 set datafile columnheaders
 
-set grid lt 1 lw 0.5 lc rgb "#d4d4d4"
-set border lw 1.2
-set key inside right top box opaque samplen 3
+set grid back lt 1 lw 0.5 lc rgb "#dedede"
+set border lw 1.2 front
+# The restitution falls with the speed: the lower left corner is free.
+set key inside left bottom Left reverse nobox samplen 2 spacing KEY_SPACING
 set logscale x
+set autoscale fix
+set offsets graph 0.03, graph 0.03, graph 0.06, graph 0.06
 set format x "%g"
 set xlabel "impact speed v [m/s]"
 set ylabel "coefficient of restitution ε [-]"
 
 do for [fmt in "png svg"] {
-  if (fmt eq "png") {
-    if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) {
-      set terminal pngcairo size 1100,700 enhanced font "Sans,12" linewidth 1.5
-    } else {
-      set terminal png size 1100,700 enhanced font "Sans,12"
-    }
-  } else {
-    set terminal svg size 1100,700 enhanced font "Sans,12" linewidth 1.5 background "white"
-  }
+  eval term(fmt, 1100, 700)
   set output prefix . "collision_restitution." . fmt . suffix
-  set title TITLE noenhanced
+  set title fig_title(TITLE) noenhanced
   if (THEORY) {
     plot 'collision_theory.csv' using "speed_m_s":"restitution_theory" with lines lc rgb "#444444" lw 1.5 \
-           title "theory (viscoelastic Hertz, Schwager and Pöschel 1998)", \
+           title "viscoelastic theory", \
          'collision.csv' using "speed_m_s":"restitution" with points pt 7 ps 1.3 lc rgb "#c8322b" \
            title "simulated"
   } else {

@@ -22,6 +22,7 @@ YLABEL = YCOL eq "frequency_hz" ? "drive frequency f [Hz]" : \
          YCOL eq "amplitude_m" ? "plate amplitude A [m]" : "depth F = N d^{D-1} / S [layers]"
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
 prefix = exists("tmp_prefix") ? tmp_prefix : ""
+load "plots/style.gp"
 
 set encoding utf8
 set datafile separator comma
@@ -42,6 +43,16 @@ colour(i) = BC[(i - 1) % 6 + 1]
 # The i-th label (from 1) of NAMES.
 name_at(s, i) = (i <= 1) ? (strstrt(s, SEP) > 0 ? s[1:strstrt(s, SEP) - 1] : s) : name_at(s[strstrt(s, SEP) + 1:], i - 1)
 boundary_name(i) = name_at(NAMES, i)
+
+# The states found (the key names only these), counted before any range is set.
+STATES = "solid bouncing aperiodic undulations leidenfrost convection gas"
+array NST[7]
+do for [i = 1:7] {
+  stats 'states.csv' using (strcol("state") eq word(STATES, i) ? 1 : 0) nooutput
+  NST[i] = STATS_sum
+}
+state_title(i) = NST[i] > 0 ? word(STATES, i) : ""
+NFOUND = sum [i = 1:7] (NST[i] > 0 ? 1 : 0)
 
 # The axes fit the grid: Gamma over the points and every published line, the vertical
 # axis over the points (and the depths a threshold was measured at), with a margin
@@ -69,15 +80,21 @@ set xrange [XLO - XPAD : XHI + XPAD]
 PAD = (YHI > YLO) ? 0.1 * (YHI - YLO) : (YLO != 0 ? 0.1 * abs(YLO) : 1)
 set yrange [YLO - PAD : YHI + PAD]
 
-set grid lt 1 lw 0.5 lc rgb "#d4d4d4"
-set border lw 1.2
-set key at screen 0.5, screen 0.01 center bottom horizontal box opaque samplen 3 spacing 1.1 width -6 maxcols 2
-if (NB > 0) { set key title "points: the states computed; lines: the published thresholds, with their sources" }
-set bmargin 11
+set grid back lt 1 lw 0.5 lc rgb "#dedede"
+set border lw 1.2 front
+# The key under the plot: the published lines first (drawn first, behind the
+# points), then the states found; two columns on a screen, one in a paper's column.
+KEYROWS = PAPER ? NB + NFOUND : int((NB + NFOUND + 1) / 2)
+if (PAPER) {
+  set key at screen 0.02, screen 0.01 left bottom vertical Left reverse nobox samplen 2 spacing KEY_SPACING maxcols 1
+} else {
+  set key at screen 0.5, screen 0.01 center bottom horizontal box opaque samplen 3 spacing 1.1 width -6 maxcols 2
+  if (NB > 0) { set key title "lines: the published thresholds, with their sources; points: the states computed" }
+}
+set bmargin KEYROWS * KEY_SPACING + (PAPER ? 3.5 : 5.5)
 set xlabel "Γ = A ω² / g [-]"
 set ylabel YLABEL
 
-STATES = "solid bouncing aperiodic undulations leidenfrost convection gas"
 array PT[7] = [4, 7, 6, 9, 5, 11, 1]
 array LC[7] = ["#777777", "#2e86ab", "#d1495b", "#edae49", "#66a182", "#8d6a9f", "#111111"]
 lo(c) = (strcol("layers_min") eq "") ? YLO - PAD : column("layers_min")
@@ -87,34 +104,29 @@ span_lo(c) = YCOL eq "layers" ? lo(c) : YLO - PAD
 span_hi(c) = YCOL eq "layers" ? hi(c) : YHI + PAD
 
 do for [fmt in "png svg"] {
-  if (fmt eq "png") {
-    if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) {
-      set terminal pngcairo size 1200,760 enhanced font "Sans,12" linewidth 1.5
-    } else {
-      set terminal png size 1200,760 enhanced font "Sans,12"
-    }
-  } else {
-    set terminal svg size 1200,760 enhanced font "Sans,12" linewidth 1.5 background "white"
-  }
+  eval term(fmt, 1200, PAPER ? 1000 + 60 * KEYROWS : 760)
+  KEYFONT = font_spec(fmt, PAPER ? 0.8 : 1)
+  LABELFONT = font_spec(fmt, 0.75)
+  set key font KEYFONT
   set output prefix . "states_diagram." . fmt . suffix
-  set title "state diagram: " . WHAT . " (bouncing labelled with its period n)"
+  set title fig_title("state diagram: " . WHAT . " (bouncing labelled with its period n)")
   # Every point carries a label, empty but for the bouncing ones: gnuplot 5.4 crashes
   # (SIGSEGV) on a labels plot without one valid point (a grid of one aperiodic point).
   if (NB > 0) {
-    plot for [i = 1:words(STATES)] 'states.csv' \
-           using "gamma":(strcol("state") eq word(STATES, i) ? column(YCOL) : NaN) \
-           with points pt PT[i] ps 1.6 lc rgb LC[i] title word(STATES, i), \
-         'states.csv' using "gamma":(column(YCOL)):(strcol("state") eq "bouncing" ? strcol("period_drive_periods") : "") \
-           with labels offset 0,1.1 font ",9" notitle, \
-         for [i = 1:NB] 'published_boundaries.csv' every ::(i - 1)::(i - 1) \
+    plot for [i = 1:NB] 'published_boundaries.csv' every ::(i - 1)::(i - 1) \
            using "gamma":(span_lo(0)):(0):(span_hi(0) - span_lo(0)) \
-           with vectors nohead dashtype DASH(i) lw 2.2 lc rgb colour(i) title boundary_name(i)
+           with vectors nohead dashtype DASH(i) lw 2.2 lc rgb colour(i) title boundary_name(i), \
+         for [i = 1:words(STATES)] 'states.csv' \
+           using "gamma":(strcol("state") eq word(STATES, i) ? column(YCOL) : NaN) \
+           with points pt PT[i] ps 1.6 lc rgb LC[i] title state_title(i), \
+         'states.csv' using "gamma":(column(YCOL)):(strcol("state") eq "bouncing" ? strcol("period_drive_periods") : "") \
+           with labels offset 0,1.1 font LABELFONT notitle
   } else {
     plot for [i = 1:words(STATES)] 'states.csv' \
            using "gamma":(strcol("state") eq word(STATES, i) ? column(YCOL) : NaN) \
-           with points pt PT[i] ps 1.6 lc rgb LC[i] title word(STATES, i), \
+           with points pt PT[i] ps 1.6 lc rgb LC[i] title state_title(i), \
          'states.csv' using "gamma":(column(YCOL)):(strcol("state") eq "bouncing" ? strcol("period_drive_periods") : "") \
-           with labels offset 0,1.1 font ",9" notitle
+           with labels offset 0,1.1 font LABELFONT notitle
   }
   set output
 }

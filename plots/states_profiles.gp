@@ -15,6 +15,7 @@ FIXED = (ARGC >= 2) ? ARG2 : ""
 PANELS = words(NS)
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
 prefix = exists("tmp_prefix") ? tmp_prefix : ""
+load "plots/style.gp"
 
 set encoding utf8
 set datafile separator comma
@@ -30,15 +31,7 @@ set cblabel "Γ [-]"
 
 do for [fmt in "png svg"] {
   W = 420 * PANELS + 200
-  if (fmt eq "png") {
-    if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) {
-      set terminal pngcairo size W,700 enhanced font "Sans,12" linewidth 1.5
-    } else {
-      set terminal png size W,700 enhanced font "Sans,12"
-    }
-  } else {
-    set terminal svg size W,700 enhanced font "Sans,12" linewidth 1.5 background "white"
-  }
+  eval term(fmt, W, 700)
   set output prefix . "states_profiles." . fmt . suffix
   set multiplot layout 1, PANELS title "packing fraction against height, time-averaged, " . FIXED
   do for [i = 1:PANELS] {

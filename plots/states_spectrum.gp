@@ -15,36 +15,30 @@ NS = (ARGC >= 1 && ARG1 ne "") ? ARG1 : "0"
 WHAT = (ARGC >= 2) ? ARG2 : ""
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
 prefix = exists("tmp_prefix") ? tmp_prefix : ""
+load "plots/style.gp"
 array COLOURS[6] = ["#d1495b", "#2e86ab", "#66a182", "#edae49", "#8d6a9f", "#444444"]
 
 set encoding utf8
 set datafile separator comma
 set datafile columnheaders
 
-set grid lt 1 lw 0.5 lc rgb "#d4d4d4"
-set border lw 1.2
-set key outside top center horizontal box opaque samplen 2 maxrows 2
+set grid back lt 1 lw 0.5 lc rgb "#dedede"
+set border lw 1.2 front
+set key outside top center horizontal Left reverse nobox samplen 1 spacing KEY_SPACING maxrows 2
+set offsets graph 0.03, graph 0.03, 0, 0
 set xlabel "Γ = A ω² / g [-]"
-set ylabel "centre of mass: |c(f/n)| / |c(f)| [-]"
+set ylabel PAPER ? "|c(f/n)| / |c(f)| [-]" : "centre of mass: |c(f/n)| / |c(f)| [-]"
 set logscale y
-set y2label "inelastic ball: period of its take-off [drive periods]"
+set y2label PAPER ? "ball's take-off period [periods]" : "inelastic ball: period of its take-off [drive periods]"
 set y2range [0:9]
 set y2tics 1
 set ytics nomirror
 ratio(a, b) = (column(b) > 0 && column(a) > 0) ? column(a) / column(b) : NaN
 
 do for [fmt in "png svg"] {
-  if (fmt eq "png") {
-    if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) {
-      set terminal pngcairo size 1100,700 enhanced font "Sans,12" linewidth 1.5
-    } else {
-      set terminal png size 1100,700 enhanced font "Sans,12"
-    }
-  } else {
-    set terminal svg size 1100,700 enhanced font "Sans,12" linewidth 1.5 background "white"
-  }
+  eval term(fmt, 1100, 700)
   set output prefix . "states_spectrum." . fmt . suffix
-  set title "response at the subharmonics: " . WHAT
+  set title fig_title("response at the subharmonics: " . WHAT)
   plot for [i = 1:words(NS)] 'states.csv' \
          using "gamma":(column("grains") == word(NS, i) + 0 ? ratio("com_amplitude_f2_m", "com_amplitude_f_m") : NaN) \
          with points pt 7 ps 1.0 lc rgb COLOURS[(i - 1) % 6 + 1] title sprintf("f/2, N = %s", word(NS, i)), \

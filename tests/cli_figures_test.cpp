@@ -142,9 +142,9 @@ TEST(CliFigures, PlotRedrawsTheOnsetFiguresAndOverlaysMeasuredPoints) {
   expect_figures(out, {"onset_acceleration", "onset_gamma"});
   EXPECT_TRUE(fs::exists(out / "experiment.csv"));
   const std::string svg = figure_test::slurp(out / "onset_gamma.svg");
-  EXPECT_NE(svg.find("measured, N = 2"), std::string::npos);
-  EXPECT_NE(svg.find("N = 1, ramp"), std::string::npos);
-  EXPECT_NE(svg.find("N = 2, paper"), std::string::npos);
+  // The key names each size, protocol and the measured points once.
+  for (const char* title : {"measured", "N = 1", "N = 2", "ramp", "paper"})
+    EXPECT_NE(svg.find(std::string("<title>") + title + "</title>"), std::string::npos) << title;
   std::string html = figure_test::slurp(out / "index.html");
   EXPECT_NE(html.find("Measured points (2 points for N = 2"), std::string::npos);
   EXPECT_NE(html.find("below Gamma = 1"), std::string::npos);
@@ -156,7 +156,7 @@ TEST(CliFigures, PlotRedrawsTheOnsetFiguresAndOverlaysMeasuredPoints) {
   fs::remove(out / "onset_gamma.svg");
   r = cli_test::run({"plot", out.string()}, dir.path());
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(figure_test::slurp(out / "onset_gamma.svg").find("measured, N = 2"), std::string::npos);
+  EXPECT_NE(figure_test::slurp(out / "onset_gamma.svg").find("<title>measured</title>"), std::string::npos);
 
   // A bad file: exit 2, one line naming file, line and column; nothing redrawn.
   cli_test::write_file(dir / "bad.csv", "balls,frequency_hz,critical_acceleration_m_s2\n2,9,9.2\n2,x,9\n");

@@ -205,12 +205,30 @@ double gnuplot_timeout_s() {
   return t;
 }
 
+namespace {
+std::atomic<FigureStyle> current_style{FigureStyle::screen};
+}  // namespace
+
+FigureStyle figure_style_from(const std::string& option, const std::string& value) {
+  if (value == "screen") return FigureStyle::screen;
+  if (value == "paper") return FigureStyle::paper;
+  throw ParameterError(fmt::format("{} = \"{}\": not a figure style; allowed: screen (the default: 1000-1200 px wide), "
+                                   "paper (one column, 8.6 cm wide: PNG 1016 px at 300 dpi, SVG 325 px; 8 pt fonts)",
+                                   option, escaped(value)));
+}
+
+const char* keyword(FigureStyle style) { return style == FigureStyle::paper ? "paper" : "screen"; }
+
+void set_figure_style(FigureStyle style) { current_style.store(style); }
+
+FigureStyle figure_style() { return current_style.load(); }
+
 void run_gnuplot(const std::filesystem::path& workdir, const std::string& prelude, const std::filesystem::path& script,
                  const std::vector<std::string>& args) {
   const std::string program = resolve_program(gnuplot_program());
   if (program.empty()) throw ToolError(missing_message());
-  std::vector<std::string> argv{program};
-  if (!prelude.empty()) argv.push_back("-e"), argv.push_back(prelude);
+  std::vector<std::string> argv{program, "-e", fmt::format("style='{}'", keyword(figure_style()))};
+  if (!prelude.empty()) argv.back().append(";").append(prelude);
   argv.push_back("-c");
   argv.push_back(script.string());
   argv.insert(argv.end(), args.begin(), args.end());

@@ -37,7 +37,19 @@ void set_gnuplot_interrupt(const std::atomic<bool>* flag);
 // The longest a gnuplot run may take [s].
 double gnuplot_timeout_s();
 
-// Runs `gnuplot [-e PRELUDE] -c SCRIPT ARGS...` in `workdir`. Throws ToolError
+// The figures' style, shared by every script through plots/style.gp: screen
+// (the default: the script's size in pixels) or paper (one column of a
+// journal, 8.6 cm wide, 8 pt fonts, thicker lines).
+enum class FigureStyle { screen, paper };
+// "screen" or "paper"; anything else a ParameterError naming `option`, the value and the allowed ones.
+FigureStyle figure_style_from(const std::string& option, const std::string& value);
+const char* keyword(FigureStyle style);
+// The style of the figures drawn from now on (the commands' --style); run_gnuplot
+// passes it to every script as the variable `style`.
+void set_figure_style(FigureStyle style);
+FigureStyle figure_style();
+
+// Runs `gnuplot -e "style='STYLE'[;PRELUDE]" -c SCRIPT ARGS...` in `workdir`. Throws ToolError
 // with gnuplot's messages if it cannot start or exits with an error.
 void run_gnuplot(const std::filesystem::path& workdir, const std::string& prelude, const std::filesystem::path& script,
                  const std::vector<std::string>& args);

@@ -31,7 +31,7 @@ bool complete_figure(const std::filesystem::path& file) {
   return end != std::string::npos && text.find_first_not_of(" \t\r\n", end + 6) == std::string::npos;
 }
 
-// Copies the script to DIR/plots/, runs it in DIR with its outputs going to
+// Copies the script and plots/style.gp to DIR/plots/, runs it in DIR with its outputs going to
 // a private folder DIR/.figures.XXXXXX/ (mkdtemp: new, this user's alone, so
 // nothing planted there is written through), and renames each NAME.{png,svg}
 // into DIR once gnuplot has written them all; the private folder is removed.
@@ -40,6 +40,7 @@ void draw(const std::filesystem::path& dir, const std::string& script, const std
   namespace fs = std::filesystem;
   make_subfolder(dir, "plots", "--out");
   write_file_atomically(dir / "plots" / script, plot_script(script));
+  write_file_atomically(dir / "plots" / "style.gp", plot_script("style.gp"));  // the style every script loads
   const PrivateFolder tmp(dir, ".figures");
   run_gnuplot(dir, fmt::format("tmp_prefix='{}/'", tmp.name()), fs::path("plots") / script, args);
   for (const std::string& name : outputs)
@@ -151,7 +152,8 @@ std::vector<Figure> draw_collision_figures(const std::filesystem::path& dir, con
         c.clamp_attractive ? "clamped" : "unclamped", theory ? "1" : "0"},
        {"collision_restitution"});
   return {{"collision_restitution",
-           theory ? "Restitution ε vs impact speed v: the simulated collisions and the viscoelastic theory"
+           theory ? "Restitution ε vs impact speed v: the simulated collisions and the viscoelastic theory "
+                   "(Schwager and Pöschel 1998)"
                   : "Restitution ε vs impact speed v: the simulated collisions"}};
 }
 
