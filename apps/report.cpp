@@ -125,7 +125,7 @@ std::vector<std::string> onset_reading(const std::vector<OnsetRow>& rows, double
     std::string ns;
     for (int n : sizes) ns += (ns.empty() ? "" : ", ") + std::to_string(n);
     out.push_back(fmt::format(
-        "Measured points ({} points for N = {}, from {}) are overlaid as crosses (Gamma = a / g with g = {:g} m/s^2). "
+        "Measured points ({} points for N = {}, from {}) are overlaid as stars (Gamma = a / g with g = {:g} m/s^2). "
         "{}",
         experiment->points.size(), ns, fs::path(experiment->source).filename().string(), g,
         cmp.empty() ? "None of them lies inside the frequency range of a simulated series of the same N, so no "

@@ -33,7 +33,7 @@ do for [fmt in "png svg"] {
   W = 420 * PANELS + 200
   eval term(fmt, W, 700)
   set output prefix . "states_profiles." . fmt . suffix
-  set multiplot layout 1, PANELS title "packing fraction against height, time-averaged, " . FIXED
+  set multiplot layout 1, PANELS title fig_title("packing fraction against height, time-averaged, " . FIXED)
   do for [i = 1:PANELS] {
     set title sprintf("N = %s", word(NS, i))
     # Up to a little above the highest bin of packing over 0.005 (a gas's sparse top left out).
