@@ -11,6 +11,7 @@
 
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/base/escape.hpp"
+#include "shakedem/base/number_text.hpp"
 #include "shakedem/io/frames_csv.hpp"
 #include "shakedem/io/gnuplot.hpp"
 #include "shakedem/io/run_summary.hpp"
@@ -124,7 +125,7 @@ std::vector<std::string> onset_reading(const std::vector<OnsetRow>& rows, double
     std::string ns;
     for (int n : sizes) ns += (ns.empty() ? "" : ", ") + std::to_string(n);
     out.push_back(fmt::format(
-        "Measured points ({} points for N = {}, from {}) are overlaid as crosses (Gamma = a / g with g = {:g} m/s^2). "
+        "Measured points ({} points for N = {}, from {}) are overlaid as stars (Gamma = a / g with g = {:g} m/s^2). "
         "{}",
         experiment->points.size(), ns, fs::path(experiment->source).filename().string(), g,
         cmp.empty() ? "None of them lies inside the frequency range of a simulated series of the same N, so no "
@@ -255,12 +256,12 @@ std::string onset_table_html(const std::vector<OnsetRow>& rows) {
       "<th>separation at t [s]</th><th>runs</th><th>note</th></tr>\n";
   for (const OnsetRow& row : rows) {
     const OnsetResult& r = row.result;
-    if (r.detached)
+    if (const OnsetText t = onset_text(r); r.detached)
       h += fmt::format(
-          "<tr><td>{}</td><td>{:g}</td><td>{}</td><td class=\"num\">{:.3f}</td><td class=\"num\">{:.3f}</td>"
-          "<td class=\"num\">{:.4f}</td><td class=\"num\">{:.4f}</td><td class=\"num\">{}</td><td>{}</td></tr>\n",
-          r.balls, r.amplitude_m * 1e3, keyword(r.protocol), r.critical_frequency_hz, r.critical_acceleration_m_s2,
-          r.gamma, r.at_onset.time_s, r.runs, html_escape(r.note));
+          "<tr><td>{}</td><td>{:g}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
+          "<td class=\"num\">{}</td><td class=\"num\">{:.4f}</td><td class=\"num\">{}</td><td>{}</td></tr>\n",
+          r.balls, r.amplitude_m * 1e3, keyword(r.protocol), t.frequency_hz, t.acceleration_m_s2, t.gamma,
+          r.at_onset.time_s, r.runs, html_escape(r.note));
     else
       h += fmt::format(
           "<tr><td>{}</td><td>{:g}</td><td>{}</td><td colspan=\"4\">no onset in range</td><td class=\"num\">{}</td>"
@@ -467,8 +468,12 @@ FolderReport draw_folder(const fs::path& dir, const std::optional<fs::path>& exp
                ? "<p>No point of the table has an onset inside the search range: there is nothing to draw.</p>\n"
                : "<p>The figures were not drawn (run <code>shakedem plot DIR</code> with gnuplot installed).</p>\n";
     for (const Figure& f : onset_figures) h += figure_html(f, "", ++number, script_of(f.name), data_of(f.name));
-    h += "<p>Colour and filling tell the column size (N = 2 filled, N = 20 open), marker and dash the protocol; "
-         "the dashed grey line is the quasi-static threshold &Gamma; = 1 (A&omega;<sup>2</sup> = g).</p>\n";
+    h += "<p>Colour and filling tell the column size (the first filled, the next open), marker and dash the "
+         "protocol (ramp circle, paper square, chirp cross, wiggle diamond); the bars span the bisection's last "
+         "bracket, in which the onset lies (the point is its upper end, the lowest frequency seen to separate); the "
+         "dashed grey line, drawn behind the points, is the quasi-static threshold &Gamma; = 1 "
+         "(A&omega;<sup>2</sup> = g). The table gives f<sub>c</sub>, A&omega;<sub>c</sub><sup>2</sup> and "
+         "&Gamma;<sub>c</sub> to the leading digit of that bracket.</p>\n";
     h += "<h3>Reading</h3>\n" + bullets(onset_reading(rows, g, experiment ? &*experiment : nullptr));
     h += "<h3>The table</h3>\n" + onset_table_html(rows);
   }
@@ -497,7 +502,7 @@ FolderReport draw_folder(const fs::path& dir, const std::optional<fs::path>& exp
     }
     std::string n_text, a_text, p_text;
     for (int n : ns) n_text += (n_text.empty() ? "" : ", ") + std::to_string(n);
-    for (double a : as) a_text += (a_text.empty() ? "" : ", ") + fmt::format("{:g}", a);
+    for (double a : as) a_text += (a_text.empty() ? "" : ", ") + shortest(a);
     for (const auto& p : ps) p_text += (p_text.empty() ? "" : ", ") + p;
     for (Param& p : params) {
       if (p.key == "grains.count") p.value = n_text, p.comment = "varied over the table: " + p.comment;
