@@ -27,7 +27,8 @@ std::string states_csv_row(const StatePoint& p) {
     fmt::format_to(std::back_inserter(lines), ",{},{}", num(f.tested ? f.power_over_noise : NAN),
                    num(f.tested ? f.threshold : NAN));
   const FlowNoise& fn = p.flow_noise;
-  return fmt::format("{},{},{},{},{},{},{},{},{},{}{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+  const PatternVerdict& pt = p.pattern;
+  return fmt::format("{},{},{},{},{},{},{},{},{},{}{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                      point_key(p), num(p.amplitude_m), num(p.layers), p.state, v.period, p.evidence.measure,
                      num(p.evidence.value), num(p.evidence.noise), num(p.evidence.threshold),
                      num(v.spectrum.harmonic_fraction), lines, num(ratio), num(p.com_amplitude_f_m),
@@ -37,8 +38,10 @@ std::string states_csv_row(const StatePoint& p) {
                      num(p.inverted_fraction), num(c.left_m2_s), num(c.right_m2_s), num(c.roll_speed_m_s),
                      num(c.thermal_speed_m_s), num(p.undulation.alternation), num(p.undulation.amplitude_m),
                      p.ball.state, p.ball.period, p.steps, num(fn.left_mean_m2_s), num(fn.left_se_m2_s),
-                     num(fn.right_mean_m2_s), num(fn.right_se_m2_s), num(fn.t_threshold), p.convection_rolls,
-                     num(p.wall_time_s));
+                     num(fn.right_mean_m2_s), num(fn.right_se_m2_s), num(fn.t_threshold), p.convection_rolls, pt.pattern,
+                     pt.period, num(pt.wavelength_m), num(pt.coherence), num(pt.coherence_se),
+                     num(pt.coherence_threshold), num(pt.order2), num(pt.order4), num(pt.order6), num(pt.ring),
+                     num(pt.amplitude_m), num(p.pattern_phase_rad), num(p.wall_time_s));
 }
 
 std::string profiles_csv_header(int phase_bins) {

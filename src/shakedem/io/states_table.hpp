@@ -29,7 +29,17 @@
 //     circulation_left_block_se_m2_s, circulation_right_block_mean_m2_s,
 //     circulation_right_block_se_m2_s (the circulations' means over blocks of whole
 //     periods and their standard errors), convection_t_threshold (the Student-t
-//     factor of the convection verdict), convection_rolls (1 or 2; 0 none), wall_time_s
+//     factor of the convection verdict), convection_rolls (1 or 2; 0 none), pattern
+//     (a 3D bed's surface pattern: flat, stripes, squares, hexagons, disordered;
+//     empty for 2D and columns), pattern_period_drive_periods (2 or 4; 0 none),
+//     pattern_wavelength_m, pattern_coherence, pattern_coherence_se,
+//     pattern_coherence_threshold (the field's repetition at that period, its
+//     blocks' standard error, the value it must reach), pattern_order_2,
+//     pattern_order_4, pattern_order_6 (the angular harmonics on the dominant
+//     ring), pattern_ring_cycles (its wavenumber in cycles across the box),
+//     pattern_amplitude_m (the pattern's rms height), pattern_phase_rad (the
+//     start of the quarter period it was seen at; 0: the plate at its top),
+//     wall_time_s
 //   takeoff.csv: gamma, grains, frequency_hz, model (column or bed, or inelastic_ball), period (0 =
 //     the first observed), takeoff_phase_rad; periods without a take-off are left out.
 //   profiles.csv (beds): gamma, grains, frequency_hz, height_m (a bin's centre above the floor),
@@ -63,7 +73,9 @@ inline constexpr const char* kStatesCsvHeader =
     "circulation_right_m2_s,roll_speed_m_s,thermal_speed_m_s,undulation_alternation,undulation_amplitude_m,"
     "inelastic_ball_state,inelastic_ball_period,steps,circulation_left_block_mean_m2_s,"
     "circulation_left_block_se_m2_s,circulation_right_block_mean_m2_s,circulation_right_block_se_m2_s,"
-    "convection_t_threshold,convection_rolls,wall_time_s";
+    "convection_t_threshold,convection_rolls,pattern,pattern_period_drive_periods,pattern_wavelength_m,"
+    "pattern_coherence,pattern_coherence_se,pattern_coherence_threshold,pattern_order_2,pattern_order_4,"
+    "pattern_order_6,pattern_ring_cycles,pattern_amplitude_m,pattern_phase_rad,wall_time_s";
 inline constexpr const char* kTakeoffCsvHeader = "gamma,grains,frequency_hz,model,period,takeoff_phase_rad";
 // profiles.csv's header for K phase bins.
 std::string profiles_csv_header(int phase_bins);

@@ -11,6 +11,7 @@
 #include "shakedem/experiment/column/column.hpp"
 #include "shakedem/experiment/column/onset.hpp"
 #include "shakedem/experiment/states/inelastic_ball.hpp"
+#include "shakedem/observe/height_field.hpp"
 
 namespace shakedem {
 
@@ -137,6 +138,21 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
     for (FieldSums& f : phase_sums) f.resize(grid->nx * grid->nz);
     weights.reserve(64);
   }
+  // 3D: the surface height field at the first sample of each quarter of every observed period.
+  HeightGrid hgrid;
+  std::vector<std::vector<std::vector<double>>> hfields;  // [quarter][observed period][cell]
+  std::vector<double> hweight, volume, z_above;
+  std::vector<std::int64_t> hfield_period(kPatternPhases, -1);
+  if (D == 3 && grid) {
+    hgrid.n = std::max<std::size_t>(2, static_cast<std::size_t>(std::floor(static_cast<double>(grid->nx - 1) * grid->h / profile_bin_m)));
+    hgrid.cell_m = static_cast<double>(grid->nx - 1) * grid->h / static_cast<double>(hgrid.n);
+    hfields.assign(kPatternPhases, std::vector<std::vector<double>>(static_cast<std::size_t>(o.observe_periods),
+                                                                    std::vector<double>(hgrid.cells(), 0.0)));
+    hweight.assign(hgrid.cells(), 0.0);
+    z_above.assign(sim.state().n, 0.0);
+    volume.resize(sim.state().n);
+    for (std::size_t i = 0; i < volume.size(); ++i) volume[i] = solid_measure(3, sim.state().radius[i]);
+  }
   std::vector<double> longest(static_cast<std::size_t>(o.observe_periods), 0.0);  // per period [s]
   const double min_flight = o.min_flight_periods * period;
   bool in_contact = true;
@@ -211,6 +227,16 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
         });
         ++mean_sums.stress_samples;
         ++ps.stress_samples;
+      }
+      // The first sample of each quarter of each observed period: the surface height field.
+      const auto quarter = static_cast<std::size_t>(std::clamp(
+          std::floor((phase + std::numbers::pi) / (0.5 * std::numbers::pi)), 0.0, kPatternPhases - 1.0));
+      if (!hfields.empty() && observed_period >= 0 && observed_period < o.observe_periods &&
+          hfield_period[quarter] != observed_period) {
+        hfield_period[quarter] = observed_period;
+        for (std::size_t i = 0; i < n; ++i) z_above[i] = z[i] - level;
+        height_field(hgrid, n, s.pos.data(), s.pos.data() + n, z_above.data(), volume.data(),
+                     hfields[quarter][static_cast<std::size_t>(observed_period)], hweight);
       }
       // The first sample from phase 0 on of each observed period: the height profile.
       const auto period_k = static_cast<std::int64_t>(std::floor((w * t + std::numbers::pi) / (2.0 * std::numbers::pi)));
@@ -301,6 +327,17 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
       return std::all_of(h.begin(), h.end(), [](double v) { return v == 0.0; });
     });
     p.undulation = undulation(heights);
+    // The pattern: at the quarter of the strongest coherence, a pattern's first.
+    for (std::size_t q = 0; q < hfields.size(); ++q) {
+      PatternVerdict v = classify_pattern(hfields[q], hgrid.n, hgrid.cell_m);
+      const bool better = p.pattern.pattern.empty() || (v.period > 0) > (p.pattern.period > 0) ||
+                          ((v.period > 0) == (p.pattern.period > 0) && v.coherence > p.pattern.coherence);
+      if (!v.pattern.empty() && better) {
+        p.pattern = std::move(v);
+        p.pattern_phase_rad = (static_cast<double>(q) - 2.0) * 0.5 * std::numbers::pi;
+        p.pattern_cell_m = hgrid.cell_m;
+      }
+    }
     // Convection before Leidenfrost, undulations after it; a gas stays a gas.
     if (p.state != "gas" && convection.rolls > 0) {
       p.state = "convection";

@@ -30,7 +30,10 @@
 // sample, contact at stress_samples_per_period), and its height profile at the start of each
 // period (its alternation: undulations). The verdicts, first that applies: gas,
 // convection, Leidenfrost, undulations (classify_profile, classify_convection,
-// classify_undulation), then the motion's (classify_motion).
+// classify_undulation), then the motion's (classify_motion). A 3D bed's surface
+// height field h(x, y) (observe/height_field.hpp, cells one mean diameter
+// wide) is taken at the first sample of each quarter of every observed period
+// and judged for a pattern (states/pattern.hpp) at each of the four phases.
 #pragma once
 
 #include <atomic>
@@ -40,6 +43,7 @@
 #include "shakedem/experiment/bed/bed.hpp"
 #include "shakedem/experiment/scenario.hpp"
 #include "shakedem/experiment/states/classify.hpp"
+#include "shakedem/experiment/states/pattern.hpp"
 #include "shakedem/observe/fields.hpp"
 
 namespace shakedem {
@@ -84,6 +88,11 @@ struct StatePoint {
   FlowNoise flow_noise{};                   // bed: the circulations over blocks of the window
   int convection_rolls = 0;                 // bed: 1 or 2 when the verdict is convection
   Undulation undulation{};                  // bed: the height profile's alternation at f/2
+  // 3D bed: the surface height field's pattern (pattern.hpp), at the phase of
+  // the strongest coherence among kPatternPhases; its cells' side [m]
+  PatternVerdict pattern{};
+  double pattern_phase_rad = NAN;
+  double pattern_cell_m = NAN;
   MotionVerdict ball{};                     // the inelastic ball at the same Gamma, from its height
   std::vector<double> ball_takeoff_phase_rad;  // its last observe_periods
   std::int64_t steps = 0;
