@@ -130,6 +130,29 @@ std::string verdict_in_words(const StatesRow& r) {
   return fmt::format("{}: {} = {} (noise {}, threshold {})", state, measure, value, noise, threshold);
 }
 
+// A 3D bed's surface pattern in words (docs/model.md section 18.7); "" where none was measured.
+std::string pattern_in_words(const StatesRow& r) {
+  const std::string pattern = r.cell("pattern");
+  if (pattern.empty()) return "";
+  if (pattern == "flat")
+    return fmt::format("its surface is flat: no height field repeats at f/2 or f/4 (coherence {}, at least {})",
+                       r.number("pattern_coherence"), r.number("pattern_coherence_threshold"));
+  return fmt::format(
+      "its surface pattern is {} at f/{}: wavelength {} mm, coherence {} (standard error {}, at least {}), angular "
+      "harmonics C2 {}, C4 {}, C6 {} on its ring (at least 0.5 names a lattice)",
+      pattern, r.cell("pattern_period_drive_periods"), r.number("pattern_wavelength_m", 3, 1e3),
+      r.number("pattern_coherence"), r.number("pattern_coherence_se"), r.number("pattern_coherence_threshold"),
+      r.number("pattern_order_2", 2), r.number("pattern_order_4", 2), r.number("pattern_order_6", 2));
+}
+
+// "stripes f/2, 10.1 mm", "flat", "" (none measured).
+std::string pattern_cell(const StatesRow& r) {
+  const std::string pattern = r.cell("pattern");
+  if (pattern.empty() || pattern == "flat") return pattern;
+  return fmt::format("{} f/{}, {} mm", pattern, r.cell("pattern_period_drive_periods"),
+                     r.number("pattern_wavelength_m", 3, 1e3));
+}
+
 // What a verdict's measure (states.csv's verdict_measure) is, with its unit.
 std::string measure_in_words(const std::string& measure) {
   if (measure.starts_with("f") && measure.ends_with("_line_m"))
@@ -156,8 +179,12 @@ std::string state_with_period(const std::string& state, const std::string& perio
 std::string points_table_html(const StatesTable& t, bool bed) {
   std::string h = "<table>\n<tr><th>&Gamma;</th><th>N</th><th>f [Hz]</th><th>A [mm]</th>";
   if (bed) h += "<th>depth [layers]</th>";
+  bool patterns = false;
+  for (const auto& row : t.rows) patterns |= !StatesRow{t, row}.cell("pattern").empty();
   h += "<th>state</th><th>deciding measure</th><th>value</th><th>noise</th><th>threshold</th><th>inelastic "
-       "ball</th></tr>\n";
+       "ball</th>";
+  if (patterns) h += "<th>surface pattern</th>";
+  h += "</tr>\n";
   for (const auto& row : t.rows) {
     const StatesRow r{t, row};
     const auto td = [](const std::string& text, bool left = false) {
@@ -171,7 +198,9 @@ std::string points_table_html(const StatesTable& t, bool bed) {
     h += fmt::format("<td class=\"l\">{} <code>{}</code></td>", html_escape(measure_in_words(measure)),
                      html_escape(measure));
     h += td(r.number("verdict_value")) + td(r.number("verdict_noise")) + td(r.number("verdict_threshold")) +
-         td(state_with_period(r.cell("inelastic_ball_state"), r.cell("inelastic_ball_period")), true) + "</tr>\n";
+         td(state_with_period(r.cell("inelastic_ball_state"), r.cell("inelastic_ball_period")), true);
+    if (patterns) h += td(pattern_cell(r), true);
+    h += "</tr>\n";
   }
   return h + "</table>\n";
 }
@@ -201,9 +230,11 @@ std::string states_index_html(const StatesTable& t, const std::string& what, con
     h += "<h2>Verdicts</h2>\n<ul>\n";
     for (const auto& row : t.rows) {
       const StatesRow r{t, row};
-      h += fmt::format("<li>Gamma = {}, N = {}, f = {} Hz: {}.</li>\n", html_escape(r.cell("gamma")),
+      const std::string pattern = pattern_in_words(r);
+      h += fmt::format("<li>Gamma = {}, N = {}, f = {} Hz: {}{}.</li>\n", html_escape(r.cell("gamma")),
                        html_escape(r.cell("grains")), html_escape(r.cell("frequency_hz")),
-                       html_escape(verdict_in_words(r)));
+                       html_escape(verdict_in_words(r)),
+                       pattern.empty() ? std::string() : fmt::format("; {}", html_escape(pattern)));
     }
     h += "</ul>\n<h2>The points</h2>\n<p>Each point's drive, its state and the measure that decided it: its value, "
          "its noise (- where none is estimated) and the threshold it was held against, in the measure's unit. "

@@ -386,6 +386,34 @@ TEST(CliStates, ABedsFolderIsRedrawnByPlot) {
   EXPECT_EQ(figure_test::xml_problem(read_file(out / "states_diagram.svg")), "");
   EXPECT_EQ(cli_test::temporary_files(out), 0);
 
+  // A 3D bed's surface pattern (docs/model.md section 18.7), here written into the
+  // table by hand: said in words and given its column; the 2D bed above had none.
+  {
+    auto lines = cli_test::lines_of(read_file(out / "states.csv"));
+    auto f = cli_test::split(lines[1], ',');
+    const auto col = [&](const char* name) {
+      return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+    };
+    f.at(col("pattern")) = "stripes";
+    f.at(col("pattern_period_drive_periods")) = "2";
+    f.at(col("pattern_wavelength_m")) = "0.0101";
+    f.at(col("pattern_coherence")) = "0.8";
+    f.at(col("pattern_coherence_threshold")) = "0.5";
+    f.at(col("pattern_order_2")) = "0.93";
+    std::string row;
+    for (const auto& c : f) row += (row.empty() ? "" : ",") + c;
+    std::string text = lines[0] + "\n" + row + "\n";
+    for (std::size_t k = 2; k < lines.size(); ++k) text += lines[k] + "\n";
+    cli_test::write_file(out / "states.csv", text);
+    const auto again = cli_test::run({"plot", out.string()}, dir.path());
+    ASSERT_EQ(again.code, 0) << again.err;
+    const std::string html = read_file(out / "index.html");
+    EXPECT_NE(html.find("its surface pattern is stripes at f/2: wavelength 10.1 mm, coherence 0.8"), std::string::npos)
+        << html;
+    EXPECT_NE(html.find("<th>surface pattern</th>"), std::string::npos);
+    EXPECT_NE(html.find("<td class=\"l\">stripes f/2, 10.1 mm</td>"), std::string::npos);
+  }
+
   // Measured onsets belong to a column's onset figures; a plan not of states is refused.
   const auto e = cli_test::run({"plot", out.string(), "--experiment", (dir / "bed.toml").string()}, dir.path());
   EXPECT_EQ(e.code, 2);
