@@ -583,6 +583,7 @@ int Commands::reproduce() {
     fmt::print(stderr, "shakedem: interrupted; finished points are saved, rerun to complete\n");
     return 130;
   }
+  finish_result_folder(plan.out / "run");
   save_info();
   print_figures(draw_or_explain(plan.out, experiment, !reproduce_no_figures_));
   save_info();  // the run time includes the figures
@@ -610,6 +611,11 @@ int Commands::plot() {
   }
   std::optional<std::filesystem::path> experiment;
   if (!plot_experiment_.empty()) experiment = plot_experiment_;
+  // A reproduce folder's run/ keeps its own list: its figures are redrawn under it.
+  const std::filesystem::path run_dir = std::filesystem::path(plot_dir_) / "run";
+  if (!std::filesystem::is_symlink(run_dir) && std::filesystem::is_directory(run_dir) &&
+      std::filesystem::exists(run_dir / ".shakedem-files"))
+    open_result_folder(run_dir, "DIR", {"figures", {}, false}, FolderOpen::adopt);
   print_figures(draw_folder(plot_dir_, experiment, true));
   return 0;
 }

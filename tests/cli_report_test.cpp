@@ -121,6 +121,12 @@ TEST(SlowReportInBrowser, ReproduceWritesEveryFigureAndTheReport) {
                         "<td><code>grains.density_kg_m3</code></td><td>7700</td><td>kg/m^3</td>",
                         "<td><code>run.frequency_hz</code></td><td>15</td><td>Hz</td>"})
     EXPECT_NE(html.find(p), std::string::npos) << p;
+  // run/ keeps its own list, finished; `plot DIR` redraws it there (it was refused: "run/plots/run.gp: not
+  // written by shakedem").
+  EXPECT_NE(figure_test::slurp(out / "run" / ".shakedem-files").find("\nstate finished\n"), std::string::npos);
+  const auto again = cli_test::run({"plot", out.string()}, dir.path());
+  EXPECT_EQ(again.code, 0) << again.err;
+  EXPECT_TRUE(figure_test::png_info(out / "run" / "snapshots.png").valid);
   expect_report_renders(out, dir.path(), 4);
 }
 
