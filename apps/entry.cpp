@@ -17,6 +17,7 @@
 #include "option_errors.hpp"
 #include "shakedem/base/error.hpp"
 #include "shakedem/base/escape.hpp"
+#include "shakedem/base/result_folder.hpp"
 #include "shakedem/io/gnuplot.hpp"
 #include "shakedem/io/point_pool.hpp"
 
@@ -51,6 +52,9 @@ int run_parsed(int argc, const char* const* argv, const std::atomic<bool>& inter
 int run_program(int argc, const char* const* argv, const std::atomic<bool>& interrupted, int (*interrupted_code)(),
                 void (*after_parse)()) {
   const int code = run_parsed(argc, argv, interrupted, interrupted_code, after_parse);
+  // However the command ended, its folders are free again: no lock file stays.
+  close_result_folders();
+  unlock_all_folders();
   errno = 0;
   if (stdout_written()) return code;
   say(fmt::format("cannot write the output (stdout){}{}", errno ? ": " : "", errno ? std::strerror(errno) : ""));

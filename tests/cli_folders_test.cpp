@@ -47,6 +47,8 @@ TEST(CliFolders, ASecondWriterIsRefusedNamingTheHolder) {
   const auto sweep = cli_test::run(
       {"sweep", "--balls", "2", "--amplitudes", "1e-3", "--protocols", "paper", "--out", out.string()}, dir.path());
   const auto plot = cli_test::run({"plot", out.string()}, dir.path());
+  // The refused ones leave the holder's lock where it is.
+  EXPECT_NE(read_file(out / ".shakedem.lock").find("pid " + std::to_string(pid)), std::string::npos);
   ASSERT_EQ(::kill(pid, SIGKILL), 0);
   EXPECT_EQ(cli_test::wait_for(pid), 128 + SIGKILL);
   for (const auto* r : {&run, &sweep, &plot}) {
@@ -61,6 +63,36 @@ TEST(CliFolders, ASecondWriterIsRefusedNamingTheHolder) {
                                     "0.01", "--no-figures", "--out", out.string()},
                                    dir.path());
   EXPECT_EQ(after.code, 0) << after.err;
+  EXPECT_FALSE(fs::exists(out / ".shakedem.lock")) << "a clean exit removes its lock";
+}
+
+// The lock file goes with the command that held it, however it ended: refused
+// (exit 2), stopped (exit 3), interrupted (130).
+TEST(CliFolders, NoLockStaysAfterAnExit) {
+  ScratchDir dir;
+  const fs::path out = dir / "ends";
+  fs::create_directories(out);
+  cli_test::write_file(out / "series.csv", "the user's\n");
+  const auto refused = cli_test::run({"run", "--balls", "2", "--amplitude", "1e-3", "--frequency", "20",
+                                      "--duration", "0.01", "--no-figures", "--out", out.string()},
+                                     dir.path());
+  EXPECT_EQ(refused.code, 2) << refused.err;
+  EXPECT_FALSE(fs::exists(out / ".shakedem.lock"));
+  fs::remove(out / "series.csv");
+  const auto stopped = cli_test::run({"run", "--balls", "7", "--amplitude", "40", "--frequency", "20",
+                                      "--ramp-time", "0.0125", "--duration", "0.02", "--no-figures", "--out",
+                                      out.string()},
+                                     dir.path());
+  EXPECT_EQ(stopped.code, 3) << stopped.err;
+  EXPECT_FALSE(fs::exists(out / ".shakedem.lock"));
+  std::vector<std::string> args = kLongColumn;
+  args.push_back(out.string());
+  args.push_back("--force");
+  const pid_t pid = cli_test::spawn(args, dir / "int.out", dir / "int.err");
+  ASSERT_TRUE(cli_test::signal_once_running(out, pid, SIGINT));
+  EXPECT_EQ(cli_test::wait_for(pid), 130) << read_file(dir / "int.err");
+  EXPECT_TRUE(fs::exists(out / "checkpoint"));
+  EXPECT_FALSE(fs::exists(out / ".shakedem.lock"));
 }
 
 TEST(CliFolders, TwoSweepsStartedTogetherLoseNoRow) {
