@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "shakedem/base/cache_home.hpp"
 #include "shakedem/model/material.hpp"
 #include "shakedem/model/model.hpp"
 #include "shakedem/experiment/bed/bed.hpp"
@@ -71,7 +72,7 @@ struct BedOptions {
   double radius_m = 0, radius_max_m = 0, width_m = 0;
   std::string container;
   std::int64_t seed = 1;  // signed: a negative --seed is refused, not wrapped to 2^64 - 1
-  std::string cache_dir = "results/cache";
+  std::string cache_dir = default_cache_home().dir.string();
   double scan_step_hz = 0, airborne_threshold = 0, ramp_periods = 0, observe_periods = 0;
   double settle_energy = 0, settle_max_time_s = 0;
   int compaction_periods = 0;
@@ -122,6 +123,11 @@ class ScenarioFile {
 // At the end of a run: a run that finished without a checkpoint schedule
 // keeps no checkpoint (an earlier one would be stale).
 void drop_unscheduled_checkpoint(const CheckpointPlan& plan, bool interrupted);
+
+// --cache-dir's help: where the settled beds go by default.
+inline constexpr const char* kCacheDirHelp =
+    "bed: folder of the settled beds (default $XDG_CACHE_HOME/shakedem, else ~/.cache/shakedem; without HOME: "
+    "./results/cache)";
 
 // The settled bed of `m`, settled or loaded from its cache, saying which and
 // its progress on stderr (apps/commands_bed.cpp).
@@ -177,7 +183,7 @@ void check_threads(int threads);
 // `states`: its options (apps/commands_states.cpp).
 struct StatesArgs {
   // The grid's axes as given: Gamma, the held drive parameter, the grains (lists or ranges).
-  std::string file, gamma, frequency, amplitude, balls, grains, out, cache_dir = "results/cache";
+  std::string file, gamma, frequency, amplitude, balls, grains, out, cache_dir = default_cache_home().dir.string();
   double dt_s = 0;
   int jobs = 0;
   StatesOptions options{};

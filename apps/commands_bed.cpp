@@ -36,7 +36,7 @@ void BedOptions::add_to(CLI::App& cmd, bool with_search) {
                                "bed: box (plane side walls) or cylinder (3D: a round container of diameter W) "
                                "(default box)");
   o_seed = cmd.add_option("--seed", seed, "bed: seed of the random fill (default 1)");
-  o_cache_dir = cmd.add_option("--cache-dir", cache_dir, "bed: folder of the settled beds")->capture_default_str();
+  o_cache_dir = cmd.add_option("--cache-dir", cache_dir, kCacheDirHelp);
   o_threads = cmd.add_option("--threads", threads, "bed: OpenMP threads (0 all cores; results do not depend on it)");
   o_settle_energy =
       cmd.add_option("--settle-energy", settle_energy,
@@ -193,6 +193,8 @@ SettledBed settled_bed_logged(const BedModel& m, const std::atomic<bool>* cancel
   };
   SettledBed b = settle_bed(m, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (const CacheHome home = default_cache_home(); !home.fallback_note.empty() && m.cache_dir == home.dir)
+    fmt::print(stderr, "shakedem: {}\n", home.fallback_note);
   const double r = m.bed.radius_m;
   const double mgr = sphere_mass(r, m.bed.material.density_kg_m3) * m.sim.gravity_m_s2 * r;
   // The packing fraction is measured 2 diameters away from every wall and the surface: a bed

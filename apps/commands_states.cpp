@@ -46,7 +46,7 @@ void StatesArgs::add_to(CLI::App& cmd) {
                            "column: its number of grains N, a list or START:STOP:STEP (default: the scenario's)");
   o_grains = cmd.add_option("--grains", grains,
                             "bed: its number of grains N (its depth), a list or START:STOP:STEP (default: its [bed] grains)");
-  cmd.add_option("--cache-dir", cache_dir, "bed: folder of the settled beds")->capture_default_str();
+  cmd.add_option("--cache-dir", cache_dir, kCacheDirHelp);
   o_dt = cmd.add_option("--dt", dt_s, "time step [s] (default: the scenario's)");
   cmd.add_option("--ramp-periods", options.ramp_periods, "drive envelope [drive periods]")->capture_default_str();
   cmd.add_option("--transient-periods", options.transient_periods, "then unobserved [drive periods]")

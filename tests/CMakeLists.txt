@@ -27,6 +27,7 @@ const char* const kMpiexec = \"${SHAKEDEM_MPIEXEC}\";
 add_library(shakedem_test_paths STATIC ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp)
 target_include_directories(shakedem_test_paths PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
+set(SHAKEDEM_TEST_CACHE_HOME ${CMAKE_BINARY_DIR}/test-cache)
 file(GLOB SHAKEDEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src IN LISTS SHAKEDEM_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
@@ -42,11 +43,13 @@ foreach(src IN LISTS SHAKEDEM_TEST_SOURCES)
   # leaves them out, as `make sanitize` does). gtest_discover_tests splits a
   # list-valued property, so the two labels are set by a script that ctest
   # runs after the discovered tests are added.
+  # XDG_CACHE_HOME: the settled beds of tests that name no --cache-dir go to the
+  # build folder, never into the user's ~/.cache (base/cache_home.hpp).
   gtest_discover_tests(${name} TEST_FILTER "-Slow*"
-    PROPERTIES LABELS ${tier} TIMEOUT 120
+    PROPERTIES LABELS ${tier} TIMEOUT 120 ENVIRONMENT "XDG_CACHE_HOME=${SHAKEDEM_TEST_CACHE_HOME}"
     DISCOVERY_TIMEOUT 60)
   gtest_discover_tests(${name} TEST_FILTER "Slow*" TEST_LIST ${name}_SLOW
-    PROPERTIES TIMEOUT 120
+    PROPERTIES TIMEOUT 120 ENVIRONMENT "XDG_CACHE_HOME=${SHAKEDEM_TEST_CACHE_HOME}"
     DISCOVERY_TIMEOUT 60)
   set(slow_labels ${CMAKE_CURRENT_BINARY_DIR}/${name}_slow_labels.cmake)
   file(WRITE ${slow_labels} "foreach(t IN LISTS ${name}_SLOW)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${tier};slow\")\nendforeach()\n")

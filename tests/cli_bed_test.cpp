@@ -221,3 +221,51 @@ TEST(CliBed, OnsetOutWithoutGnuplotPrintsTheAnswerAndKeepsTheTables) {
 }
 
 }  // namespace
+
+// Without --cache-dir the settled beds go to $XDG_CACHE_HOME/shakedem, else
+// ~/.cache/shakedem; with neither variable to ./results/cache, and it says so.
+TEST(CliBed, TheDefaultCacheFollowsXdgThenHome) {
+  namespace fs = std::filesystem;
+  ScratchDir d;
+  const std::vector<std::string> args{"run",        "--scenario", "bed", "--grains", "12", "--frequency", "20",
+                                      "--duration", "0.02",       "--no-figures", "--out"};
+  const auto bed_into = [&](const std::string& out) {
+    std::vector<std::string> a = args;
+    a.push_back((d / out).string());
+    return run(a, d.path());
+  };
+  const auto cached = [](const fs::path& dir) {
+    int n = 0;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) n += e.path().extension() == ".ckpt";
+    return n;
+  };
+  const std::string xdg = (d / "xdg").string(), home = (d / "home").string();
+  {
+    const cli_test::Env x("XDG_CACHE_HOME", xdg.c_str());
+    const cli_test::Result r = bed_into("a");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(cached(d / "xdg" / "shakedem"), 1) << r.err;
+    EXPECT_NE(r.err.find((d / "xdg" / "shakedem").string()), std::string::npos) << r.err;
+  }
+  {
+    const cli_test::Env x("XDG_CACHE_HOME", "relative/is/ignored");
+    const cli_test::Env h("HOME", home.c_str());
+    const cli_test::Result r = bed_into("b");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(cached(d / "home" / ".cache" / "shakedem"), 1) << r.err;
+    const cli_test::Result help = run({"run", "--help"}, d.path());
+    EXPECT_NE(help.out.find("$XDG_CACHE_HOME/shakedem, else ~/.cache/shakedem"), std::string::npos) << help.out;
+  }
+  {
+    const cli_test::Env x("XDG_CACHE_HOME", nullptr);
+    const cli_test::Env h("HOME", nullptr);
+    const fs::path before = fs::current_path();
+    fs::current_path(d.path());
+    const cli_test::Result r = bed_into("c");
+    fs::current_path(before);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(cached(d / "results" / "cache"), 1) << r.err;
+    EXPECT_NE(r.err.find("neither XDG_CACHE_HOME nor HOME is set"), std::string::npos) << r.err;
+  }
+}

@@ -22,25 +22,7 @@ namespace fs = std::filesystem;
 using cli_test::read_file;
 using cli_test::ScratchDir;
 
-// Sets an environment variable for the scope (the program inherits it).
-class Env {
- public:
-  Env(const char* name, const std::string& value) : name_(name) {
-    if (const char* old = std::getenv(name)) old_ = old, had_ = true;
-    ::setenv(name, value.c_str(), 1);
-  }
-  ~Env() {
-    if (had_) ::setenv(name_, old_.c_str(), 1);
-    else ::unsetenv(name_);
-  }
-  Env(const Env&) = delete;
-  Env& operator=(const Env&) = delete;
-
- private:
-  const char* name_;
-  std::string old_;
-  bool had_ = false;
-};
+using cli_test::Env;
 
 // An executable shell script.
 void plant(const fs::path& file, const std::string& body) {

@@ -204,12 +204,12 @@ TEST(CliResultFolder, AResumedRunIsTheOneRun) {
 }
 
 // Class 7: a bed run resumed without --cache-dir finds its settled bed in the
-// run's own cache folder, and settles nothing in ./results/cache.
+// run's own cache folder, and settles nothing in the default cache.
 TEST(CliResultFolder, ABedResumesWithItsOwnCache) {
   ScratchDir dir;
   const fs::path out = dir / "bed", cache = dir / "mycache", cwd = dir / "elsewhere";
   fs::create_directories(cwd);
-  const InFolder in_cwd(cwd);  // a default cache would be ./results/cache here
+  const InFolder in_cwd(cwd);  // the default cache once was ./results/cache here
   const auto first = cli_test::run({"run", "--scenario", "bed", "--grains", "20", "--frequency", "20", "--duration",
                                     "0.05", "--checkpoint-interval", "0.05", "--no-figures", "--cache-dir",
                                     cache.string(), "--out", out.string()},

@@ -60,6 +60,25 @@ class ScratchDir {
   fs::path path_;
 };
 
+// An environment variable set (value nullptr: unset) for the scope, as it was
+// after; the program started meanwhile inherits it.
+class Env {
+ public:
+  Env(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old, had_ = true;
+    value ? ::setenv(name, value, 1) : ::unsetenv(name);
+  }
+  Env(const char* name, const std::string& value) : Env(name, value.c_str()) {}
+  ~Env() { had_ ? ::setenv(name_, old_.c_str(), 1) : ::unsetenv(name_); }
+  Env(const Env&) = delete;
+  Env& operator=(const Env&) = delete;
+
+ private:
+  const char* name_;
+  std::string old_;
+  bool had_ = false;
+};
+
 struct Result {
   int code = -1;  // exit code; 128 + signal if killed
   std::string out, err;

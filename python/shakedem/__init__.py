@@ -524,10 +524,10 @@ class Simulation:
 
     @_accepts_names
     def __init__(self, scenario: Any = None, *, frequency_hz: float | None = None,
-                 cache_dir: str | os.PathLike = "results/cache", **overrides):
+                 cache_dir: str | os.PathLike | None = None, **overrides):
         d = _with_overrides(scenario, overrides)
         f = float("nan") if frequency_hz is None else float(frequency_hz)  # NaN: not given
-        self._core = _core.Simulation(_toml(d), f, os.fspath(cache_dir))
+        self._core = _core.Simulation(_toml(d), f, "" if cache_dir is None else os.fspath(cache_dir))
 
     def step(self, n: int, observer=None, every: int = 1) -> int:
         """n time steps; observer(self) after every `every` steps. Returns the steps taken."""

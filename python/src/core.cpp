@@ -206,7 +206,7 @@ class PySimulation {
       m.bed = s.bed;
       m.bed.material = s.model.column.material;
       m.sim = s.model.sim;
-      m.cache_dir = cache_dir;
+      if (!cache_dir.empty()) m.cache_dir = cache_dir;  // "": the default cache (base/cache_home.hpp)
       shakedem::validate(m.bed);
       const ProtocolRun pr = bed_protocol_run(s.bed_onset, s.amplitude_m, f);
       SettledBed b;

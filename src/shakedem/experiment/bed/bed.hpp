@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "shakedem/base/cache_home.hpp"
 #include "shakedem/model/material.hpp"
 #include "shakedem/engine/simulation.hpp"
 #include "shakedem/observe/frame.hpp"
@@ -90,7 +91,7 @@ void validate(const BedSpec& b);
 struct BedModel {
   BedSpec bed{};
   SimulationOptions sim{};                            // dt, gravity, contact laws, threads
-  std::filesystem::path cache_dir = "results/cache";  // settled beds
+  std::filesystem::path cache_dir = default_cache_home().dir;  // settled beds (base/cache_home.hpp)
 };
 
 // The default bed: 2D, 100 steel discs of R = 5 mm (Hertz-Brilliantov +
