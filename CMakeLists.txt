@@ -133,7 +133,7 @@ target_link_libraries(shakedem INTERFACE shakedem_io)
 
 # apps: the subcommands (a library, for the program and the command-line fuzz target).
 set(SHAKEDEM_APPS_SOURCES)
-foreach(f entry option_errors option_bounds commands commands_run commands_bed commands_collision commands_states
+foreach(f entry option_errors option_bounds magnitudes commands commands_run commands_bed commands_collision commands_states
           commands_export report report_bed report_collision report_states)
   list(APPEND SHAKEDEM_APPS_SOURCES ${CMAKE_SOURCE_DIR}/apps/${f}.cpp)
 endforeach()

@@ -205,6 +205,8 @@ Scenario ScenarioOptions::load(bool column_range, bool bed) const {
                       {"onset.duration_s", bed ? nullptr : o_duration}});
   }
   if (given(o_duration)) check_run_steps("--duration", duration_s, dt_name(o_dt), s.model.sim.dt_s);
+  warn_magnitude(amplitude_name(o_amplitude), s.amplitude_m, Magnitude::amplitude);
+  if (!bed) warn_magnitude("grains.radius_m", s.model.column.radius_m, Magnitude::radius);
   if (s.onset.ramp_time_s > 0.0)
     check_run_steps(given(o_ramp) ? "--ramp-time" : "onset.ramp_time_s", s.onset.ramp_time_s, dt_name(o_dt),
                     s.model.sim.dt_s);
@@ -481,6 +483,9 @@ int Commands::sweep() {
     require_positive("--amplitudes", a, "m"),
         check_plate_speed("--amplitudes", a, (sweep_sc_.o_fmax && sweep_sc_.o_fmax->count() > 0) ? "--fmax" : "onset.fmax_hz", s.onset.fmax_hz,
                           s.model.column.material);
+  if (!sweep_amplitudes_.empty())
+    warn_magnitude("--amplitudes", *std::max_element(sweep_amplitudes_.begin(), sweep_amplitudes_.end()),
+                   Magnitude::amplitude);
   check_jobs(sweep_jobs_);
   plan.balls = sweep_balls_;
   plan.amplitudes_m = sweep_amplitudes_;

@@ -133,6 +133,15 @@ inline constexpr const char* kCacheDirHelp =
 // its progress on stderr (apps/commands_bed.cpp).
 SettledBed settled_bed_logged(const BedModel& m, const std::atomic<bool>* cancel);
 
+// A value far outside a laboratory's range (apps/magnitudes.cpp, where the
+// limits are): one warning line on stderr naming it and its likely mistake
+// (millimetres typed as metres, rad/s as Hz), once per name; nothing else.
+enum class Magnitude { amplitude, radius, box, gamma, frequency };
+void warn_magnitude(std::string_view name, double value, Magnitude what);
+// Gamma = A w^2 / g of a drive, warned as such, named by what set A and f.
+void warn_gamma(std::string_view amplitude_name, double amplitude_m, std::string_view frequency_name, double f_hz,
+                double g_m_s2);
+
 // --jobs: the most worker threads a sweep starts (a thread per point beyond
 // the cores only waits; thousands of threads cost seconds to start).
 void check_jobs(int jobs);

@@ -142,6 +142,10 @@ BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& so) const {
     m.sim.threads = threads;
   }
   m.cache_dir = cache_dir;
+  warn_magnitude(given(o_radius) ? "--radius" : "bed.radius_m", m.bed.radius_m, Magnitude::radius);
+  if (m.bed.radius_max_m != m.bed.radius_m)  // polydisperse: the largest too
+    warn_magnitude(given(o_radius_max) ? "--radius-max" : "bed.radius_max_m", m.bed.radius_max_m, Magnitude::radius);
+  warn_magnitude(given(o_width) ? "--width" : "bed.width_m", m.bed.width_m, Magnitude::box);
   check_run_steps(given(o_settle_max) ? "--settle-max-time" : "bed.settle_max_time_s", m.bed.settle_max_time_s,
                   dt_name(so.o_dt), m.sim.dt_s);
   try {
@@ -373,6 +377,9 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
                         dt_name(run_sc_.o_dt), m.sim.dt_s);
   check_plate_speed(amplitude_name(run_sc_.o_amplitude), s.amplitude_m,
                     o_run_frequency_->count() > 0 ? "--frequency" : "bed_run.frequency_hz", f, m.bed.material);
+  warn_magnitude(o_run_frequency_->count() > 0 ? "--frequency" : "bed_run.frequency_hz", f, Magnitude::frequency);
+  warn_gamma(amplitude_name(run_sc_.o_amplitude), s.amplitude_m,
+             o_run_frequency_->count() > 0 ? "--frequency" : "bed_run.frequency_hz", f, m.sim.gravity_m_s2);
   // Before settling: the run's length in steps and in periods (a row of bed.csv each).
   const char* duration_name = run_sc_.o_duration->count() > 0 ? "--duration" : "bed_run.duration_s";
   check_run_steps(duration_name, s.bed_run.duration_s, dt_name(run_sc_.o_dt), m.sim.dt_s);

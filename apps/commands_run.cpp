@@ -173,6 +173,9 @@ int Commands::run_series() {
   check_drive_frequency("--frequency", run_frequency_hz_, dt_name(run_sc_.o_dt), s.model.sim.dt_s);
   check_plate_speed(amplitude_name(run_sc_.o_amplitude), s.amplitude_m, "--frequency", run_frequency_hz_,
                     s.model.column.material);
+  warn_magnitude("--frequency", run_frequency_hz_, Magnitude::frequency);
+  warn_gamma(amplitude_name(run_sc_.o_amplitude), s.amplitude_m, "--frequency", run_frequency_hz_,
+             s.model.sim.gravity_m_s2);
   if (s.onset.ramp_time_s > 0.0) try {
       require_ramp_seconds(s.onset, run_frequency_hz_, "--frequency");
     } catch (const ParameterError& e) {

@@ -133,6 +133,11 @@ int Commands::states() {
   const std::vector<double> gammas = axis_grid("--gamma", a.gamma, 0, 1000, "", false);
   const std::vector<double> held = hold_f ? axis_grid("--frequency", a.frequency, 0, 1e6, "Hz", false)
                                           : axis_grid("--amplitude", a.amplitude, 0, 1e3, "m", false);
+  warn_magnitude("--gamma", *std::max_element(gammas.begin(), gammas.end()), Magnitude::gamma);
+  if (hold_f)
+    warn_magnitude("--frequency", *std::max_element(held.begin(), held.end()), Magnitude::frequency);
+  else
+    warn_magnitude("--amplitude", *std::max_element(held.begin(), held.end()), Magnitude::amplitude);
   const std::vector<double> sizes = [&] {
     if (a.o_balls->count() > 0) return axis_grid("--balls", a.balls, 0, kMaxColumnBalls, "", true);
     if (a.o_grains->count() > 0) return axis_grid("--grains", a.grains, 0, kMaxBedGrains, "", true);
