@@ -266,6 +266,12 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
   o_run_frequency_ = run_->add_option("--frequency", run_frequency_hz_,
                                       "drive frequency f [Hz] (chirp: start frequency); a column needs it, a bed "
                                       "takes [bed_run] frequency_hz without it");
+  o_run_integrator_ = run_->add_option("--integrator", run_integrator_,
+                                       "column, bed: gear5 (Gear's 5th-order predictor-corrector) or velocity_verlet "
+                                       "(LAMMPS' fix nve/sphere) (default: the scenario's [integrator] kind)");
+  o_run_gamma_ = run_->add_option("--gamma", run_gamma_,
+                                  "dimensionless plate acceleration Gamma = A w^2 / g, with --frequency (then A "
+                                  "follows) or --amplitude (then f follows), with the scenario's g");
   o_run_out_ = run_->add_option("--out", run_out_, "output folder DIR (required unless --resume)");
   o_run_checkpoint_ = run_->add_option(
       "--checkpoint-interval", run_checkpoint_s_,

@@ -290,7 +290,12 @@ class Commands {
   ScenarioOptions onset_sc_, run_sc_, sweep_sc_, reproduce_sc_;
   BedOptions onset_bed_, run_bed_;
   bool onset_json_ = false;
-  double run_frequency_hz_ = 0;
+  double run_frequency_hz_ = 0, run_gamma_ = 0;
+  CLI::Option *o_run_gamma_ = nullptr, *o_run_integrator_ = nullptr;
+  std::string run_integrator_;
+  // run --gamma: the amplitude (into s) or the frequency (returned; 0: none
+  // derived) from A w^2 = Gamma g; refuses --gamma with both or neither.
+  double derive_from_gamma(Scenario& s) const;
   std::string run_out_, sweep_out_, reproduce_out_ = "results/paper";
   std::vector<int> sweep_balls_{2, 20};
   std::vector<double> sweep_amplitudes_;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <optional>
 #include <string>
 
@@ -158,6 +159,35 @@ CheckpointPlan Commands::checkpoint_plan(const std::filesystem::path& dir) const
   return plan;
 }
 
+double Commands::derive_from_gamma(Scenario& s) const {
+  if (o_run_gamma_->count() == 0) return 0.0;
+  const bool f_given = o_run_frequency_->count() > 0, a_given = run_sc_.o_amplitude->count() > 0;
+  if (f_given == a_given)
+    throw ParameterError(fmt::format("--gamma = {:g}: give it with exactly one of --frequency [Hz] and --amplitude [m] "
+                                     "(the other follows from A w^2 = Gamma g); {}",
+                                     run_gamma_, f_given ? "all three were given" : "neither was given"));
+  require_positive("--gamma", run_gamma_, "");
+  const double g = s.model.sim.gravity_m_s2;
+  if (f_given) {
+    const double w = 2.0 * std::numbers::pi * run_frequency_hz_;
+    s.amplitude_m = run_gamma_ * g / (w * w);  // recorded in scenario.toml as plate.amplitude_m
+    if (!(s.amplitude_m > 0.0 && std::isfinite(s.amplitude_m)))
+      parameter_fail("--gamma", run_gamma_, "",
+                     fmt::format("with --frequency = {:g} Hz gives A = {:g} m; must give a finite A > 0",
+                                 run_frequency_hz_, s.amplitude_m));
+    fmt::print(stderr, "shakedem: --gamma {:g} at --frequency {:g} Hz: A = Gamma g / w^2 = {:.6g} m (g = {:g} m/s^2)\n",
+               run_gamma_, run_frequency_hz_, s.amplitude_m, g);
+    return 0.0;
+  }
+  const double f = std::sqrt(run_gamma_ * g / s.amplitude_m) / (2.0 * std::numbers::pi);
+  if (!(f > 0.0 && std::isfinite(f)))
+    parameter_fail("--gamma", run_gamma_, "",
+                   fmt::format("with --amplitude = {:g} m gives f = {:g} Hz; must give a finite f > 0", s.amplitude_m, f));
+  fmt::print(stderr, "shakedem: --gamma {:g} at --amplitude {:g} m: f = sqrt(Gamma g / A) / 2 pi = {:.6g} Hz (g = {:g} m/s^2)\n",
+             run_gamma_, s.amplitude_m, f, g);
+  return f;
+}
+
 int Commands::run_series() {
   if (o_run_resume_->count() > 0) return resume_run();
   if (o_run_out_->count() == 0) throw ParameterError("--out: required (the output folder DIR), or --resume DIR");
@@ -165,9 +195,20 @@ int Commands::run_series() {
   run_bed_.resolve(run_sc_);
   run_bed_.validate(run_sc_, o_run_snapshots_);
   Scenario s = run_sc_.load(true, run_bed_.bed());
-  if (run_bed_.bed()) return run_bed_series(s, checkpoint_plan(run_out_));
-  if (o_run_frequency_->count() == 0)
-    throw ParameterError("--frequency: required for a column run (the drive frequency f [Hz], > 0)");
+  if (o_run_integrator_->count() > 0) {
+    if (run_integrator_ != "gear5" && run_integrator_ != "velocity_verlet")
+      keyword_fail("--integrator", run_integrator_, "must be one of gear5, velocity_verlet");
+    s.model.sim.integrator = run_integrator_;  // recorded in scenario.toml as [integrator] kind
+  }
+  const double derived_f = derive_from_gamma(s);
+  if (run_bed_.bed()) {
+    if (derived_f > 0.0) s.bed_run.frequency_hz = derived_f;  // recorded in scenario.toml
+    return run_bed_series(s, checkpoint_plan(run_out_));
+  }
+  if (derived_f > 0.0) run_frequency_hz_ = derived_f;  // recorded in run.json
+  if (o_run_frequency_->count() == 0 && derived_f == 0.0)
+    throw ParameterError("--frequency: required for a column run (the drive frequency f [Hz], > 0; or --gamma with "
+                         "--amplitude)");
   if (run_sc_.o_duration->count() == 0)
     throw ParameterError("--duration: required for a column run (the run length [s], > 0)");
   check_drive_frequency("--frequency", run_frequency_hz_, dt_name(run_sc_.o_dt), s.model.sim.dt_s);

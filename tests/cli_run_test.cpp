@@ -137,4 +137,49 @@ TEST(CliRun, ReportsTheFirstSeparation) {
   EXPECT_EQ(lines.size(), 1u + 6001u);
 }
 
+// run --gamma G with --frequency (A follows) or --amplitude (f follows), from
+// A w^2 = G g; scenario.toml (a bed's frequency, the amplitude) and run.json
+// (a column's frequency) record the derived value. All three, or --gamma alone: exit 2.
+TEST(CliRun, GammaWithFrequencyOrAmplitude) {
+  ScratchDir d;
+  const auto column = [&](std::vector<std::string> drive, const std::string& out) {
+    std::vector<std::string> a{"run", "--balls", "2", "--duration", "0.01", "--no-figures", "--out", (d / out).string()};
+    a.insert(a.end(), drive.begin(), drive.end());
+    return cli_test::run(a, d.path());
+  };
+  const auto by_f = column({"--gamma", "2", "--frequency", "20"}, "f");
+  ASSERT_EQ(by_f.code, 0) << by_f.err;
+  const double w = 2.0 * kPi * 20.0, a_expected = 2.0 * kG / (w * w);
+  const std::string toml = cli_test::read_file(d / "f" / "scenario.toml");
+  const auto at = toml.find("\namplitude_m = ");
+  ASSERT_NE(at, std::string::npos) << toml;
+  EXPECT_NEAR(std::stod(toml.substr(at + 15)), a_expected, 1e-15) << toml;
+  const auto by_a = column({"--gamma", "2", "--amplitude", "1e-3"}, "a");
+  ASSERT_EQ(by_a.code, 0) << by_a.err;
+  const double f_expected = std::sqrt(2.0 * kG / 1e-3) / (2.0 * kPi);
+  const std::string json = cli_test::read_file(d / "a" / "run.json");
+  const auto fat = json.find("\"frequency_hz\": ");
+  ASSERT_NE(fat, std::string::npos) << json;
+  EXPECT_NEAR(std::stod(json.substr(fat + 16)), f_expected, 1e-9) << json;
+  for (const auto& bad : {std::vector<std::string>{"--gamma", "2", "--amplitude", "1e-3", "--frequency", "20"},
+                          std::vector<std::string>{"--gamma", "2"}}) {
+    const auto r = column(bad, "bad");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(cli_test::count_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("--gamma = 2: give it with exactly one of --frequency [Hz] and --amplitude [m]"),
+              std::string::npos)
+        << r.err;
+  }
+  // A bed: the derived frequency is its [bed_run] frequency_hz.
+  const auto bed = cli_test::run({"run", "--scenario", "bed", "--grains", "12", "--gamma", "1.5", "--amplitude",
+                                  "1e-3", "--duration", "0.05", "--no-figures", "--cache-dir", (d / "cache").string(),
+                                  "--out", (d / "bed").string()},
+                                 d.path());
+  ASSERT_EQ(bed.code, 0) << bed.err;
+  const std::string bed_toml = cli_test::read_file(d / "bed" / "scenario.toml");
+  const auto bat = bed_toml.find("\nfrequency_hz = ");
+  ASSERT_NE(bat, std::string::npos) << bed_toml;
+  EXPECT_NEAR(std::stod(bed_toml.substr(bat + 16)), std::sqrt(1.5 * kG / 1e-3) / (2.0 * kPi), 1e-9) << bed_toml;
+}
+
 }  // namespace

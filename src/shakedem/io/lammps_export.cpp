@@ -177,8 +177,8 @@ long long steps_of(double duration_s, double dt) {
 std::string integrator_note(const std::string& integrator) {
   return integrator == "gear5"
              ? "integrator: shakedem's Gear-5 predictor-corrector becomes LAMMPS' velocity Verlet (fix nve/sphere), "
-               "second order: trajectories differ by O(dt^2) per unit time; `--integrator velocity_verlet` in "
-               "shakedem gives the same integrator"
+               "second order: trajectories differ by O(dt^2) per unit time; `shakedem run --integrator "
+               "velocity_verlet` (or `[integrator] kind = \"velocity_verlet\"`) gives the same integrator"
              : "integrator: velocity Verlet in both";
 }
 
