@@ -122,6 +122,10 @@ TEST(CliMpi, SweepOnTwoRanksEqualsOneProcess) {
   // Rank 0 alone reports: one progress line per point, one summary.
   EXPECT_EQ(count(two.err, "/4] N = "), 4) << two.err;
   EXPECT_EQ(count(two.out, "4 points (4 computed, 0 reused)"), 1) << two.out;
+  // It says what it ran on, once.
+  EXPECT_EQ(count(two.err, "shakedem: MPI: 4 points on 2 ranks (2 on this machine), 1 thread per rank (--jobs)"), 1)
+      << two.err;
+  EXPECT_EQ(count(one.err, "MPI:"), 0) << one.err;
   EXPECT_EQ(cli_test::temporary_files(dir / "two"), 0);
   // A rerun on two ranks reuses every row.
   const auto again = mpirun(with(kSweep, {"--out", (dir / "two").string()}), dir.path());
@@ -147,6 +151,7 @@ TEST(CliMpi, StatesOnTwoRanksEqualsOneProcess) {
         << table;
   EXPECT_EQ(cli_test::count_lines(read_file(dir / "two" / "states.csv")), 5);
   EXPECT_EQ(count(two.err, "/4] Gamma = "), 4) << two.err;
+  EXPECT_EQ(count(two.err, "shakedem: MPI: 4 points on 2 ranks"), 1) << two.err;
 }
 
 TEST(CliMpi, BadInputEndsEveryRankWithOneMessage) {

@@ -9,6 +9,8 @@
 #include <mutex>
 #include <thread>
 
+#include <fmt/format.h>
+
 #include "shakedem/base/error.hpp"
 #include "shakedem/experiment/column/onset.hpp"  // Cancelled
 
@@ -309,13 +311,24 @@ ClusterSession::~ClusterSession() {
 PoolOutcome run_points(const std::vector<std::size_t>& order, int threads, const std::atomic<bool>& cancel,
                        const std::function<std::string(std::size_t)>& compute,
                        const std::function<void(std::size_t, const std::string&)>& store) {
-  if (threads <= 0) threads = default_threads();
+  const bool by_machine = threads <= 0;
+  if (by_machine) threads = default_threads();
 #ifdef SHAKEDEM_WITH_MPI
   if (g_cluster.size > 1 && g_cluster.rank > 0) return run_worker(threads, compute);
 #endif
   Shared sh(order, cancel, compute, store);
 #ifdef SHAKEDEM_WITH_MPI
-  if (g_cluster.size > 1) return run_root(sh, threads);
+  if (g_cluster.size > 1) {
+    // What the run uses, once: every rank takes --jobs, or its machine's cores over its ranks there.
+    const int rank_threads = g_serialized ? std::max(1, threads) : 1;
+    fmt::print(stderr, "shakedem: MPI: {} points on {} ranks ({} on this machine), {} thread{} per rank{}\n",
+               order.size(), g_cluster.size, g_cluster.local_size, rank_threads, rank_threads == 1 ? "" : "s",
+               !g_serialized  ? " (MPI without MPI_THREAD_SERIALIZED: one on the other ranks)"
+               : by_machine ? fmt::format(" (this machine's {} cores over its {} ranks)",
+                                          std::max(1u, std::thread::hardware_concurrency()), g_cluster.local_size)
+                            : std::string(" (--jobs)"));
+    return run_root(sh, threads);
+  }
 #endif
   return run_local(sh, threads);
 }
