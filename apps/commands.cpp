@@ -309,8 +309,12 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
       ->delimiter(',')
       ->allow_extra_args(false)
       ->capture_default_str();
-  sweep_->add_option("--out", sweep_out_, "output folder DIR (onset.csv, onset.json)")->required();
+  sweep_->add_option("--out", sweep_out_,
+                     "output folder DIR (onset.csv, onset.json, README.md, the figures onset_acceleration and "
+                     "onset_gamma, index.html)")
+      ->required();
   sweep_->add_option("--jobs", sweep_jobs_, "worker threads (default: all cores)");
+  sweep_->add_flag("--no-figures", sweep_no_figures_, "do not draw the figures (gnuplot); README.md and index.html are written");
   add_force_flag(*sweep_, force_);
 
   states_ = app.add_subcommand("states", "past the onset: the state of a column or a bed (solid, bouncing with its "
@@ -503,13 +507,16 @@ int Commands::sweep() {
   plan.force = force_;
   const SweepOutcome out = sweep_with_progress(s, plan, interrupted_);
   if (out.worker) return 0;  // a rank > 0 of mpirun: rank 0 reports
-  if (!out.cancelled) finish_result_folder(plan.out);  // an interrupted sweep's list says "running"
+  write_file_atomically(plan.out / "README.md", reproduce_readme(s, out, "sweep"));
   fmt::print("{} points ({} computed, {} reused) in {:.1f} s -> {}\n", out.rows.size(), out.computed, out.reused,
              out.wall_time_s, escape::path(plan.out / "onset.csv"));
-  if (out.cancelled) {
+  if (out.cancelled) {  // an interrupted sweep's list says "running"
     fmt::print(stderr, "shakedem: interrupted; finished points are saved, rerun to complete\n");
     return 130;
   }
+  // The figures and the report, as reproduce draws them (`shakedem plot DIR` redraws).
+  print_figures(draw_or_explain(plan.out, std::nullopt, !sweep_no_figures_));
+  finish_result_folder(plan.out);
   return 0;
 }
 

@@ -301,6 +301,7 @@ class Commands {
   std::vector<double> sweep_amplitudes_;
   std::vector<std::string> sweep_protocols_{"ramp", "paper"};
   int sweep_jobs_ = 0, reproduce_jobs_ = 0;
+  bool sweep_no_figures_ = false;
 
   // Figures, report, ParaView.
   std::vector<double> run_snapshots_;

@@ -15,7 +15,9 @@
 
 namespace shakedem::cli {
 
-std::string reproduce_readme(const Scenario& s, const SweepOutcome& out);
+// The README.md of an onset sweep: `command` is reproduce (with its driven
+// column in run/) or sweep (the onsets alone).
+std::string reproduce_readme(const Scenario& s, const SweepOutcome& out, std::string_view command = "reproduce");
 
 // The reading of the onset table, one plain-text bullet per item: how far
 // below Gamma = 1 each column size and protocol separates, why the abrupt

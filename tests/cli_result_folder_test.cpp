@@ -113,7 +113,7 @@ TEST(CliResultFolder, AnotherKindsFolderIsRefused) {
   ScratchDir dir;
   const fs::path w = dir / "W";
   const std::vector<std::string> sweep{"sweep",       "--balls", "2",     "--amplitudes", "1e-3",
-                                       "--protocols", "paper",   "--out", w.string()};
+                                       "--protocols", "paper",   "--no-figures", "--out", w.string()};
   ASSERT_EQ(cli_test::run(sweep, dir.path()).code, 0);
   const std::string scenario = read_file(w / "scenario.toml"), table = read_file(w / "onset.csv");
   const auto run = cli_test::run(column_run(w), dir.path());
@@ -137,7 +137,9 @@ TEST(CliResultFolder, AnotherKindsFolderIsRefused) {
   forced.push_back("--force");
   const auto force = cli_test::run(forced, dir.path());
   ASSERT_EQ(force.code, 0) << force.err;
-  EXPECT_TRUE(has(force.err, "--force: removing the 3 files of the sweep")) << force.err;
+  // scenario.toml, onset.csv, onset.json, README.md, index.html.
+  EXPECT_TRUE(has(force.err, "--force: removing the 5 files of the sweep")) << force.err;
+  EXPECT_FALSE(fs::exists(w / "README.md"));
   EXPECT_FALSE(fs::exists(w / "onset.csv"));
   EXPECT_FALSE(fs::exists(w / "onset.json"));
   EXPECT_TRUE(fs::exists(w / "series.csv"));

@@ -38,7 +38,8 @@ inline const FolderKind kBedOnsetFolder{
 // `sweep`: onsets over sizes x amplitudes x protocols; points accumulate.
 inline const FolderKind kSweepFolder{
     "sweep",
-    {"scenario.toml", "onset.csv", "onset.json", "experiment.csv", "index.html", "plots/", "onset_acceleration.png",
+    {"scenario.toml", "onset.csv", "onset.json", "experiment.csv", "README.md", "index.html", "plots/",
+     "onset_acceleration.png",
      "onset_acceleration.svg", "onset_gamma.png", "onset_gamma.svg"},
     false};
 
