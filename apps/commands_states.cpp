@@ -285,21 +285,27 @@ int Commands::states() {
         p.ball.period > 0 ? fmt::format(" {}", p.ball.period) : "", p.wall_time_s);
     std::string text = states_csv_row(p) + kSep + takeoff_csv_rows(p, bed ? "bed" : "column") + kSep +
                        profile_csv_rows(p) + kSep + line;
-    // A bed's fields: (name, document) pairs, written by store into DIR/fields.
+    // A bed's fields: (name, size, document) each, written by store into DIR/fields. The
+    // documents are binary (any byte, kSep too): their sizes frame them.
+    const auto add_file = [&](const std::string& name, const std::string& doc) {
+      for (const std::string& part : {name, std::to_string(doc.size())}) text += kSep, text += part;
+      text += kSep;
+      text += doc;
+    };
     if (bed) {
       const std::string key = fields_name(sl.gamma, sys.grains, hold_f, sl.held);
       const double period = 1.0 / sl.f;
-      text += kSep + key + ".vti" + kSep + vti_fields(p.fields, p.area_per_mass, 0.0);
+      add_file(key + ".vti", vti_fields(p.fields, p.area_per_mass, 0.0));
       std::vector<PvdEntry> phases;
       const auto bins = p.phase_fields.size();
       for (std::size_t k = 0; k < bins; ++k) {
         // The bin's centre as a time from the plate's top (phase 0) [s].
         const double t = ((static_cast<double>(k) + 0.5) / static_cast<double>(bins) - 0.5) * period;
         const std::string name = fmt::format("{}/phase_{:02d}.vti", key, k);
-        text += kSep + name + kSep + vti_fields(p.phase_fields[k], p.area_per_mass, t);
+        add_file(name, vti_fields(p.phase_fields[k], p.area_per_mass, t));
         phases.push_back({t, 0, name});
       }
-      text += kSep + key + ".pvd" + kSep + pvd_collection(phases);
+      add_file(key + ".pvd", pvd_collection(phases));
     }
     return text;
   };
@@ -311,17 +317,31 @@ int Commands::states() {
       fmt::print(stderr, "[failed] {}\n", failures.back());
       return;
     }
-    std::vector<std::string> parts(1);
-    for (char c : text)
-      if (c == kSep) parts.emplace_back();
-      else parts.back().push_back(c);
-    if (parts.size() < 4 || parts.size() % 2 != 0) throw std::runtime_error("a computed point came back without its rows");
+    // The four text parts, then (name, size, document) per file.
+    std::vector<std::string> parts;
+    std::size_t at = 0;
+    const auto next_part = [&] {
+      const std::size_t end = std::min(text.find(kSep, at), text.size());
+      parts.push_back(text.substr(at, end - at));
+      at = end + 1;
+    };
+    while (parts.size() < 4 && at <= text.size()) next_part();
+    if (parts.size() < 4) throw std::runtime_error("a computed point came back without its rows");
+    std::vector<std::pair<std::string, std::string>> files;
+    while (at < text.size()) {
+      next_part();
+      next_part();
+      const std::size_t size = std::stoul(parts.back());
+      if (at + size > text.size()) throw std::runtime_error("a computed point's fields came back cut");
+      files.emplace_back(parts[parts.size() - 2], text.substr(at, size));
+      at += size + 1;  // and the separator before the next file's name
+    }
     Slot& sl = slots[k];
     sl.row = parts[0], sl.takeoffs = parts[1], sl.profiles = parts[2];
-    if (parts.size() > 4) {
+    if (!files.empty()) {
       make_subfolder(dir, "fields", "--out");
       make_subfolder(dir / "fields", fields_name(sl.gamma, sl.system->grains, hold_f, sl.held), "--out");
-      for (std::size_t j = 4; j + 1 < parts.size(); j += 2) write_file_atomically(dir / "fields" / parts[j], parts[j + 1]);
+      for (const auto& [name, doc] : files) write_file_atomically(dir / "fields" / name, doc);
     }
     publish();
     fmt::print(stderr, "[{}/{}] {}\n", ++done, todo.size(), parts[3]);

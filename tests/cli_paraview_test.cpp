@@ -5,6 +5,7 @@
 // is the grains', a position and the radius equal the frame's values (frames.csv,
 // the known radius) to Float32 precision, and the .pvd lists every frame.
 // Without python3-vtk9 the tests fail, saying so: they do not skip.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -49,13 +50,15 @@ void require_vtk(const ScratchDir& d) {
 
 // Reads FILE.vtp with VTK's XML reader: the number of points, then per point
 // (id order) x y z radius, one line each; then the arrays' names and types.
-const char* kReadVtp = R"(import sys, vtk
-r = vtk.vtkXMLPolyDataReader()
-r.SetFileName(sys.argv[1])
-r.Update()
-if r.GetErrorCode() != 0:
-    sys.exit("reader error %d" % r.GetErrorCode())
-p = r.GetOutput()
+// A Python script that opens argv[1] with VTK's `reader` (exit 1 on a reader error), then `body`.
+std::string reader_script(const std::string& reader, const std::string& body) {
+  return "import sys, vtk\nr = vtk." + reader +
+         "()\nr.SetFileName(sys.argv[1])\nr.Update()\nif r.GetErrorCode() != 0:\n    sys.exit(\"reader error %d\" % "
+         "r.GetErrorCode())\n" +
+         body;
+}
+
+const std::string kReadVtp = reader_script("vtkXMLPolyDataReader", R"(p = r.GetOutput()
 pd = p.GetPointData()
 print(p.GetNumberOfPoints(), p.GetNumberOfVerts())
 pts, rad = p.GetPoints(), pd.GetArray("radius")
@@ -66,7 +69,7 @@ for k in range(pd.GetNumberOfArrays()):
     a = pd.GetArray(k)
     print("array", a.GetName(), a.GetDataTypeAsString().replace(" ", "_"), a.GetNumberOfComponents())
 print("time", repr(p.GetFieldData().GetArray("TimeValue").GetValue(0)))
-)";
+)");
 
 // Reads the .pvd as ParaView does (vtkXMLCollectionReader is ParaView's; the
 // collection is plain XML): the number of datasets, then each timestep and file,
@@ -208,6 +211,73 @@ TEST(CliParaview, BedFramesReadBackWithVtk) {
     ASSERT_EQ(c.size(), 5u);
     EXPECT_EQ(c[3], "0") << lines[k];
   }
+}
+
+// Reads FILE.vti with VTK's XML reader: its dimensions and spacing, the sum of
+// density (its mass per unit depth, times the node area), then the arrays'
+// names, types and tuples, and the time.
+const std::string kReadVti = reader_script("vtkXMLImageDataReader", R"(im = r.GetOutput()
+d, h = im.GetDimensions(), im.GetSpacing()
+pd = im.GetPointData()
+rho = pd.GetArray("density")
+print(d[0], d[1], d[2], repr(h[0]), repr(sum(rho.GetValue(i) for i in range(rho.GetNumberOfTuples()))))
+for k in range(pd.GetNumberOfArrays()):
+    a = pd.GetArray(k)
+    print("array", a.GetName(), a.GetDataTypeAsString().replace(" ", "_"), a.GetNumberOfTuples())
+print("time", repr(im.GetFieldData().GetArray("TimeValue").GetValue(0)))
+)");
+
+// The states command's fields: binary ImageData (appended raw, zlib, Float32)
+// that VTK reads back, with the grains' mass on the grid.
+TEST(CliParaview, StatesFieldsReadBackWithVtk) {
+  ScratchDir d;
+  require_vtk(d);
+  if (HasFatalFailure()) return;
+  const fs::path out = d / "st";
+  const auto printed = run({"scenario", "bed"}, d.path());
+  ASSERT_EQ(printed.code, 0) << printed.err;
+  std::string toml;
+  for (const std::string& line : cli_test::lines_of(printed.out))
+    toml += (line.starts_with("grains = ") ? std::string("grains = 30") : line) + "\n";
+  cli_test::write_file(d / "bed.toml", toml);
+  const auto r = run({"states", (d / "bed.toml").string(), "--gamma", "2", "--frequency", "25",
+                      "--ramp-periods", "2", "--transient-periods", "4", "--observe-periods", "8", "--no-figures",
+                      "--cache-dir", (d / "cache").string(), "--out", out.string()},
+                     d.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path vti = out / "fields" / "gamma_2_grains_30_f_25.vti";
+  ASSERT_TRUE(fs::exists(vti)) << r.out;
+  const std::string doc = cli_test::read_file(vti);
+  EXPECT_NE(doc.find("<AppendedData encoding=\"raw\">"), std::string::npos);
+  EXPECT_EQ(doc.find("format=\"ascii\""), std::string::npos);
+  std::string why;
+  const std::string text = python(d, kReadVti, {vti.string()}, &why);
+  ASSERT_FALSE(text.empty()) << why;
+  std::istringstream in(text);
+  long nx = 0, ny = 0, nz = 0;
+  double h = 0, density_sum = 0;
+  in >> nx >> ny >> nz >> h >> density_sum;
+  EXPECT_GT(nx, 1);
+  EXPECT_GT(ny, 1);
+  EXPECT_EQ(nz, 1);
+  // 30 discs of R = 5 mm, steel (2D: the mass of a sphere per grain; density per unit depth).
+  const double mass = 30 * 4.0 / 3.0 * 3.14159265358979 * 1.25e-7 * 7700;
+  EXPECT_NEAR(density_sum * h * h, mass, 1e-5 * mass);
+  std::vector<std::string> arrays;
+  double time = NAN;
+  for (std::string word; in >> word;) {
+    if (word == "array") {
+      std::string name, type, tuples;
+      in >> name >> type >> tuples;
+      arrays.push_back(name + " " + type);
+      EXPECT_EQ(std::stol(tuples), nx * ny) << name;
+    } else if (word == "time") {
+      in >> time;
+    }
+  }
+  for (const char* a : {"density float", "solid_fraction float", "velocity float", "temperature float"})
+    EXPECT_NE(std::find(arrays.begin(), arrays.end(), a), arrays.end()) << a << "\n" << text;
+  EXPECT_TRUE(std::isfinite(time)) << text;
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "cli_test_support.hpp"
 #include "figure_test_support.hpp"
+#include "vtk_test_support.hpp"
 
 namespace {
 
@@ -245,18 +246,21 @@ TEST(CliStates, ABedGetsItsProfiles) {
     const std::string name = std::string("gamma_") + g + "_grains_30_f_25";
     const fs::path vti = out / "fields" / (name + ".vti");
     const std::string doc = read_file(vti);
-    EXPECT_EQ(figure_test::xml_problem(doc), "") << vti;
-    EXPECT_EQ(figure_test::xmllint_problem(vti), "") << vti;
+    // Binary (appended raw, zlib) as the .vtp files: well-formed markup, the arrays decoded.
+    const vtk_test::Vtp parts = vtk_test::split_vtp(doc);
+    EXPECT_EQ(figure_test::xml_problem(parts.markup), "") << vti;
+    EXPECT_EQ(parts.tail, "\n  </AppendedData>\n</VTKFile>\n") << vti;
+    EXPECT_NE(parts.markup.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos) << vti;
     const auto extent = cli_test::split(figure_test::attribute(doc, "WholeExtent"), ' ');
     ASSERT_EQ(extent.size(), 6u) << doc.substr(0, 400);
     const std::size_t nodes = (std::stoul(extent[1]) + 1) * (std::stoul(extent[3]) + 1);
-    const std::size_t at = doc.find("Name=\"density\"");
-    ASSERT_NE(at, std::string::npos);
-    std::istringstream values(doc.substr(doc.find('>', at) + 1, doc.find("</DataArray>", at) - doc.find('>', at) - 1));
-    std::size_t count = 0;
-    double mass = 0, v = 0;
-    while (values >> v) ++count, mass += v;
-    EXPECT_EQ(count, nodes);
+    const std::vector<double> density = vtk_test::data_array(doc, "density");
+    double mass = 0;
+    for (double v : density) mass += v;
+    EXPECT_EQ(density.size(), nodes);
+    for (const char* name : {"solid_fraction", "temperature"})
+      EXPECT_EQ(vtk_test::data_array(doc, name).size(), nodes) << name;
+    EXPECT_EQ(vtk_test::data_array(doc, "velocity").size(), 3 * nodes);
     // Integrated density (per unit depth, h^2 per node) = the grains' mass: 30 discs of R = 5 mm.
     const double h = std::stod(cli_test::split(figure_test::attribute(doc, "Spacing"), ' ')[0]);
     const double m = 30 * 4.0 / 3.0 * std::numbers::pi * 1.25e-7 * 7700;

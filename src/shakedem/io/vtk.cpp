@@ -7,7 +7,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
-#include <type_traits>
+#include <string_view>
 #include <iterator>
 #include <limits>
 
@@ -20,7 +20,7 @@ namespace shakedem {
 
 namespace {
 
-// Binary VTK XML PolyData as VTK's own writers write it (vtkXMLWriter, data
+// Binary VTK XML (PolyData .vtp, ImageData .vti) as VTK's own writers write it (vtkXMLWriter, data
 // mode "appended", raw encoding, vtkZLibDataCompressor, header type UInt64):
 // each DataArray is format="appended" with the offset of its bytes in the one
 // <AppendedData encoding="raw"> section, counted from the first byte after its
@@ -93,27 +93,35 @@ std::vector<float> rounded(std::vector<float> v) {
   return v;
 }
 
-// One .vtp document: the markup so far (`xml`) and the appended section.
-struct PolyDoc {
-  std::string xml =
-      "<?xml version=\"1.0\"?>\n"
-      "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\" "
-      "compressor=\"vtkZLibDataCompressor\">\n"
-      "  <PolyData>\n";
+// One binary document (.vtp, .vti): the markup so far (`xml`) and the appended section.
+struct AppendedDoc {
+  std::string type;  // PolyData, ImageData
+  std::string xml;
   std::string appended;
+
+  // `attributes`: those of the <PolyData ...> or <ImageData ...> element.
+  explicit AppendedDoc(std::string type_name, std::string_view attributes = "") : type(std::move(type_name)) {
+    xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"";
+    xml += type;
+    xml += "\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\" "
+           "compressor=\"vtkZLibDataCompressor\">\n  <";
+    xml += type;
+    if (!attributes.empty()) xml += ' ', xml += attributes;
+    xml += ">\n";
+  }
 
   // An array of `components` per tuple; its offset (for same()).
   template <class T>
-  std::size_t array(const char* type, const char* name, int components, const std::vector<T>& v) {
+  std::size_t array(const char* type_name, const char* name, int components, const std::vector<T>& v) {
     const std::size_t offset = appended.size();
-    same(type, name, components, offset);
+    same(type_name, name, components, offset);
     appended += zlib_blocks(reinterpret_cast<const unsigned char*>(v.data()), v.size() * sizeof(T));
     return offset;
   }
   // An array whose values are those of the array at `offset` (written once:
   // VTK's reader reads each array from its offset).
-  void same(const char* type, const char* name, int components, std::size_t offset) {
-    fmt::format_to(std::back_inserter(xml), "        <DataArray type=\"{}\" Name=\"{}\" ", type, name);
+  void same(const char* type_name, const char* name, int components, std::size_t offset) {
+    fmt::format_to(std::back_inserter(xml), "        <DataArray type=\"{}\" Name=\"{}\" ", type_name, name);
     if (components != 1) fmt::format_to(std::back_inserter(xml), "NumberOfComponents=\"{}\" ", components);
     fmt::format_to(std::back_inserter(xml), "format=\"appended\" offset=\"{}\"/>\n", offset);
   }
@@ -128,41 +136,17 @@ struct PolyDoc {
     xml += "    </FieldData>\n";
   }
   std::string finish() {
-    xml += "  </PolyData>\n  <AppendedData encoding=\"raw\">\n   _";
+    xml += "  </";
+    xml += type;
+    xml += ">\n  <AppendedData encoding=\"raw\">\n   _";
     xml += appended;
     xml += "\n  </AppendedData>\n</VTKFile>\n";
     return std::move(xml);
   }
 };
 
-void time_field(std::string& out, double t) {
-  fmt::format_to(std::back_inserter(out),
-                 "    <FieldData>\n"
-                 "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{:.12g}"
-                 "</DataArray>\n"
-                 "    </FieldData>\n",
-                 t);
-}
-
+// An attribute value (ImageData's origin and spacing): 12 digits, non-finite 0.
 std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.12g}", v) : "0"; }
-
-void vectors(std::string& out, const char* name, const std::vector<Vec3>& v) {
-  fmt::format_to(std::back_inserter(out),
-                 "        <DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"3\" format=\"ascii\">\n", name);
-  for (const Vec3& a : v) fmt::format_to(std::back_inserter(out), "          {} {} {}\n", num(a[0]), num(a[1]), num(a[2]));
-  out += "        </DataArray>\n";
-}
-
-template <class T>
-void scalars(std::string& out, const char* type, const char* name, const std::vector<T>& v) {
-  fmt::format_to(std::back_inserter(out), "        <DataArray type=\"{}\" Name=\"{}\" format=\"ascii\">\n         ",
-                 type, name);
-  for (const T& a : v) {
-    if constexpr (std::is_floating_point_v<T>) out += ' ', out += num(a);
-    else fmt::format_to(std::back_inserter(out), " {}", a);
-  }
-  out += "\n        </DataArray>\n";
-}
 
 }  // namespace
 
@@ -173,48 +157,48 @@ std::string vti_fields(const Fields& f, double area_per_mass, double time_s) {
     for (std::size_t ix = 0; ix < g.nx; ++ix)
       if (f.rho[iz * g.nx + ix] > 0) rows = std::min(g.nz, iz + 2);
   const std::size_t n = rows * g.nx;
-  std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
-  fmt::format_to(std::back_inserter(out),
-                 "  <ImageData WholeExtent=\"0 {0} 0 {1} 0 0\" Origin=\"{2} 0 0\" Spacing=\"{3} {3} {3}\">\n",
-                 g.nx - 1, rows - 1, num(g.x0), num(g.h));
-  time_field(out, time_s);
-  fmt::format_to(std::back_inserter(out), "    <Piece Extent=\"0 {} 0 {} 0 0\">\n", g.nx - 1, rows - 1);
-  out += "      <PointData Scalars=\"solid_fraction\" Vectors=\"velocity\">\n";
-  std::vector<double> rho(f.rho.begin(), f.rho.begin() + static_cast<std::ptrdiff_t>(n)), phi(n), temp(n);
-  std::vector<Vec3> vel(n);
+  AppendedDoc doc("ImageData", fmt::format("WholeExtent=\"0 {0} 0 {1} 0 0\" Origin=\"{2} 0 0\" Spacing=\"{3} {3} {3}\"",
+                                           g.nx - 1, rows - 1, num(g.x0), num(g.h)));
+  doc.time(time_s);
+  fmt::format_to(std::back_inserter(doc.xml), "    <Piece Extent=\"0 {} 0 {} 0 0\">\n", g.nx - 1, rows - 1);
+  doc.xml += "      <PointData Scalars=\"solid_fraction\" Vectors=\"velocity\">\n";
+  // Float32: a coarse-grained field's own noise is far above its 6e-8 relative rounding.
   const auto finite = [](const std::vector<double>& v, std::size_t k) {
     return k < v.size() && std::isfinite(v[k]) ? v[k] : 0.0;
   };
+  std::vector<float> rho(n), phi(n), temp(n), vel(3 * n);
   for (std::size_t k = 0; k < n; ++k) {
-    phi[k] = rho[k] * area_per_mass;
-    temp[k] = finite(f.temperature, k);
-    vel[k] = {finite(f.vx, k), finite(f.vz, k), 0.0};
+    rho[k] = float32(f.rho[k]);
+    phi[k] = float32(f.rho[k] * area_per_mass);
+    temp[k] = float32(finite(f.temperature, k));
+    vel[3 * k] = float32(finite(f.vx, k)), vel[3 * k + 1] = float32(finite(f.vz, k)), vel[3 * k + 2] = 0.0f;
   }
-  scalars(out, "Float64", "density", rho);
-  scalars(out, "Float64", "solid_fraction", phi);
-  vectors(out, "velocity", vel);
-  scalars(out, "Float64", "temperature", temp);
+  doc.array("Float32", "density", 1, rho);
+  doc.array("Float32", "solid_fraction", 1, phi);
+  doc.array("Float32", "velocity", 3, vel);
+  doc.array("Float32", "temperature", 1, temp);
   // The stress, in the section's axes (x, z as the image's x, y); its mean normal part.
   const bool stress = !f.stress_zz.empty() && std::any_of(f.stress_zz.begin(), f.stress_zz.end(),
                                                           [](double v) { return std::isfinite(v); });
   if (stress) {
-    std::vector<double> xx(n), zz(n), xz(n), p(n);
+    std::vector<float> xx(n), zz(n), xz(n), p(n);
     for (std::size_t k = 0; k < n; ++k) {
-      xx[k] = finite(f.stress_xx, k), zz[k] = finite(f.stress_zz, k), xz[k] = finite(f.stress_xz, k);
-      p[k] = 0.5 * (xx[k] + zz[k]);
+      const double sxx = finite(f.stress_xx, k), szz = finite(f.stress_zz, k);
+      xx[k] = float32(sxx), zz[k] = float32(szz), xz[k] = float32(finite(f.stress_xz, k));
+      p[k] = float32(0.5 * (sxx + szz));
     }
-    scalars(out, "Float64", "stress_xx", xx);
-    scalars(out, "Float64", "stress_zz", zz);
-    scalars(out, "Float64", "stress_xz", xz);
-    scalars(out, "Float64", "pressure", p);
+    doc.array("Float32", "stress_xx", 1, xx);
+    doc.array("Float32", "stress_zz", 1, zz);
+    doc.array("Float32", "stress_xz", 1, xz);
+    doc.array("Float32", "pressure", 1, p);
   }
-  out += "      </PointData>\n    </Piece>\n  </ImageData>\n</VTKFile>\n";
-  return out;
+  doc.xml += "      </PointData>\n    </Piece>\n";
+  return doc.finish();
 }
 
 std::string vtp_grains(const Frame& f) {
   const std::size_t n = f.size();
-  PolyDoc doc;
+  AppendedDoc doc("PolyData");
   doc.time(f.time_s);
   // The grains as one cell, a poly-vertex of all points (ParaView draws it as
   // points; Glyph takes the points): its connectivity is the ids, written once.
@@ -276,7 +260,7 @@ std::string vtp_walls(const Frame& f, const Bounds& box) {
     ids.insert(ids.end(), mesh.cells.size() - before, static_cast<std::int32_t>(w));
   }
   const bool lines = f.dimension != 3;
-  PolyDoc doc;
+  AppendedDoc doc("PolyData");
   doc.time(f.time_s);
   fmt::format_to(std::back_inserter(doc.xml),
                  "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" "

@@ -42,7 +42,8 @@ std::string vtp_walls(const Frame& f, const Bounds& box);
 // vertical axis; 2D: z = 0).
 Bounds frame_box(const Frame& f, double margin, double headroom);
 
-// Coarse-grained fields (observe/fields.hpp) as VTK XML ImageData (.vti, ASCII)
+// Coarse-grained fields (observe/fields.hpp) as VTK XML ImageData (.vti,
+// binary as the .vtp files: appended raw, zlib-compressed; Float32 arrays)
 // on the section plane (ParaView's x: the box's x, y: the height above the
 // floor): point data density [kg/m^2 in 2D, kg/m^3 in 3D], solid_fraction [-]
 // (density times area_per_mass), velocity [m/s] (x and vertical components;
