@@ -430,6 +430,7 @@ int Commands::onset() {
   onset_sc_.check_search(s);
   s.onset.cancel = &interrupted_;
   const StartupReport rep = check_column(s.model);
+  say_magnitude_warnings();  // the input checked: before the engine's line and the search
   if (!onset_json_) print_startup(rep, s.model.sim.dt_s);
   const auto t0 = std::chrono::steady_clock::now();
   const OnsetResult r = find_onset(s.model, s.amplitude_m, s.onset);
@@ -505,6 +506,7 @@ int Commands::sweep() {
   plan.jobs = sweep_jobs_;
   plan.out = sweep_out_;
   plan.force = force_;
+  say_magnitude_warnings();
   const SweepOutcome out = sweep_with_progress(s, plan, interrupted_);
   if (out.worker) return 0;  // a rank > 0 of mpirun: rank 0 reports
   write_file_atomically(plan.out / "README.md", reproduce_readme(s, out, "sweep"));
@@ -544,6 +546,7 @@ int Commands::reproduce() {
   print_startup(check_column(s.model), s.model.sim.dt_s);
   fmt::print(stderr, "reproducing the paper: N = 2, 20; {} amplitudes; protocols ramp, paper, chirp -> {}\n",
              plan.amplitudes_m.size(), escape::path(plan.out));
+  say_magnitude_warnings();
   const auto t0 = std::chrono::steady_clock::now();
   const SweepOutcome out = sweep_with_progress(s, plan, interrupted_);
   write_file_atomically(plan.out / "README.md", reproduce_readme(s, out));

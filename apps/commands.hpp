@@ -135,9 +135,14 @@ SettledBed settled_bed_logged(const BedModel& m, const std::atomic<bool>* cancel
 
 // A value far outside a laboratory's range (apps/magnitudes.cpp, where the
 // limits are): one warning line on stderr naming it and its likely mistake
-// (millimetres typed as metres, rad/s as Hz), once per name; nothing else.
+// (millimetres typed as metres, rad/s as Hz), once per name, said by
+// say_magnitude_warnings; nothing else.
 enum class Magnitude { amplitude, radius, box, gamma, frequency };
 void warn_magnitude(std::string_view name, double value, Magnitude what);
+// The warnings so far, said where a command starts to simulate (once all its
+// input is checked); forgotten, unsaid, when a command ends refused (exit 2).
+void say_magnitude_warnings();
+void forget_magnitude_warnings();
 // Gamma = A w^2 / g of a drive, warned as such, named by what set A and f.
 void warn_gamma(std::string_view amplitude_name, double amplitude_m, std::string_view frequency_name, double f_hz,
                 double g_m_s2);

@@ -184,6 +184,7 @@ BedOnsetOptions BedOptions::onset(const Scenario& s, const ScenarioOptions& so) 
 }
 
 SettledBed settled_bed_logged(const BedModel& m, const std::atomic<bool>* cancel) {
+  say_magnitude_warnings();
   const auto t0 = std::chrono::steady_clock::now();
   SettleReporter progress;
   progress.cancel = cancel;

@@ -240,6 +240,7 @@ int Commands::run_series() {
   CheckpointPlan plan = checkpoint_plan(dir);
   (void)Checkpointer(plan, s.model.sim.dt_s);  // its interval checked before the folder is made
   if (o_run_snapshots_->count() == 0) mark_default_snapshots(plan);
+  say_magnitude_warnings();
   const ColumnRun run = run_column(s, run_frequency_hz_, dir, snapshots, vtk_interval,
                                    &interrupted_, plan, force_);
   return finish_column(run, dir, s.model.sim.dt_s, !run_no_figures_);

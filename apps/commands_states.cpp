@@ -347,6 +347,7 @@ int Commands::states() {
     fmt::print(stderr, "[{}/{}] {}\n", ++done, todo.size(), parts[3]);
   };
   const auto t0 = std::chrono::steady_clock::now();
+  say_magnitude_warnings();
   run_points(writer ? todo : std::vector<std::size_t>{}, a.jobs, interrupted_, compute, store);
   if (!writer) return interrupted_.load() ? 130 : 0;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

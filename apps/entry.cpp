@@ -51,7 +51,11 @@ int run_parsed(int argc, const char* const* argv, const std::atomic<bool>& inter
 
 int run_program(int argc, const char* const* argv, const std::atomic<bool>& interrupted, int (*interrupted_code)(),
                 void (*after_parse)()) {
+  forget_magnitude_warnings();  // a process that runs several commands (Python): each its own
   const int code = run_parsed(argc, argv, interrupted, interrupted_code, after_parse);
+  // Warnings not yet said: after a refusal (exit 2) its one line stands alone; otherwise said now.
+  if (code == 2) forget_magnitude_warnings();
+  else say_magnitude_warnings();
   // However the command ended, its folders are free again: no lock file stays.
   close_result_folders();
   unlock_all_folders();

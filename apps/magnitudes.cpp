@@ -1,11 +1,15 @@
 // Values far outside a laboratory's range: one warning line each on stderr,
 // before a long run, naming the option or key, the value with its unit and the
-// likely mistake. The run goes on (a 1 m stroke or a 10 m box is not wrong,
+// likely mistake. They wait until the command has checked all its input
+// (say_magnitude_warnings, where the simulating starts), so that a refusal
+// (exit 2) stays the one line it is. The run goes on (a 1 m stroke or a 10 m box is not wrong,
 // only rare); what cannot work is refused by the bounds (option_bounds.cpp).
 #include <cmath>
 #include <numbers>
+#include <mutex>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -51,27 +55,55 @@ const Limit& limit_of(Magnitude m) {
   return kAmplitudeLimit;
 }
 
-// The names warned in this command: one line each, however often checked.
-std::set<std::string>& warned() {
-  static std::set<std::string> names;
-  return names;
+// The names warned in this command (one line each, however often checked) and
+// the lines not yet said.
+struct Warnings {
+  std::mutex mutex;
+  std::set<std::string> names;
+  std::vector<std::string> pending;
+};
+Warnings& warnings() {
+  static Warnings w;
+  return w;
 }
 
 }  // namespace
 
 void warn_magnitude(std::string_view name, double value, Magnitude what) {
   const Limit& l = limit_of(what);
-  if (!(std::isfinite(value) && value > l.above) || !warned().insert(std::string(name)).second) return;
-  if (is_cluster_worker()) return;  // under mpirun: rank 0 says it
+  Warnings& w = warnings();
+  const std::lock_guard lock(w.mutex);
+  if (!(std::isfinite(value) && value > l.above) || !w.names.insert(std::string(name)).second) return;
   const char* space = *l.unit ? " " : "";
-  fmt::print(stderr, "shakedem: warning: {} = {:g}{}{}, more than {:g}{}{}: far beyond {}; {} (the run goes on)\n",
-             escape::message(std::string(name)), value, space, l.unit, l.above, space, l.unit, l.beyond, l.mistake);
+  w.pending.push_back(fmt::format("shakedem: warning: {} = {:g}{}{}, more than {:g}{}{}: far beyond {}; {} (the run "
+                                  "goes on)\n",
+                                  escape::message(std::string(name)), value, space, l.unit, l.above, space, l.unit,
+                                  l.beyond, l.mistake));
+}
+
+void say_magnitude_warnings() {
+  Warnings& w = warnings();
+  const std::lock_guard lock(w.mutex);
+  if (!is_cluster_worker())  // under mpirun: rank 0 says them
+    for (const std::string& line : w.pending) fmt::print(stderr, "{}", line);
+  w.pending.clear();
+}
+
+void forget_magnitude_warnings() {
+  Warnings& w = warnings();
+  const std::lock_guard lock(w.mutex);
+  w.names.clear();
+  w.pending.clear();
 }
 
 void warn_gamma(std::string_view amplitude_name, double amplitude_m, std::string_view frequency_name, double f_hz,
                 double g_m_s2) {
   // An amplitude or frequency warned already is the cause: one line says it.
-  if (warned().count(std::string(amplitude_name)) || warned().count(std::string(frequency_name))) return;
+  {
+    Warnings& w = warnings();
+    const std::lock_guard lock(w.mutex);
+    if (w.names.count(std::string(amplitude_name)) || w.names.count(std::string(frequency_name))) return;
+  }
   const double w = 2.0 * std::numbers::pi * f_hz;
   warn_magnitude(fmt::format("Gamma = A w^2 / g (A: {} = {:g} m, f: {} = {:g} Hz)", amplitude_name, amplitude_m,
                              frequency_name, f_hz),

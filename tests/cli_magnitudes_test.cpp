@@ -56,10 +56,11 @@ TEST(CliMagnitudes, GammaAndFrequencyBeyondAShakerWarn) {
 
 TEST(CliMagnitudes, ABedInMillimetresWarnsBeforeItSettles) {
   ScratchDir d;
-  // 5 "mm" grains in a 100 "mm" box, typed as metres: said before anything is checked
-  // further or settled (here a settling time too short for the bed's check, exit 2).
+  // 5 "mm" grains in a 100 "mm" box, typed as metres: said before the settling starts,
+  // which then cannot settle them in 0.5 s (exit 3; at the default 10 s it took that long
+  // to advise a longer settling).
   const auto r = run({"run", "--scenario", "bed", "--grains", "4", "--radius", "5", "--width", "100",
-                      "--settle-max-time", "0.002", "--duration", "0.01", "--no-figures", "--cache-dir",
+                      "--compaction-periods", "0", "--settle-max-time", "0.5", "--duration", "0.01", "--no-figures", "--cache-dir",
                       (d / "cache").string(), "--out", (d / "bed").string()},
                      d.path());
   EXPECT_TRUE(has(r.err, "warning: --radius = 5 m, more than 0.1 m")) << r.err;
@@ -69,21 +70,27 @@ TEST(CliMagnitudes, ABedInMillimetresWarnsBeforeItSettles) {
   ASSERT_GE(lines.size(), 2u) << r.err;
   EXPECT_TRUE(lines[0].starts_with("shakedem: warning: ") && lines[1].starts_with("shakedem: warning: ")) << r.err;
   EXPECT_EQ(warnings(r.err), 2) << r.err;
-  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.code, 3) << r.err;
 }
 
 TEST(CliMagnitudes, AStatesGridAboveGamma100Warns) {
   ScratchDir d;
-  // Refused after the warning (a --out holding the user's file): the warning comes first.
-  cli_test::fs::create_directories(d / "s");
-  cli_test::write_file(d / "s" / "states.csv", "the user's\n");
-  const auto r = run({"states", "--gamma", "50,150", "--frequency", "30", "--balls", "2", "--jobs", "1", "--out",
-                      (d / "s").string(), "--observe-periods", "4", "--transient-periods", "1", "--ramp-periods", "1"},
-                     d.path());
+  const std::vector<std::string> grid{"states", "--gamma", "150", "--frequency", "30", "--balls", "2", "--jobs", "1",
+                                      "--observe-periods", "4", "--transient-periods", "1", "--ramp-periods", "1",
+                                      "--no-figures", "--out", (d / "s").string()};
+  const auto r = run(grid, d.path());
+  EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(has(r.err, "warning: --gamma = 150, more than 100")) << r.err;
   EXPECT_EQ(warnings(r.err), 1) << r.err;
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_EQ(cli_test::read_file(d / "s" / "states.csv"), "the user's\n");
+  // Refused (a folder holding the user's file): the refusal alone, one line, as bad input is.
+  cli_test::fs::create_directories(d / "t");
+  cli_test::write_file(d / "t" / "states.csv", "the user's\n");
+  std::vector<std::string> refused = grid;
+  refused.back() = (d / "t").string();
+  const auto t = run(refused, d.path());
+  EXPECT_EQ(t.code, 2) << t.err;
+  EXPECT_EQ(cli_test::count_lines(t.err), 1) << t.err;
+  EXPECT_EQ(cli_test::read_file(d / "t" / "states.csv"), "the user's\n");
 }
 
 }  // namespace
