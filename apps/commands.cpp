@@ -213,6 +213,8 @@ Scenario ScenarioOptions::load(bool column_range, bool bed) const {
                       {"onset.duration_s", bed ? nullptr : o_duration}});
   }
   if (given(o_duration)) check_run_steps("--duration", duration_s, dt_name(o_dt), s.model.sim.dt_s);
+  warn_magnitude(amplitude_name(o_amplitude), s.amplitude_m, Magnitude::amplitude);
+  if (!bed) warn_magnitude("grains.radius_m", s.model.column.radius_m, Magnitude::radius);
   if (s.onset.ramp_time_s > 0.0)
     check_run_steps(given(o_ramp) ? "--ramp-time" : "onset.ramp_time_s", s.onset.ramp_time_s, dt_name(o_dt),
                     s.model.sim.dt_s);
@@ -274,6 +276,12 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
   o_run_frequency_ = run_->add_option("--frequency", run_frequency_hz_,
                                       "drive frequency f [Hz] (chirp: start frequency); a column needs it, a bed "
                                       "takes [bed_run] frequency_hz without it");
+  o_run_integrator_ = run_->add_option("--integrator", run_integrator_,
+                                       "column, bed: gear5 (Gear's 5th-order predictor-corrector) or velocity_verlet "
+                                       "(LAMMPS' fix nve/sphere) (default: the scenario's [integrator] kind)");
+  o_run_gamma_ = run_->add_option("--gamma", run_gamma_,
+                                  "dimensionless plate acceleration Gamma = A w^2 / g, with --frequency (then A "
+                                  "follows) or --amplitude (then f follows), with the scenario's g");
   o_run_out_ = run_->add_option("--out", run_out_, "output folder DIR (required unless --resume)");
   o_run_checkpoint_ = run_->add_option(
       "--checkpoint-interval", run_checkpoint_s_,
@@ -312,9 +320,13 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
       ->delimiter(',')
       ->allow_extra_args(false)
       ->capture_default_str();
-  sweep_->add_option("--out", sweep_out_, "output folder DIR (onset.csv, onset.json)")->required();
+  sweep_->add_option("--out", sweep_out_,
+                     "output folder DIR (onset.csv, onset.json, README.md, the figures onset_acceleration and "
+                     "onset_gamma, index.html)")
+      ->required();
   sweep_->add_option("--jobs", sweep_jobs_, "worker threads (default: all cores)");
   add_style_option(*sweep_, style_);
+  sweep_->add_flag("--no-figures", sweep_no_figures_, "do not draw the figures (gnuplot); README.md and index.html are written");
   add_force_flag(*sweep_, force_);
 
   states_ = app.add_subcommand("states", "past the onset: the state of a column or a bed (solid, bouncing with its "
@@ -434,6 +446,7 @@ int Commands::onset() {
   onset_sc_.check_search(s);
   s.onset.cancel = &interrupted_;
   const StartupReport rep = check_column(s.model);
+  say_magnitude_warnings();  // the input checked: before the engine's line and the search
   if (!onset_json_) print_startup(rep, s.model.sim.dt_s);
   const auto t0 = std::chrono::steady_clock::now();
   const OnsetResult r = find_onset(s.model, s.amplitude_m, s.onset);
@@ -497,6 +510,9 @@ int Commands::sweep() {
     require_positive("--amplitudes", a, "m"),
         check_plate_speed("--amplitudes", a, (sweep_sc_.o_fmax && sweep_sc_.o_fmax->count() > 0) ? "--fmax" : "onset.fmax_hz", s.onset.fmax_hz,
                           s.model.column.material);
+  if (!sweep_amplitudes_.empty())
+    warn_magnitude("--amplitudes", *std::max_element(sweep_amplitudes_.begin(), sweep_amplitudes_.end()),
+                   Magnitude::amplitude);
   check_jobs(sweep_jobs_);
   plan.balls = sweep_balls_;
   plan.amplitudes_m = sweep_amplitudes_;
@@ -506,15 +522,19 @@ int Commands::sweep() {
   plan.jobs = sweep_jobs_;
   plan.out = sweep_out_;
   plan.force = force_;
+  say_magnitude_warnings();
   const SweepOutcome out = sweep_with_progress(s, plan, interrupted_);
   if (out.worker) return 0;  // a rank > 0 of mpirun: rank 0 reports
-  if (!out.cancelled) finish_result_folder(plan.out);  // an interrupted sweep's list says "running"
+  write_file_atomically(plan.out / "README.md", reproduce_readme(s, out, "sweep"));
   fmt::print("{} points ({} computed, {} reused) in {:.1f} s -> {}\n", out.rows.size(), out.computed, out.reused,
              out.wall_time_s, escape::path(plan.out / "onset.csv"));
-  if (out.cancelled) {
+  if (out.cancelled) {  // an interrupted sweep's list says "running"
     fmt::print(stderr, "shakedem: interrupted; finished points are saved, rerun to complete\n");
     return 130;
   }
+  // The figures and the report, as reproduce draws them (`shakedem plot DIR` redraws).
+  print_figures(draw_or_explain(plan.out, std::nullopt, !sweep_no_figures_));
+  finish_result_folder(plan.out);
   return 0;
 }
 
@@ -542,6 +562,7 @@ int Commands::reproduce() {
   print_startup(check_column(s.model), s.model.sim.dt_s);
   fmt::print(stderr, "reproducing the paper: N = 2, 20; {} amplitudes; protocols ramp, paper, chirp -> {}\n",
              plan.amplitudes_m.size(), escape::path(plan.out));
+  say_magnitude_warnings();
   const auto t0 = std::chrono::steady_clock::now();
   const SweepOutcome out = sweep_with_progress(s, plan, interrupted_);
   write_file_atomically(plan.out / "README.md", reproduce_readme(s, out));

@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "shakedem/base/cache_home.hpp"
 #include "shakedem/model/material.hpp"
 #include "shakedem/model/model.hpp"
 #include "shakedem/experiment/bed/bed.hpp"
@@ -71,7 +72,7 @@ struct BedOptions {
   double radius_m = 0, radius_max_m = 0, width_m = 0;
   std::string container;
   std::int64_t seed = 1;  // signed: a negative --seed is refused, not wrapped to 2^64 - 1
-  std::string cache_dir = "results/cache";
+  std::string cache_dir = default_cache_home().dir.string();
   double scan_step_hz = 0, airborne_threshold = 0, ramp_periods = 0, observe_periods = 0;
   double settle_energy = 0, settle_max_time_s = 0;
   int compaction_periods = 0;
@@ -123,9 +124,28 @@ class ScenarioFile {
 // keeps no checkpoint (an earlier one would be stale).
 void drop_unscheduled_checkpoint(const CheckpointPlan& plan, bool interrupted);
 
+// --cache-dir's help: where the settled beds go by default.
+inline constexpr const char* kCacheDirHelp =
+    "bed: folder of the settled beds (default $XDG_CACHE_HOME/shakedem, else ~/.cache/shakedem; without HOME: "
+    "./results/cache)";
+
 // The settled bed of `m`, settled or loaded from its cache, saying which and
 // its progress on stderr (apps/commands_bed.cpp).
 SettledBed settled_bed_logged(const BedModel& m, const std::atomic<bool>* cancel);
+
+// A value far outside a laboratory's range (apps/magnitudes.cpp, where the
+// limits are): one warning line on stderr naming it and its likely mistake
+// (millimetres typed as metres, rad/s as Hz), once per name, said by
+// say_magnitude_warnings; nothing else.
+enum class Magnitude { amplitude, radius, box, gamma, frequency };
+void warn_magnitude(std::string_view name, double value, Magnitude what);
+// The warnings so far, said where a command starts to simulate (once all its
+// input is checked); forgotten, unsaid, when a command ends refused (exit 2).
+void say_magnitude_warnings();
+void forget_magnitude_warnings();
+// Gamma = A w^2 / g of a drive, warned as such, named by what set A and f.
+void warn_gamma(std::string_view amplitude_name, double amplitude_m, std::string_view frequency_name, double f_hz,
+                double g_m_s2);
 
 // --jobs: the most worker threads a sweep starts (a thread per point beyond
 // the cores only waits; thousands of threads cost seconds to start).
@@ -177,7 +197,7 @@ void check_threads(int threads);
 // `states`: its options (apps/commands_states.cpp).
 struct StatesArgs {
   // The grid's axes as given: Gamma, the held drive parameter, the grains (lists or ranges).
-  std::string file, gamma, frequency, amplitude, balls, grains, out, cache_dir = "results/cache";
+  std::string file, gamma, frequency, amplitude, balls, grains, out, cache_dir = default_cache_home().dir.string();
   double dt_s = 0;
   int jobs = 0;
   StatesOptions options{};
@@ -275,12 +295,18 @@ class Commands {
   ScenarioOptions onset_sc_, run_sc_, sweep_sc_, reproduce_sc_;
   BedOptions onset_bed_, run_bed_;
   bool onset_json_ = false;
-  double run_frequency_hz_ = 0;
+  double run_frequency_hz_ = 0, run_gamma_ = 0;
+  CLI::Option *o_run_gamma_ = nullptr, *o_run_integrator_ = nullptr;
+  std::string run_integrator_;
+  // run --gamma: the amplitude (into s) or the frequency (returned; 0: none
+  // derived) from A w^2 = Gamma g; refuses --gamma with both or neither.
+  double derive_from_gamma(Scenario& s) const;
   std::string run_out_, sweep_out_, reproduce_out_ = "results/paper";
   std::vector<int> sweep_balls_{2, 20};
   std::vector<double> sweep_amplitudes_;
   std::vector<std::string> sweep_protocols_{"ramp", "paper"};
   int sweep_jobs_ = 0, reproduce_jobs_ = 0;
+  bool sweep_no_figures_ = false;
 
   // Figures, report, ParaView.
   std::vector<double> run_snapshots_;

@@ -36,7 +36,7 @@ void BedOptions::add_to(CLI::App& cmd, bool with_search) {
                                "bed: box (plane side walls) or cylinder (3D: a round container of diameter W) "
                                "(default box)");
   o_seed = cmd.add_option("--seed", seed, "bed: seed of the random fill (default 1)");
-  o_cache_dir = cmd.add_option("--cache-dir", cache_dir, "bed: folder of the settled beds")->capture_default_str();
+  o_cache_dir = cmd.add_option("--cache-dir", cache_dir, kCacheDirHelp);
   o_threads = cmd.add_option("--threads", threads, "bed: OpenMP threads (0 all cores; results do not depend on it)");
   o_settle_energy =
       cmd.add_option("--settle-energy", settle_energy,
@@ -142,6 +142,10 @@ BedModel BedOptions::model(const Scenario& s, const ScenarioOptions& so) const {
     m.sim.threads = threads;
   }
   m.cache_dir = cache_dir;
+  warn_magnitude(given(o_radius) ? "--radius" : "bed.radius_m", m.bed.radius_m, Magnitude::radius);
+  if (m.bed.radius_max_m != m.bed.radius_m)  // polydisperse: the largest too
+    warn_magnitude(given(o_radius_max) ? "--radius-max" : "bed.radius_max_m", m.bed.radius_max_m, Magnitude::radius);
+  warn_magnitude(given(o_width) ? "--width" : "bed.width_m", m.bed.width_m, Magnitude::box);
   check_run_steps(given(o_settle_max) ? "--settle-max-time" : "bed.settle_max_time_s", m.bed.settle_max_time_s,
                   dt_name(so.o_dt), m.sim.dt_s);
   try {
@@ -180,6 +184,7 @@ BedOnsetOptions BedOptions::onset(const Scenario& s, const ScenarioOptions& so) 
 }
 
 SettledBed settled_bed_logged(const BedModel& m, const std::atomic<bool>* cancel) {
+  say_magnitude_warnings();
   const auto t0 = std::chrono::steady_clock::now();
   SettleReporter progress;
   progress.cancel = cancel;
@@ -193,6 +198,8 @@ SettledBed settled_bed_logged(const BedModel& m, const std::atomic<bool>* cancel
   };
   SettledBed b = settle_bed(m, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (const CacheHome home = default_cache_home(); !home.fallback_note.empty() && m.cache_dir == home.dir)
+    fmt::print(stderr, "shakedem: {}\n", home.fallback_note);
   const double r = m.bed.radius_m;
   const double mgr = sphere_mass(r, m.bed.material.density_kg_m3) * m.sim.gravity_m_s2 * r;
   // The packing fraction is measured 2 diameters away from every wall and the surface: a bed
@@ -371,6 +378,9 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
                         dt_name(run_sc_.o_dt), m.sim.dt_s);
   check_plate_speed(amplitude_name(run_sc_.o_amplitude), s.amplitude_m,
                     o_run_frequency_->count() > 0 ? "--frequency" : "bed_run.frequency_hz", f, m.bed.material);
+  warn_magnitude(o_run_frequency_->count() > 0 ? "--frequency" : "bed_run.frequency_hz", f, Magnitude::frequency);
+  warn_gamma(amplitude_name(run_sc_.o_amplitude), s.amplitude_m,
+             o_run_frequency_->count() > 0 ? "--frequency" : "bed_run.frequency_hz", f, m.sim.gravity_m_s2);
   // Before settling: the run's length in steps and in periods (a row of bed.csv each).
   const char* duration_name = run_sc_.o_duration->count() > 0 ? "--duration" : "bed_run.duration_s";
   check_run_steps(duration_name, s.bed_run.duration_s, dt_name(run_sc_.o_dt), m.sim.dt_s);
