@@ -105,6 +105,7 @@ set(SHAKEDEM_EXPERIMENT_SOURCES
   ${SD}/experiment/column/time_series.cpp
   ${SD}/experiment/bed/bed.cpp
   ${SD}/experiment/bed/settle.cpp
+  ${SD}/experiment/bed/pictures.cpp
   ${SD}/experiment/states/states.cpp)
 add_library(shakedem_experiment STATIC ${SHAKEDEM_EXPERIMENT_SOURCES})
 target_link_libraries(shakedem_experiment PUBLIC shakedem_observe PRIVATE shakedem_warnings)

@@ -285,6 +285,9 @@ Commands::Commands(CLI::App& app, const std::atomic<bool>& interrupted) : interr
                                          "period of frequency f)");
   run_bed_.add_to(*run_, false);
   run_->add_flag("--no-figures", run_no_figures_, "do not draw the figures (gnuplot)");
+  run_->add_flag("--movie", run_movie_,
+                 "bed: also DIR/bed_movie.gif, the last (at most 3) drive periods at 20 frames each (table "
+                 "DIR/bed_movie.csv; at most 100000 grains x frames)");
   add_force_flag(*run_, force_);
 
   sweep_ = app.add_subcommand("sweep", "onsets over column sizes x amplitudes x protocols, in parallel");

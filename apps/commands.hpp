@@ -287,7 +287,7 @@ class Commands {
   CLI::Option* o_run_snapshots_ = nullptr;
   CLI::Option* o_run_frequency_ = nullptr;
   std::string scenario_kind_ = "column";
-  bool run_vtk_ = false, run_no_figures_ = false, reproduce_no_figures_ = false;
+  bool run_vtk_ = false, run_no_figures_ = false, reproduce_no_figures_ = false, run_movie_ = false;
   double run_vtk_interval_s_ = 0.0;
   CLI::Option* o_run_vtk_interval_ = nullptr;
   double run_checkpoint_s_ = 0;

@@ -211,6 +211,15 @@ SettledBed settled_bed_logged(const BedModel& m, const std::atomic<bool>* cancel
 
 namespace {
 
+// --movie: at most kMaxMovieGrainFrames grains x frames (gnuplot draws them all), before anything runs.
+void check_movie_size(std::size_t frames, int grains) {
+  const double size = static_cast<double>(frames) * grains;
+  if (size > static_cast<double>(kMaxMovieGrainFrames))
+    throw ParameterError(fmt::format("--movie: {} frames x {} grains = {:g} grain-frames; at most {} (fewer grains, "
+                                     "--grains, or no --movie: bed_snapshots.png shows the last period)",
+                                     frames, grains, size, kMaxMovieGrainFrames));
+}
+
 // The figures `draw()` returns, each printed to `out`; a missing or failing
 // gnuplot (exit 4) says that `tables` (one file, or several) in DIR are kept
 // and which script of DIR/plots/ draws them.
@@ -392,6 +401,11 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
   }
   const double duration = s.bed_run.duration_s;
   const ProtocolRun pr = bed_protocol_run(o, s.amplitude_m, f);
+  // The pictures: the snapshots of the last whole period; --movie's frames (a resumed run as it began).
+  BedPictures snapshots = BedPictures::snapshots(m.bed.dimension, 1.0 / f);
+  const bool movie = plan.resume ? plan.resume->has("run.movie") : run_movie_;
+  BedPictures film = BedPictures::movie(1.0 / f);
+  if (movie) check_movie_size(film.frames(duration, kMovieMaxPeriods), m.bed.grains);
   const std::filesystem::path dir(run_out_);
   open_result_folder(dir, plan.resume ? "--resume" : "--out", kBedRunFolder,
                      plan.resume ? FolderOpen::resume : FolderOpen::fresh, force_);
@@ -403,6 +417,8 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
   std::optional<VtkSeries> vtk;
   BedRunOptions ro;
   ro.cancel = &interrupted_;
+  ro.snapshots = &snapshots;
+  if (movie) ro.movie = &film;
   const auto t_run = std::chrono::steady_clock::now();
   auto last_line = t_run;
   ro.on_period = [&](const BedPeriod& p) {  // a progress line every 5 s of wall time
@@ -425,6 +441,7 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
     scenario.write();
     put_run_records(w, kExperimentBed, used, plan.interval_s);
     w.put("run.vtk_interval_s", vtk_interval);
+    if (movie) w.put_int("run.movie", 1);
     w.put_text("run.cache_dir", m.cache_dir.string());  // a resumed run finds its settled bed there
     if (vtk) vtk->save(w);
   };
@@ -467,6 +484,12 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
       .str("scenario", "scenario.toml")
       .str("table", "bed.csv");
   write_file_atomically(dir / "run.json", info.str() + "\n");
+  if (!r.interrupted) {
+    const std::string table = snapshots.csv("phase", duration, 1, m.bed.dimension == 3);
+    if (!table.empty()) write_file_atomically(dir / "bed_snapshots.csv", table);
+    const std::string frames = movie ? film.csv("frame", duration, kMovieMaxPeriods, false) : "";
+    if (!frames.empty()) write_file_atomically(dir / "bed_movie.csv", frames);
+  }
   remove_earlier_outputs(dir);  // what an earlier run here wrote and this one did not (its figure: drawn anew)
   const std::string title = fmt::format("A driven bed: {} grains ({}D), f = {:g} Hz, A = {:g} m", m.bed.grains,
                                         m.bed.dimension, f, s.amplitude_m);
@@ -479,6 +502,7 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
   if (!run_no_figures_ && !r.periods.empty())
     draw_bed_figures_or_explain(dir, stdout, "bed.csv", false, "bed.gp", [&] {
       auto figures = draw_bed_figures(dir, m.bed.grains, s.amplitude_m, f, gamma);
+      for (const Figure& p : draw_bed_pictures(dir, used, movie, stdout)) figures.push_back(p);
       write_bed_index(dir, title, figures);
       return figures;
     });

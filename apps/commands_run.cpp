@@ -166,6 +166,9 @@ int Commands::run_series() {
   run_bed_.validate(run_sc_, o_run_snapshots_);
   Scenario s = run_sc_.load(true, run_bed_.bed());
   if (run_bed_.bed()) return run_bed_series(s, checkpoint_plan(run_out_));
+  if (run_movie_)
+    throw ParameterError("--movie: only with a bed run (--scenario bed or a bed scenario file); a column's pictures "
+                         "are DIR/snapshots.png");
   if (o_run_frequency_->count() == 0)
     throw ParameterError("--frequency: required for a column run (the drive frequency f [Hz], > 0)");
   if (run_sc_.o_duration->count() == 0)

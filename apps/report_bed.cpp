@@ -14,6 +14,8 @@
 
 #include "shakedem/base/atomic_file.hpp"
 #include "shakedem/base/error.hpp"
+#include "shakedem/base/escape.hpp"
+#include "shakedem/experiment/bed/pictures.hpp"
 #include "shakedem/geometry/drive.hpp"
 #include "shakedem/io/plot.hpp"
 #include "shakedem/io/run_summary.hpp"
@@ -83,6 +85,25 @@ void write_bed_index(const fs::path& dir, const std::string& title, const std::v
   write_folder_index(dir, title, figures, fs::exists(dir / "bed.csv") ? "bed.csv" : "bed_onset.csv, rigid_bed.csv");
 }
 
+std::vector<Figure> draw_bed_pictures(const fs::path& dir, const Scenario& s, bool movie, std::FILE* out) {
+  BedPictureLabels b;
+  b.dimension = s.bed.dimension;
+  b.grains = s.bed.grains;
+  b.amplitude_m = s.amplitude_m;
+  b.frequency_hz = s.bed_run.frequency_hz;
+  b.gamma = drive_gamma(s.amplitude_m, b.frequency_hz, s.model.sim.gravity_m_s2);
+  b.width_m = s.bed.width_m;
+  b.cylinder = s.bed.container == "cylinder";
+  std::vector<Figure> figures;
+  if (fs::exists(dir / "bed_snapshots.csv")) figures = draw_bed_snapshot_figures(dir, b);
+  if (movie && fs::exists(dir / "bed_movie.csv")) {
+    draw_bed_movie(dir, b);
+    fmt::print(out, "movie {}: the last drive periods, {} frames each\n", escape::path(dir / "bed_movie.gif"),
+               kMovieFramesPerPeriod);
+  }
+  return figures;
+}
+
 bool is_bed_folder(const fs::path& dir) {
   return fs::exists(dir / "scenario.toml") && (fs::exists(dir / "bed.csv") || fs::exists(dir / "bed_onset.csv")) &&
          !fs::exists(dir / "onset.csv") && !fs::exists(dir / "series.csv");
@@ -99,6 +120,7 @@ std::vector<Figure> plot_bed_folder(const fs::path& dir) {
   if (fs::exists(dir / "bed.csv")) {
     const double f = s.bed_run.frequency_hz;
     figures = draw_bed_figures(dir, s.bed.grains, s.amplitude_m, f, drive_gamma(s.amplitude_m, f, g));
+    for (const Figure& p : draw_bed_pictures(dir, s, true, stdout)) figures.push_back(p);
     title = fmt::format("A driven bed: {} grains ({}D), f = {:g} Hz, A = {:g} m", s.bed.grains, s.bed.dimension, f,
                         s.amplitude_m);
   } else {

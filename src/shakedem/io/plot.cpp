@@ -133,6 +133,39 @@ std::vector<Figure> draw_bed_figures(const std::filesystem::path& dir, int grain
            "The bed per drive period: expansion, the top layer's airborne fraction, granular temperature, contacts"}};
 }
 
+namespace {
+std::vector<std::string> bed_picture_args(const BedPictureLabels& b) {
+  return {std::to_string(b.dimension), std::to_string(b.grains), arg(b.amplitude_m), arg(b.frequency_hz),
+          arg(b.gamma),  arg(b.width_m), b.cylinder ? "cylinder" : "box"};
+}
+}  // namespace
+
+std::vector<Figure> draw_bed_snapshot_figures(const std::filesystem::path& dir, const BedPictureLabels& b) {
+  draw(dir, "bed_snapshots.gp", bed_picture_args(b), {"bed_snapshots"});
+  return {{"bed_snapshots", b.dimension == 3 ? "The grains at phases of the last drive period: side view (x-z, "
+                                               "coloured by speed) and top view (x-y, coloured by height)"
+                                             : "The grains at phases of the last drive period, coloured by speed"}};
+}
+
+void draw_bed_movie(const std::filesystem::path& dir, const BedPictureLabels& b) {
+  namespace fs = std::filesystem;
+  const std::string script = "bed_movie.gp";
+  make_subfolder(dir, "plots", "--out");
+  write_file_atomically(dir / "plots" / script, plot_script(script));
+  const PrivateFolder tmp(dir, ".figures");
+  run_gnuplot(dir, fmt::format("tmp_prefix='{}/'", tmp.name()), fs::path("plots") / script, bed_picture_args(b));
+  const fs::path made = tmp.path() / "bed_movie.gif";
+  std::error_code ec;
+  std::string gif;
+  if (fs::is_regular_file(fs::symlink_status(made, ec))) {
+    std::ifstream in(made, std::ios::binary);
+    gif.assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  if (!(gif.size() > 13 && gif.starts_with("GIF89a") && gif.back() == '\x3b'))
+    throw ToolError(fmt::format("gnuplot did not write {} whole (plots/{})", (dir / "bed_movie.gif").string(), script));
+  publish_file(made, dir / "bed_movie.gif");
+}
+
 std::vector<Figure> draw_bed_onset_figures(const std::filesystem::path& dir, int grains, int dimension,
                                            double amplitude_m, double threshold, double gamma_c, double gamma_low) {
   draw(dir, "bed_onset.gp",

@@ -7,6 +7,8 @@
 //   run.gp        series.csv                   -> run_heights
 //   snapshots.gp  frames.csv                   -> snapshots
 //   bed.gp        bed.csv                      -> bed_periods
+//   bed_snapshots.gp bed_snapshots.csv         -> bed_snapshots
+//   bed_movie.gp  bed_movie.csv                -> bed_movie.gif (--movie)
 //   bed_onset.gp  bed_onset.csv + rigid_bed.csv -> bed_onset
 //   collision.gp  collision.csv + collision_theory.csv -> collision_restitution
 #pragma once
@@ -42,6 +44,22 @@ std::vector<Figure> draw_run_figures(const std::filesystem::path& dir, const Run
 // temperature, contacts per grain. The other arguments only label it.
 std::vector<Figure> draw_bed_figures(const std::filesystem::path& dir, int grains, double amplitude_m,
                                      double frequency_hz, double gamma);
+
+// How a bed's pictures are labelled and framed (the scenario's bed).
+struct BedPictureLabels {
+  int dimension = 2, grains = 0;
+  double amplitude_m = 0, frequency_hz = 0, gamma = 0;
+  double width_m = 0;        // the container's width W [m]
+  bool cylinder = false;     // a round container of diameter W (3D)
+};
+
+// The grains at the phases of one drive period (DIR/bed_snapshots.csv, at
+// least one row): 2D discs coloured by speed; 3D a side view coloured by
+// speed above a top view coloured by height, per phase.
+std::vector<Figure> draw_bed_snapshot_figures(const std::filesystem::path& dir, const BedPictureLabels& b);
+// --movie: the animated GIF DIR/bed_movie.gif of DIR/bed_movie.csv's frames,
+// whole (GIF89a ... trailer) or absent; ToolError if gnuplot fails.
+void draw_bed_movie(const std::filesystem::path& dir, const BedPictureLabels& b);
 
 // A bed's onset search (DIR/bed_onset.csv, DIR/rigid_bed.csv): each run's
 // largest airborne fraction of the top layer against Gamma, the threshold,

@@ -18,7 +18,8 @@ inline const FolderKind kColumnRunFolder{
 inline const FolderKind kBedRunFolder{
     "bed run",
     {"scenario.toml", "bed.csv", "run.json", "checkpoint", "bed.pvd", "bed/", "index.html", "plots/",
-     "bed_periods.png", "bed_periods.svg"},
+     "bed_periods.png", "bed_periods.svg", "bed_snapshots.csv", "bed_snapshots.png", "bed_snapshots.svg",
+     "bed_movie.csv", "bed_movie.gif"},
     true};
 
 // `run COLLISION.toml` and `collide --out`: one collision per impact speed.

@@ -317,6 +317,8 @@ BedRunResult run_bed_in(const BedModel& m, const SettledBed& settled, const Driv
     append_period(open, cur);
     w.put("bed.period_in_progress", open);
     w.put("bed.sums", std::vector<double>{sum_z, sum_t, sum_c, static_cast<double>(airborne)});
+    if (opt.snapshots) opt.snapshots->save(w, "bed.snapshots");
+    if (opt.movie) opt.movie->save(w, "bed.movie");
   };
   start_period(0);
   if (from) {
@@ -333,11 +335,25 @@ BedRunResult run_bed_in(const BedModel& m, const SettledBed& settled, const Driv
     opt.frame_sink(capture_frame(sim));
   }
   const std::int64_t steps = sim.steps_until(duration_s, "--duration");
+  // The pictures at the steps nearest their phases, their storage reserved now.
+  BedPictures* const pictures[] = {opt.snapshots, opt.movie};
+  const char* const picture_records[] = {"bed.snapshots", "bed.movie"};
+  auto picture = [&](const Simulation<D>& s, BedPictures& p) {
+    p.record(s, s.wall_level(0, s.time()), drive.phase(s.time()));  // wall 0: the floor
+  };
+  for (int k = 0; k < 2; ++k) {
+    if (!pictures[k]) continue;
+    pictures[k]->prepare(settled.size(), dt, sim.step_count(), !from);
+    if (from) pictures[k]->restore(*from, picture_records[k]);
+    if (!from && pictures[k]->next_step() == 0) picture(sim, *pictures[k]);
+  }
   // Observed only at the steps that sample or write a frame (run_every).
   const std::int64_t every = frame_stride > 0 && opt.frame_sink ? std::gcd(stride, frame_stride) : stride;
-  sim.run_every(steps, every, [&](const Simulation<D>& s) {
+  auto observe = [&](const Simulation<D>& s) {
     const std::int64_t k = s.step_count();
     if (frame_stride > 0 && opt.frame_sink && k % frame_stride == 0) opt.frame_sink(capture_frame(s));
+    for (BedPictures* p : pictures)
+      if (p && k == p->next_step()) picture(s, *p);
     if (k % stride == 0) {
       const double t = s.time();
       const int p = static_cast<int>(std::floor(t / period));
@@ -354,7 +370,16 @@ BedRunResult run_bed_in(const BedModel& m, const SettledBed& settled, const Driv
     }
     if (res.interrupted || checkpoints.due(k)) checkpoints.write(s, save);
     return !res.interrupted;
-  });
+  };
+  // In segments that end at the pictures' steps (observed there; the same bits as one run).
+  for (std::int64_t left = steps; left > 0 && !res.interrupted;) {
+    std::int64_t n = left;
+    for (BedPictures* p : pictures)
+      if (p && p->next_step() > sim.step_count()) n = std::min(n, p->next_step() - sim.step_count());
+    const std::int64_t done = sim.run_every(n, every, observe);
+    left -= done;
+    if (done < n) break;
+  }
   // A checkpoint at the end holds the period in progress as the observer left it.
   if (checkpoints.scheduled() && checkpoints.last_step() != sim.step_count()) checkpoints.write(sim, save);
   res.checkpoints = checkpoints.written();

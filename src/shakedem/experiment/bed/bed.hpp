@@ -22,6 +22,7 @@
 #include "shakedem/engine/simulation.hpp"
 #include "shakedem/observe/frame.hpp"
 #include "shakedem/experiment/checkpoints.hpp"
+#include "shakedem/experiment/bed/pictures.hpp"
 #include "shakedem/experiment/column/onset.hpp"
 
 namespace shakedem {
@@ -216,6 +217,10 @@ struct BedRunOptions {
   std::function<void(const Frame&)> frame_sink;
   const std::atomic<bool>* cancel = nullptr;  // set -> the run stops after the period in progress is dropped
   bool report_restitution = true;          // StartupReport's restitution (theory; off in searches)
+  // Pictures of the grains (experiment/bed/pictures.hpp): prepared and
+  // filled by the run at observed steps, kept in its checkpoints.
+  BedPictures* snapshots = nullptr;
+  BedPictures* movie = nullptr;
   // Checkpoints (experiment/checkpoints.hpp): the periods so far and the one
   // in progress go in with the Simulation's records; resumed, the run goes on
   // from the checkpoint's step to duration_s (the total from t = 0), and the
