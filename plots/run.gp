@@ -10,6 +10,7 @@
 # one body the curves would lie on each other; the top grain's flight shows as
 # its curve rising above the one below); beneath, the gap between the top two
 # grains (the top grain and the plate for N = 1), positive = no contact.
+# Grains are numbered from 0 at the bottom, as series.csv (y0_m ...) and frames.csv (id).
 
 TOP = (ARGC >= 1 && ARG1 ne "") ? int(ARG1 + 0) : 1
 TSEP = (ARGC >= 2 && ARG2 ne "") ? ARG2 + 0.0 : NaN
@@ -61,9 +62,9 @@ do for [fmt in "png svg"] {
     plot 'series.csv' using "time_s":((column("plate_y_m") - P0_min) * 1e3) with lines lc rgb "#777777" lw 1.5 \
            title "plate", \
          '' using "time_s":((column(below) - B0_min) * 1e3) with lines lc rgb "#1f5fa8" lw 1.5 \
-           title sprintf("grain %d (second from top)", TOP), \
+           title sprintf("grain %d (second from top, y%d\\_m)", TOP - 1, TOP - 1), \
          '' using "time_s":((column(top) - T0_min) * 1e3) with lines lc rgb "#c8322b" lw 1.5 \
-           title sprintf("grain %d (top)", TOP + 1)
+           title sprintf("grain %d (top, y%d\\_m)", TOP, TOP)
   } else {
     plot 'series.csv' using "time_s":((column("plate_y_m") - P0_min) * 1e3) with lines lc rgb "#777777" lw 1.5 \
            title "plate", \

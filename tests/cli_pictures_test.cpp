@@ -2,7 +2,9 @@
 // (the grains at the phases of the last whole drive period) and its figure
 // bed_snapshots.{png,svg}, 2D and 3D; `plot DIR` redraws it; --no-figures
 // keeps the table only; --movie writes an animated GIF of the last periods
-// (bed_movie.gif, from bed_movie.csv) and refuses one that is too big.
+// (bed_movie.gif, from bed_movie.csv) and refuses one that is too big; the
+// column's snapshots say how much their gaps are magnified, and its figures
+// number the grains as its tables do (from 0).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -179,6 +181,22 @@ TEST(CliPictures, ATooBigMovieIsRefusedBeforeAnythingRuns) {
                                  d.path());
   EXPECT_EQ(c.code, 2) << c.err;
   EXPECT_NE(c.err.find("--movie: only with a bed run"), std::string::npos) << c.err;
+}
+
+TEST(CliPictures, TheColumnsSnapshotsSayTheirMagnificationAndNumberGrainsFromZero) {
+  ScratchDir d;
+  const cli_test::Result r = run({"run", "--balls", "20", "--amplitude", "2e-3", "--frequency", "15", "--protocol",
+                                  "paper", "--duration", "0.5", "--out", (d / "c").string()},
+                                 d.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string svg = read_file(d / "c" / "snapshots.svg");
+  EXPECT_NE(svg.find("gaps between balls magnified 10×"), std::string::npos) << "the largest gap is 0.44 mm";
+  EXPECT_NE(svg.find("gaps drawn 10× as wide"), std::string::npos);
+  const std::string heights = read_file(d / "c" / "run_heights.svg");
+  EXPECT_NE(heights.find("grain 19 (top"), std::string::npos) << "the top grain is series.csv's y19_m";
+  EXPECT_NE(heights.find("grain 18 (second from top"), std::string::npos);
+  EXPECT_EQ(heights.find("grain 20"), std::string::npos);
+  EXPECT_NE(read_file(d / "c" / "series.csv").find(",y19_m,"), std::string::npos);
 }
 
 }  // namespace
