@@ -21,6 +21,8 @@ F = (ARGC >= 4 && ARG4 ne "") ? ARG4 + 0.0 : NaN
 GAMMA = (ARGC >= 5 && ARG5 ne "") ? ARG5 + 0.0 : NaN
 W = (ARGC >= 6 && ARG6 ne "") ? (ARG6 + 0.0) * 1e3 : 100.0
 CYL = (ARGC >= 7 && ARG7 eq "cylinder") ? 1 : 0
+# gnuplot -e 'indexed = 1' -c ...: a PNG of indexed colour (libgd's png terminal), a third the bytes.
+indexed = exists("indexed") ? indexed : 0
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
 prefix = exists("tmp_prefix") ? tmp_prefix : ""
 data = 'bed_snapshots.csv'
@@ -54,10 +56,10 @@ zhi = UP_max > UP_min ? UP_max : UP_min + 1
 
 # The canvas: panels of pw pixels' width, heights from the true aspect ratios.
 # 2D: a tall bed in one row, a wide one in two.
-tall = (ytop - ybot) / (x1 - x0) > 0.75
+tall = (ytop - ybot) / (x1 - x0) > 1.6
 COLS = D == 3 || tall ? K : (K > 3 ? int(ceil(K / 2.0)) : K)
 ROWS = D == 3 ? 2 : (K > 3 && !tall ? 2 : 1)
-pw = D == 3 ? 300 : (tall ? 250 : 400)
+pw = D == 3 ? 300 : (tall ? 250 : 340)
 h1 = pw * (ytop - ybot) / (x1 - x0)
 h1 = h1 < 90 ? 90 : h1
 h2 = D == 3 ? pw : h1
@@ -92,7 +94,7 @@ head = sprintf("Bed of N = %d %s (%dD), A = %.3g mm, f = %.4g Hz, Γ = Aω²/g =
 
 do for [fmt in "png svg"] {
   if (fmt eq "png") {
-    if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) {
+    if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0 && !indexed) {
       set terminal pngcairo size CW,CH enhanced font "Sans,11" linewidth 1.0
     } else {
       set terminal png size CW,CH enhanced font "Sans,11"

@@ -117,7 +117,7 @@ TEST(CliPictures, A2DBedRunDrawsItsGrainsAtSixPhasesAndPlotRedrawsThem) {
   EXPECT_EQ(read_file(d / "n" / "bed_snapshots.csv"), read_file(a / "bed_snapshots.csv"));
 }
 
-TEST(CliPictures, A3DBedRunDrawsSideAndTopViewsAtFourPhases) {
+TEST(SlowCliPictures, A3DBedRunDrawsSideAndTopViewsAtFourPhases) {
   ScratchDir d;
   const cli_test::Result r = run(bed_args(d, 3, "b"), d.path());
   ASSERT_EQ(r.code, 0) << r.err;
@@ -162,6 +162,23 @@ TEST(SlowCliPictures, MovieIsAnAnimatedGifOfTheLastThreePeriods) {
   fs::remove(m / "bed_movie.gif");
   ASSERT_EQ(run({"plot", m.string()}, d.path()).code, 0);
   EXPECT_EQ(read_file(m / "bed_movie.gif").substr(0, 6), "GIF89a");
+}
+
+// A run stopped inside the last period and resumed to its end has the
+// phases before the stop from the checkpoint: the same table as one run.
+TEST(CliPictures, AResumedRunHasTheSameSnapshotsAsOneRun) {
+  ScratchDir d;
+  ASSERT_EQ(run(bed_args(d, 2, "one"), d.path()).code, 0);
+  auto args = bed_args(d, 2, "two");
+  args[14] = "0.27";  // --duration: to the middle of the last period (phases 0, 60 and 120 degrees done)
+  args.insert(args.end(), {"--checkpoint-interval", "0.05", "--no-figures"});
+  const cli_test::Result a = run(args, d.path());
+  ASSERT_EQ(a.code, 0) << a.err;
+  const cli_test::Result b =
+      run({"run", "--resume", (d / "two").string(), "--duration", "0.3", "--no-figures"}, d.path());
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(read_file(d / "two" / "bed.csv"), read_file(d / "one" / "bed.csv"));
+  EXPECT_EQ(read_file(d / "two" / "bed_snapshots.csv"), read_file(d / "one" / "bed_snapshots.csv"));
 }
 
 TEST(CliPictures, ATooBigMovieIsRefusedBeforeAnythingRuns) {
