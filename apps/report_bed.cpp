@@ -69,6 +69,10 @@ void write_folder_index(const fs::path& dir, const std::string& title, const std
     figs += fmt::format("<figure><img src=\"{0}.png\" alt=\"{1}\"><figcaption>{1} (<a href=\"{0}.svg\">SVG</a>)"
                         "</figcaption></figure>\n",
                         html_escape(f.name), html_escape(f.title));
+  if (fs::exists(dir / "bed_movie.gif"))
+    figs += "<figure><img src=\"bed_movie.gif\" alt=\"The bed's last drive periods, 20 frames each\"><figcaption>"
+            "The bed's last drive periods, 20 frames each (<a href=\"bed_movie.csv\">bed_movie.csv</a>)"
+            "</figcaption></figure>\n";
   const std::string scenario = fs::exists(dir / "scenario.toml") ? read_text(dir / "scenario.toml") : "";
   const std::string page = fmt::format(
       "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{0}</title>\n"

@@ -158,6 +158,7 @@ TEST(SlowCliPictures, MovieIsAnAnimatedGifOfTheLastThreePeriods) {
     ++frames;
   EXPECT_GE(frames, 30) << "an animation of many frames";
   EXPECT_NE(read_file(m / ".shakedem-files").find("file bed_movie.gif"), std::string::npos);
+  EXPECT_NE(read_file(m / "index.html").find("<img src=\"bed_movie.gif\""), std::string::npos);
   // plot DIR draws the movie again.
   fs::remove(m / "bed_movie.gif");
   ASSERT_EQ(run({"plot", m.string()}, d.path()).code, 0);
