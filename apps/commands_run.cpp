@@ -205,6 +205,9 @@ int Commands::run_series() {
     if (derived_f > 0.0) s.bed_run.frequency_hz = derived_f;  // recorded in scenario.toml
     return run_bed_series(s, checkpoint_plan(run_out_));
   }
+  if (run_movie_)
+    throw ParameterError("--movie: only with a bed run (--scenario bed or a bed scenario file); a column's pictures "
+                         "are DIR/snapshots.png");
   if (derived_f > 0.0) run_frequency_hz_ = derived_f;  // recorded in run.json
   if (o_run_frequency_->count() == 0 && derived_f == 0.0)
     throw ParameterError("--frequency: required for a column run (the drive frequency f [Hz], > 0; or --gamma with "
