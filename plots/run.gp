@@ -35,18 +35,15 @@ set key outside right top box opaque samplen 3
 set lmargin 12
 set rmargin 34
 
+load "plots/style.gp"  # --style: screen or paper (plots/style.gp)
+# One journal column: taller than the screen's figure, the key inside, no titles.
+if (PAPER) { set key outside top center horizontal nobox samplen 2; unset lmargin; unset rmargin }
+FIG_H = PAPER ? 1500 : 800
+
 do for [fmt in "png svg"] {
-  if (fmt eq "png") {
-    if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) {
-      set terminal pngcairo size 1200,800 enhanced font "Sans,12" linewidth 1.5
-    } else {
-      set terminal png size 1200,800 enhanced font "Sans,12"
-    }
-  } else {
-    set terminal svg size 1200,800 enhanced font "Sans,12" linewidth 1.5 background "white"
-  }
+  eval term(fmt, 1200, FIG_H)
   set output prefix . "run_heights." . fmt . suffix
-  set multiplot layout 2,1 title TITLE
+  set multiplot layout 2,1 title fig_title(TITLE)
 
   unset arrow
   unset label
@@ -54,7 +51,7 @@ do for [fmt in "png svg"] {
     set arrow 1 from TSEP, graph 0 to TSEP, graph 1 nohead lc rgb "#444444" dt 2 lw 1.5
     set label 1 sprintf(" first separation, t = %.4g s", TSEP) at TSEP, graph 0.93 left tc rgb "#444444"
   }
-  set title "displacement from the resting column at t = 0"
+  set title fig_title("displacement from the resting column at t = 0")
   set ylabel "y - y(0) [mm]"
   unset xlabel
   set format x ""
@@ -71,8 +68,8 @@ do for [fmt in "png svg"] {
          '' using "time_s":((column(top) - T0_min) * 1e3) with lines lc rgb "#c8322b" lw 1.5 title "the grain"
   }
 
-  set title (TOP > 0 ? "gap between the top two grains (> 0: the top grain is in flight)" \
-                     : "gap between the grain and the plate (> 0: in flight)")
+  set title fig_title(TOP > 0 ? "gap between the top two grains (> 0: the top grain is in flight)" \
+                              : "gap between the grain and the plate (> 0: in flight)")
   set ylabel "gap [µm]"
   set xlabel "time t [s]"
   set format x "% g"

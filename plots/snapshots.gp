@@ -77,19 +77,15 @@ set ytics nomirror
 set mxtics 2
 set key off
 
+load "plots/style.gp"  # --style: screen or paper (plots/style.gp)
+# One journal column: the magnification alone above the panels.
+SNAP_TITLE = PAPER ? (M > 1 ? sprintf("gaps between balls drawn %g×", M) : "") \
+                   : "Snapshots of the column (cf. the paper's Fig. 7): blue grains touch a neighbour or a wall, orange ones are in flight\n" . MAG
+
 do for [fmt in "png svg"] {
-  if (fmt eq "png") {
-    if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) {
-      set terminal pngcairo size W,H enhanced font "Sans,11" linewidth 1.2
-    } else {
-      set terminal png size W,H enhanced font "Sans,11"
-    }
-  } else {
-    set terminal svg size W,H enhanced font "Sans,11" linewidth 1.2 background "white"
-  }
+  eval term(fmt, W, H)
   set output prefix . "snapshots." . fmt . suffix
-  set multiplot layout 1,K title \
-    "Snapshots of the column (cf. the paper's Fig. 7): blue grains touch a neighbour or a wall, orange ones are in flight\n" . MAG
+  set multiplot layout 1,K title SNAP_TITLE
   do for [k = 0:K-1] {
     stats 'frames.csv' using (column("frame") == k ? column("time_s") : NaN) nooutput name "T"
     stats 'frames.csv' using (column("frame") == k ? column("plate_y_m") * 1e3 : NaN) nooutput name "P"
@@ -104,7 +100,8 @@ do for [fmt in "png svg"] {
     }
     set title sprintf("t = %.3g s\n%d in flight", T_min, flying)
     set xlabel "x [mm]"
-    if (k == 0) { set ylabel (M > 1 ? sprintf("height y [mm], gaps drawn %g× as wide", M) : "height y [mm]") } else { unset ylabel }
+    if (k == 0) { set ylabel (PAPER ? "y [mm]" : (M > 1 ? sprintf("height y [mm], gaps drawn %g× as wide", M) : "height y [mm]")) } else { unset ylabel }
+    if (PAPER) { set lmargin 9 }  # the same for every panel, so they come out the same size
     prev_f = -1
     plot 'frames.csv' using (column("frame") == k ? column("x_m") * 1e3 : NaN):(row_y(0)): \
                             (column("radius_m") * 1e3):(column("contacts") == 0 ? IN_FLIGHT : IN_CONTACT) \

@@ -169,6 +169,15 @@ TEST(CliFigureStyle, PaperStyleIsOneColumnWithALargerFontAndABadStyleExitsTwo) {
   r = cli_test::run({"collide", "--speed", "0.1", "--out", coll.string(), "--style", "paper"}, dir.path());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(svg_number(figure_test::slurp(coll / "collision_restitution.svg"), "width"), 325);
+  // A column run's heights and snapshots too: one column wide, the magnification kept in the title.
+  const fs::path run = dir / "run";
+  r = cli_test::run({"run", "--balls", "4", "--amplitude", "2e-3", "--frequency", "15", "--duration", "0.1",
+                     "--protocol", "paper", "--snapshots", "0,0.05,0.1", "--out", run.string(), "--style", "paper"},
+                    dir.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"run_heights.svg", "snapshots.svg"})
+    EXPECT_EQ(svg_number(figure_test::slurp(run / f), "width"), 325) << f;
+  EXPECT_NE(figure_test::slurp(run / "snapshots.svg").find("gaps between balls drawn"), std::string::npos);
 }
 
 TEST(CliFigureStyle, ReportsPrintNumbersShortestOrToTheirPrecision) {
