@@ -91,10 +91,10 @@ TEST(Vtk, GrainsDocumentHasOnePointPerGrainAndTheArrays) {
   const auto pos = data_array(doc, "position");
   ASSERT_EQ(pos.size(), 12u);
   EXPECT_EQ(pos[3 * 3 + 1], static_cast<float>(f.position[3][1]));  // the top grain's height, in Float32
-  // The vectors rounded to Float32, then to 15 significant bits: within 2^-15 + 2^-24 of the value.
+  // The vectors rounded to Float32, then to 12 significant bits: within 2^-12 + 2^-24 of the value.
   const auto force = data_array(doc, "contact_force");
   EXPECT_NE(force[1], 0.0);
-  EXPECT_LE(std::abs(force[1] - f.contact_force[0][1]), (std::ldexp(1.0, -15) + std::ldexp(1.0, -24)) * std::abs(f.contact_force[0][1]));
+  EXPECT_LE(std::abs(force[1] - f.contact_force[0][1]), (std::ldexp(1.0, -12) + std::ldexp(1.0, -24)) * std::abs(f.contact_force[0][1]));
   // Every array is in the appended section: no inline values.
   EXPECT_EQ(v.markup.find("format=\"ascii\""), std::string::npos);
   EXPECT_EQ(v.markup.find("Float64\" Name=\"position"), std::string::npos);
@@ -129,7 +129,7 @@ TEST(Vtk, LongArraysSpanBlocksAndDecodeExactly) {
   EXPECT_EQ(vel[3 * 7 + 2], 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     const double want = f.velocity[i][0], got = vel[3 * i];
-    if (!(std::abs(got - want) <= (std::ldexp(1.0, -15) + std::ldexp(1.0, -24)) * want)) {
+    if (!(std::abs(got - want) <= (std::ldexp(1.0, -12) + std::ldexp(1.0, -24)) * want)) {
       ADD_FAILURE() << i << ": " << got << " vs " << want;
       break;
     }

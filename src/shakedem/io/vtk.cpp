@@ -77,12 +77,13 @@ std::vector<float> float32s(const std::vector<Vec3>& v) {
 }
 
 // Rounded (to nearest, on the magnitude) to kVectorBits significant bits of
-// the Float32's 24: a relative error of at most 2^-kVectorBits (3.1e-5). The
+// the Float32's 24: a relative error of at most 2^-kVectorBits (2.4e-4, four digits). The
 // low byte of every value is then 0, which zlib stores in a fraction of a bit;
 // random low bits would not compress at all. For velocity, angular_velocity
 // and contact_force: what a picture, a colour map or a glyph needs, and the
-// files about 7 bytes per grain smaller in 3D (docs/figures.md).
-constexpr int kVectorBits = 15;
+// files about 10 bytes per grain smaller in 3D (docs/figures.md); 24 keeps
+// the Float32 whole.
+constexpr int kVectorBits = 12;
 std::vector<float> rounded(std::vector<float> v) {
   constexpr std::uint32_t drop = 24 - kVectorBits, half = 1u << (drop - 1), mask = ~((1u << drop) - 1);
   for (float& x : v) {
