@@ -18,6 +18,7 @@
 #include "shakedem/model/normal_force.hpp"
 #include "shakedem/experiment/column/column.hpp"
 #include "shakedem/engine/neighbor/cell_list.hpp"
+#include "shakedem/experiment/bed/bed.hpp"
 #include "shakedem/engine/neighbor/pair_search.hpp"
 
 #include <memory>
@@ -178,5 +179,20 @@ BENCHMARK(BM_PairSearch<CellList<2>, 2>) SHAKEDEM_PAIR_SEARCH_SIZES;
 BENCHMARK(BM_PairSearch<AllPairs<3>, 3>) SHAKEDEM_PAIR_SEARCH_SIZES;
 BENCHMARK(BM_PairSearch<CellList<3>, 3>) SHAKEDEM_PAIR_SEARCH_SIZES;
 #undef SHAKEDEM_PAIR_SEARCH_SIZES
+
+// The bed's random fill (experiment/bed/settle.cpp) of Bizon et al.'s box
+// (examples/bizon1998.toml: spheres of R 1-1.01 mm, W = 0.201 m, fill
+// fraction 0.3), N grains: O(N) with the placement's cell lookup.
+void BM_RandomFillBizon(benchmark::State& state) {
+  shakedem::BedSpec b;
+  b.dimension = 3;
+  b.grains = static_cast<int>(state.range(0));
+  b.radius_m = 1e-3;
+  b.radius_max_m = 1.01e-3;
+  b.width_m = 0.201 * std::sqrt(static_cast<double>(b.grains) / 60000.0);
+  for (auto _ : state) benchmark::DoNotOptimize(shakedem::random_fill(b).pos.data());
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_RandomFillBizon)->Arg(6000)->Arg(60000)->Arg(200000)->Unit(benchmark::kMillisecond);
 
 }  // namespace

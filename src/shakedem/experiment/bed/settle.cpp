@@ -1,9 +1,11 @@
 // The bed's fill, its settling (pour, compaction, settle again) and the
 // cache of settled beds (docs/model.md, section 16.1).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <numbers>
@@ -78,28 +80,64 @@ SettledBed random_fill(const BedSpec& b) {
                                                        : side * side;
   const double height = solid / (b.fill_fraction * footprint) + 2.0 * b.radius_max_m;
   s.pos.assign(static_cast<std::size_t>(dim) * n, 0.0);
-  // Random sequential placement with rejection (O(n^2) per grain: fine for the
-  // beds this is for; the fill fraction 0.3 is far below jamming).
+  // Random sequential placement with rejection (the fill fraction 0.3 is far
+  // below jamming). A candidate is rejected when it overlaps any grain placed
+  // before; those are looked up in cells of side >= 2 R_max (a grain that
+  // can overlap lies in the candidate's cell or a neighbouring one), so a
+  // grain costs O(1), not O(n), and the decisions, hence the fill, are the
+  // same as testing every earlier grain.
+  const int cells_per_axis_max = 1 << 10;
+  std::array<int, 3> cells{1, 1, 1};
+  std::array<double, 3> extent{b.width_m, b.width_m, b.width_m};
+  extent[static_cast<std::size_t>(dim - 1)] = height;
+  for (int d = 0; d < dim; ++d)
+    cells[static_cast<std::size_t>(d)] = std::clamp(
+        static_cast<int>(extent[static_cast<std::size_t>(d)] / (2.0 * b.radius_max_m)), 1, cells_per_axis_max);
+  const auto cell_of = [&](const double* p, int d) {
+    const auto u = static_cast<std::size_t>(d);
+    return std::clamp(static_cast<int>(p[d] / extent[u] * cells[u]), 0, cells[u] - 1);
+  };
+  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(cells[0]) * cells[1] * cells[2]);
+  const auto cell_index = [&](const std::array<int, 3>& c) {
+    return (static_cast<std::size_t>(c[2]) * cells[1] + c[1]) * cells[0] + c[0];
+  };
   const std::int64_t max_tries = 100000;
   for (std::size_t i = 0; i < n; ++i) {
     const double r = s.radius[i];
     bool placed = false;
     for (std::int64_t t = 0; t < max_tries && !placed; ++t) {
-      double p[3];
+      double p[3] = {0, 0, 0};
       for (int d = 0; d < dim - 1; ++d) p[d] = r + (b.width_m - 2.0 * r) * uniform01(rng);
       p[dim - 1] = r + (height - 2.0 * r) * uniform01(rng);
       placed = b.container != "cylinder" || inside_container(b, p[0], p[1], r);
-      for (std::size_t j = 0; j < i && placed; ++j) {
-        double d2 = 0;
-        for (int d = 0; d < dim; ++d) {
-          const double dx = p[d] - s.pos[static_cast<std::size_t>(d) * n + j];
-          d2 += dx * dx;
-        }
-        const double rr = r + s.radius[j];
-        if (d2 <= rr * rr) placed = false;
+      std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};
+      for (int d = 0; d < dim; ++d) {
+        const int c = cell_of(p, d);
+        lo[static_cast<std::size_t>(d)] = std::max(c - 1, 0);
+        hi[static_cast<std::size_t>(d)] = std::min(c + 1, cells[static_cast<std::size_t>(d)] - 1);
       }
-      if (placed)
+      std::array<int, 3> c{};
+      for (c[2] = lo[2]; c[2] <= hi[2] && placed; ++c[2])
+        for (c[1] = lo[1]; c[1] <= hi[1] && placed; ++c[1])
+          for (c[0] = lo[0]; c[0] <= hi[0] && placed; ++c[0])
+            for (const std::uint32_t j : grid[cell_index(c)]) {
+              double d2 = 0;
+              for (int d = 0; d < dim; ++d) {
+                const double dx = p[d] - s.pos[static_cast<std::size_t>(d) * n + j];
+                d2 += dx * dx;
+              }
+              const double rr = r + s.radius[j];
+              if (d2 <= rr * rr) {
+                placed = false;
+                break;
+              }
+            }
+      if (placed) {
         for (int d = 0; d < dim; ++d) s.pos[static_cast<std::size_t>(d) * n + i] = p[d];
+        std::array<int, 3> home{0, 0, 0};
+        for (int d = 0; d < dim; ++d) home[static_cast<std::size_t>(d)] = cell_of(p, d);
+        grid[cell_index(home)].push_back(static_cast<std::uint32_t>(i));
+      }
     }
     if (!placed)
       throw ParameterError(fmt::format("bed.fill_fraction = {:g}: grain {} found no free place in {} tries",
