@@ -87,6 +87,8 @@ struct Args {
   std::string read_data, write_data, write_final;
   int busy = 0;       // threads spinning beside the timed steps (another process taking cores)
   int adaptive = -1;  // SimulationOptions::adaptive_threads: 1 on, 0 off, -1 the build's default
+  int tile_x = 1, tile_y = 1;  // --tile KX,KY: the bed repeated KX x KY times side by side (a larger bed)
+  std::string order = "spatial";  // grain numbering: spatial (the bed scenario's) or shuffled (a mixed bed's)
 };
 
 [[noreturn]] void usage_fail(const std::string& msg) {
@@ -97,7 +99,7 @@ struct Args {
                "                 [--typical-speed M_S] [--friction MU] [--tangential-damping KG_S]\n"
                "                 [--read-lammps-data FILE] [--write-lammps-data FILE]\n"
                "                 [--busy K] [--adaptive 0|1]\n"
-               "                 [--write-final-data FILE]\n";
+               "                 [--write-final-data FILE] [--tile KX,KY] [--order spatial|shuffled]\n";
   std::exit(2);
 }
 
@@ -132,6 +134,13 @@ Args parse(int argc, char** argv) {
       else if (opt == "--read-lammps-data") a.read_data = val;
       else if (opt == "--write-lammps-data") a.write_data = val;
       else if (opt == "--write-final-data") a.write_final = val;
+      else if (opt == "--order") a.order = val;
+      else if (opt == "--tile") {
+        const auto comma = val.find(',');
+        if (comma == std::string::npos) throw std::invalid_argument("no comma");
+        a.tile_x = std::stoi(val.substr(0, comma), &used), whole(used + val.size() - comma);
+        a.tile_y = std::stoi(val.substr(comma + 1), &used), whole(used + comma + 1);
+      }
       else usage_fail("unknown option " + opt);
     } catch (const std::logic_error&) {
       usage_fail(opt + " = " + val + ": not a number of the right kind");
@@ -143,6 +152,10 @@ Args parse(int argc, char** argv) {
   if (!(a.dt > 0)) usage_fail("--dt must be > 0");
   if (a.busy < 0 || a.busy > 64) usage_fail("--busy must be in [0, 64]");
   if (a.adaptive < -1 || a.adaptive > 1) usage_fail("--adaptive must be 0 or 1");
+  if (a.tile_x < 1 || a.tile_y < 1 || a.tile_x * a.tile_y > 100) usage_fail("--tile KX,KY: each >= 1, KX KY <= 100");
+  if ((a.tile_x * a.tile_y > 1 || a.order != "spatial") && (!a.write_data.empty() || !a.write_final.empty()))
+    usage_fail("--tile and --order shuffled time a bed; they write no data file");
+  if (a.order != "spatial" && a.order != "shuffled") usage_fail("--order " + a.order + ": spatial or shuffled");
   return a;
 }
 
@@ -154,9 +167,32 @@ struct Grain {
 
 struct Bed {
   int nx = 0;
-  double side_m = 0;  // L: walls at x = 0, L and y = 0, L
+  double side_m = 0;  // L: walls at x = 0, L and y = 0, L (y = 0, side_y_m when tiled)
+  double side_y_m = 0;
   std::vector<Grain> grains;
 };
+
+// --tile: the bed and its copies shifted by multiples of L along x and y, in
+// one box KX L x KY L (a grain at a former inner wall meets its neighbour
+// tile's grain at the wall's own overlap: a contact like any other).
+Bed tiled(Bed b, int kx, int ky) {
+  const std::size_t n = b.grains.size();
+  b.side_y_m = ky * b.side_m;
+  b.grains.reserve(n * static_cast<std::size_t>(kx * ky));
+  for (int ty = 0; ty < ky; ++ty)
+    for (int tx = 0; tx < kx; ++tx) {
+      if (tx == 0 && ty == 0) continue;
+      for (std::size_t k = 0; k < n; ++k) {
+        Grain g = b.grains[k];
+        g.pos[0] += tx * b.side_m;
+        g.pos[1] += ty * b.side_m;
+        g.id += static_cast<long>(n) * (ty * kx + tx);
+        b.grains.push_back(g);
+      }
+    }
+  b.side_m *= kx;
+  return b;
+}
 
 int side_count(long n) { return std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<double>(n) / 9.0)))); }
 
@@ -284,7 +320,7 @@ long rss_bytes() {
 
 // Packing fraction of the slab from 3 R above the floor's rest level to the median centre height:
 // (centres in the slab) x (4/3) pi R^3 / (L^2 x thickness). The script computes the same for LAMMPS.
-double packing_fraction(const Simulation<D>& sim, double side, double r) {
+double packing_fraction(const Simulation<D>& sim, double side_x, double side_y, double r) {
   std::vector<double> z(sim.size());
   for (std::size_t i = 0; i < z.size(); ++i) z[i] = sim.state().position(i)[2];
   std::vector<double> s = z;
@@ -292,7 +328,7 @@ double packing_fraction(const Simulation<D>& sim, double side, double r) {
   const double lo = 3 * r, hi = s[s.size() / 2];
   if (hi <= lo) return 0;
   const auto count = std::count_if(z.begin(), z.end(), [&](double v) { return v >= lo && v < hi; });
-  return static_cast<double>(count) * 4.0 / 3.0 * std::numbers::pi * r * r * r / (side * side * (hi - lo));
+  return static_cast<double>(count) * 4.0 / 3.0 * std::numbers::pi * r * r * r / (side_x * side_y * (hi - lo));
 }
 
 // The options of other branches: the discarded branch of `if constexpr` is only
@@ -325,8 +361,10 @@ std::string apply_engine_options(O& opt, const Args& a) {
 int main(int argc, char** argv) try {
   const Args a = parse(argc, argv);
   const Material steel{"steel", 210e9, 0.29, 7700.0};
-  const Bed bed = a.read_data.empty() ? lattice(a) : read_lammps(a);
+  Bed bed = a.read_data.empty() ? lattice(a) : read_lammps(a);
+  bed.side_y_m = bed.side_m;
   if (!a.write_data.empty()) write_lammps(a.write_data, bed, nullptr, a, steel.density_kg_m3);
+  if (a.tile_x * a.tile_y > 1) bed = tiled(std::move(bed), a.tile_x, a.tile_y);
 
   SimulationOptions opt;
   opt.dt_s = a.dt;
@@ -352,7 +390,11 @@ int main(int argc, char** argv) try {
   std::vector<double> pos0(3 * bed.grains.size());
   for (std::size_t i = 0; i < bed.grains.size(); ++i)
     for (int d = 0; d < 3; ++d) pos0[static_cast<std::size_t>(d) * bed.grains.size() + i] = bed.grains[i].pos[d];
-  const std::vector<std::size_t> order = spatial_order(3, pos0, 2.0 * a.radius);
+  std::vector<std::size_t> order = spatial_order(3, pos0, 2.0 * a.radius);
+  if (a.order == "shuffled") {  // a bed whose grains have mixed since they were numbered
+    std::mt19937_64 rng(a.seed);
+    for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[rng() % k]);
+  }
   for (const std::size_t i : order) {
     const Grain& g = bed.grains[i];
     sim.add_particle(g.pos, a.radius, 0, g.vel, g.omega, InertiaShape::sphere);
@@ -365,7 +407,7 @@ int main(int argc, char** argv) try {
   sim.add_wall(side_wall<D>("x0", 0, 0.0, +1.0));
   sim.add_wall(side_wall<D>("x1", 0, bed.side_m, -1.0));
   sim.add_wall(side_wall<D>("y0", 1, 0.0, +1.0));
-  sim.add_wall(side_wall<D>("y1", 1, bed.side_m, -1.0));
+  sim.add_wall(side_wall<D>("y1", 1, bed.side_y_m, -1.0));
   const auto t_init = std::chrono::steady_clock::now();
   const StartupReport rep = sim.initialize();
   const double init_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_init).count();
@@ -411,7 +453,7 @@ int main(int argc, char** argv) try {
   for (std::size_t i = 0; i < sim.size(); ++i) {
     const V x = sim.state().position(i);
     zmax = std::max(zmax, x[2]), zmin = std::min(zmin, x[2]);
-    if (x[0] < 0 || x[0] > bed.side_m || x[1] < 0 || x[1] > bed.side_m || x[2] < -2 * a.amplitude) ++outside;
+    if (x[0] < 0 || x[0] > bed.side_m || x[1] < 0 || x[1] > bed.side_y_m || x[2] < -2 * a.amplitude) ++outside;
   }
   std::string shares = "[";  // the blocks' final shares of the work (rebalance moves them by measured speed)
   for (const double x : sim.block_shares()) {
@@ -433,7 +475,7 @@ int main(int argc, char** argv) try {
       a.steps > 0 ? timed_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0,
       a.steps > 0 ? cpu_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0, sim.contact_count(),
       static_cast<double>(sim.contact_count()) / n, sim.boundary_pairs(), shares.c_str(), rebuilds() - rebuilds0, static_cast<double>(rss1 - rss0) / n, search.c_str(),
-      a.integrator.c_str(), bed.side_m, packing_fraction(sim, bed.side_m, a.radius), zmin, zmax, outside,
+      a.integrator.c_str(), bed.side_m, packing_fraction(sim, bed.side_m, bed.side_y_m, a.radius), zmin, zmax, outside,
       sim.max_overlap_fraction_seen(), rep.dt_over_contact_time, rep.dt_over_damping_time, init_s, settle_s,
       timed_s, a.radius, steel.density_kg_m3, steel.young_pa, steel.poisson, opt.contact.dissipation_s,
       opt.contact.tangential_damping_kg_s, opt.contact.friction, opt.gravity_m_s2, a.drive.c_str(), a.amplitude,
