@@ -97,8 +97,17 @@ FloorMotion floor_motion(const Drive& drive, double base_height) {
   }
   const std::string phase = rate != 0.0 ? fmt::format("2*PI*({}*v_shk_t+0.5*{}*v_shk_t^2)", num(f0), num(rate))
                                         : fmt::format("2*PI*{}*v_shk_t", num(f0));
-  const std::string carrier =
-      kind == "wiggle" ? fmt::format("{}*(1-cos({}))", num(a), phase) : fmt::format("{}*cos({})", num(a), phase);
+  // The carriers of geometry/drive.hpp's table, each by name: a drive added
+  // there is refused here until its motion is written out.
+  std::string carrier;
+  if (kind == "wiggle")
+    carrier = fmt::format("{}*(1-cos({}))", num(a), phase);
+  else if (kind == "sinusoid" || kind == "chirp")
+    carrier = fmt::format("{}*cos({})", num(a), phase);
+  else
+    throw ParameterError(fmt::format("drive.kind = \"{}\": export lammps writes the drives none, sinusoid, wiggle "
+                                     "and chirp, not this one",
+                                     kind));
   const std::string envelope =
       ramp > 0.0 ? fmt::format("((v_shk_t<{0})*0.5*(1-cos(PI*v_shk_t/{0}))+(v_shk_t>={0}))", num(ramp)) : "1";
   f.variables += fmt::format("variable shk_s equal {}*{}\n", envelope, carrier);
