@@ -121,6 +121,41 @@ TEST(BedObservables, TopLayerAirborneOnlyWhenLifted) {
   }
 }
 
+// The observers' pairs (Simulation::for_each_pair_in_reach): every
+// overlapping pair of a falling, colliding 3D fill is among them, after
+// each of many steps, so top_layer_airborne and the frames' contact counts
+// see every contact that testing all n (n - 1) / 2 pairs would.
+TEST(BedObservables, PairsInReachHoldEveryOverlap) {
+  BedSpec b;
+  b.dimension = 3;
+  b.grains = 150;
+  b.radius_m = 5e-3;
+  b.radius_max_m = 6e-3;
+  b.width_m = 0.06;
+  const SettledBed fill = shakedem::random_fill(b);
+  Simulation<3> sim(options());
+  sim.add_wall(shakedem::horizontal_plate<3>("floor", 0.0));
+  for (int axis = 0; axis < 2; ++axis) {
+    sim.add_wall(shakedem::side_wall<3>(axis ? "y0" : "x0", axis, 0.0, +1.0));
+    sim.add_wall(shakedem::side_wall<3>(axis ? "y1" : "x1", axis, b.width_m, -1.0));
+  }
+  for (std::size_t i = 0; i < fill.size(); ++i)
+    sim.add_particle(V3{fill.pos[i], fill.pos[fill.size() + i], fill.pos[2 * fill.size() + i]}, fill.radius[i]);
+  sim.initialize();
+  std::size_t seen_contacts = 0;
+  for (int round = 0; round < 40; ++round) {
+    sim.run(5000);
+    std::size_t all = 0, reach = 0;
+    for (std::size_t i = 0; i < sim.size(); ++i)
+      for (std::size_t j = i + 1; j < sim.size(); ++j) all += sim.overlap(i, j) > 0.0;
+    sim.for_each_pair_in_reach([&](std::size_t i, std::size_t j) { reach += sim.overlap(i, j) > 0.0; });
+    ASSERT_EQ(reach, all) << "after " << sim.step_count() << " steps";
+    seen_contacts += all;
+  }
+  EXPECT_GT(seen_contacts, 100u);  // the fill has landed: the check saw contacts
+  EXPECT_GT(sim.rebuild_count(), 3);  // and lists rebuilt as it fell
+}
+
 // Tops at 2R, 4R and 6.1R: only the last lies within one diameter of the highest.
 TEST(BedObservables, TopLayerIsWithinOneDiameterOfTheHighestTop) {
   SettledBed s;

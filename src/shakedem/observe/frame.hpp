@@ -64,10 +64,10 @@ Frame capture_frame(const Simulation<D>& sim) {
     for (int r = 0; r < kR; ++r) f.angular_velocity[i][kR == 1 ? 2 : r] = s.angvel[static_cast<std::size_t>(r) * n + i];
     f.radius[i] = s.radius[i];
   }
-  // Contacts by geometry: O(n^2), fine for the few frames a user asks for.
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j)
-      if (sim.overlap(i, j) > 0.0) ++f.contacts[i], ++f.contacts[j];
+  // Contacts by geometry, over the pairs that can touch.
+  sim.for_each_pair_in_reach([&](std::size_t i, std::size_t j) {
+    if (sim.overlap(i, j) > 0.0) ++f.contacts[i], ++f.contacts[j];
+  });
   for (std::size_t w = 0; w < sim.walls().size(); ++w) {
     const Wall<D>& wall = sim.walls()[w];
     FrameWall fw;

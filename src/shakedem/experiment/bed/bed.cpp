@@ -215,17 +215,22 @@ template <int D>
 bool top_layer_airborne(const Simulation<D>& sim, const std::vector<std::size_t>& top,
                         const std::vector<char>& in_top) {
   const State<D>& s = sim.state();
-  const std::size_t n = s.n;
-  const double* z = s.pos.data() + static_cast<std::size_t>(D - 1) * n;
-  for (std::size_t i : top) {
+  const double* z = s.pos.data() + static_cast<std::size_t>(D - 1) * s.n;
+  for (std::size_t i : top)
     for (std::size_t w = 0; w < sim.walls().size(); ++w) {
       const Plane<D>* floor = sim.walls()[w].plane();  // a plane facing up
       if (floor && floor->normal[D - 1] > 0.0 && sim.wall_overlap(i, w) > 0.0) return false;
     }
-    for (std::size_t j = 0; j < n; ++j)
-      if (!in_top[j] && z[j] < z[i] && sim.overlap(i, j) > 0.0) return false;
-  }
-  return true;
+  // Top grain a rests on grain b below it, outside the top layer (over the
+  // pairs that can touch: O(pairs), not O(top n)).
+  const auto rests_on = [&](std::size_t a, std::size_t b) {
+    return in_top[a] && !in_top[b] && z[b] < z[a] && sim.overlap(a, b) > 0.0;
+  };
+  bool supported = false;
+  sim.for_each_pair_in_reach([&](std::size_t i, std::size_t j) {
+    if (!supported && (rests_on(i, j) || rests_on(j, i))) supported = true;
+  });
+  return !supported;
 }
 
 template double centre_of_mass_height<2>(const Simulation<2>&);
