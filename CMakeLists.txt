@@ -124,6 +124,7 @@ set(SHAKEDEM_IO_SOURCES
   ${SD}/io/plot.cpp
   ${SD}/io/run_summary.cpp
   ${SD}/io/states_table.cpp
+  ${SD}/io/surface_csv.cpp
   ${SD}/io/vtk.cpp
   ${CMAKE_BINARY_DIR}/generated/plot_scripts.cpp)
 add_library(shakedem_io STATIC ${SHAKEDEM_IO_SOURCES})

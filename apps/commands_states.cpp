@@ -29,6 +29,7 @@
 #include "shakedem/io/plot.hpp"
 #include "shakedem/io/point_pool.hpp"
 #include "shakedem/io/states_table.hpp"
+#include "shakedem/io/surface_csv.hpp"
 #include "shakedem/io/vtk.hpp"
 
 namespace shakedem::cli {
@@ -306,6 +307,10 @@ int Commands::states() {
         phases.push_back({t, 0, name});
       }
       add_file(key + ".pvd", pvd_collection(phases));
+      if (has_surface(p)) {  // a 3D bed: its surface, the picture's tables
+        add_file(key + "/" + kSurfaceHeightCsv, surface_height_csv(p));
+        add_file(key + "/" + kSurfaceSpectrumCsv, surface_spectrum_csv(p));
+      }
     }
     return text;
   };

@@ -7,9 +7,12 @@
 #include <functional>
 #include <numbers>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "shakedem/experiment/states/pattern.hpp"
+#include "shakedem/io/surface_csv.hpp"
 #include "shakedem/observe/height_field.hpp"
 
 namespace shakedem {
@@ -130,6 +133,70 @@ TEST(Pattern, ACoherentFieldWithoutOrderIsDisordered) {
   const PatternVerdict v = classify_pattern(fields(blob, kF2, 1e-3, 5e-4, 51), kN, kCell);
   EXPECT_EQ(v.period, 2);
   EXPECT_EQ(v.pattern, "disordered");
+}
+
+// The point's tables (io/surface_csv.hpp) hold the classifier's own numbers: the
+// spectrum read back from surface_spectrum.csv has the verdict's dominant ring to
+// the last bit (one source: the verdict's spectrum, written, not computed again),
+// one row per bin and per cell; a flat field keeps its f/2 demodulation, no ring.
+TEST(Pattern, TheWrittenSpectrumHasTheVerdictsRing) {
+  StatePoint p;
+  p.pattern = classify_pattern(fields([](double x, double y) { return wave(6, 30, x, y); }, kF2, 1e-3, 5e-4, 60), kN, kCell);
+  ASSERT_EQ(p.pattern.pattern, "stripes");
+  p.pattern_cell_m = kCell;
+  p.surface_m.assign(kN * kN, 0.0);
+  ASSERT_TRUE(has_surface(p));
+  const auto rows = [](const std::string& csv, const std::string& header) {
+    std::istringstream in(csv);
+    std::vector<std::vector<double>> out;
+    std::string line;
+    bool seen = false;
+    while (std::getline(in, line)) {
+      if (line.starts_with("#")) continue;
+      if (!seen) {
+        EXPECT_EQ(line, header);
+        seen = true;
+        continue;
+      }
+      std::vector<double> f;
+      std::istringstream cells(line);
+      for (std::string c; std::getline(cells, c, ',');) f.push_back(std::stod(c));
+      out.push_back(f);
+    }
+    return out;
+  };
+  const std::string csv = surface_spectrum_csv(p);
+  const auto spectrum = rows(csv, kSurfaceSpectrumCsvHeader);
+  ASSERT_EQ(spectrum.size(), kN * kN);
+  std::vector<double> power;
+  for (const auto& r : spectrum) {
+    ASSERT_EQ(r.size(), 3u);
+    EXPECT_GE(r[0], -19.0);
+    EXPECT_LE(r[0], 20.0);
+    power.push_back(r[2]);
+  }
+  EXPECT_EQ(spectrum.front()[0], -19.0);
+  EXPECT_EQ(spectrum.back()[1], 20.0);
+  const pattern_detail::Ring ring = pattern_detail::dominant_ring(power, kN);
+  EXPECT_EQ(ring.ring, p.pattern.ring);
+  EXPECT_EQ(ring.order2, p.pattern.order2);
+  EXPECT_NEAR(ring.ring, 6.0, 0.1);
+  EXPECT_NE(csv.find(fmt::format("dominant ring {} cycles across the box, wavelength {} m", p.pattern.ring,
+                                 p.pattern.wavelength_m)),
+            std::string::npos)
+      << csv.substr(0, 600);
+  const auto height = rows(surface_height_csv(p), kSurfaceHeightCsvHeader);
+  ASSERT_EQ(height.size(), kN * kN);
+  EXPECT_DOUBLE_EQ(height[kN + 2][0], 2.5 * kCell);  // cell (2, 1)'s centre
+  EXPECT_DOUBLE_EQ(height[kN + 2][1], 1.5 * kCell);
+  EXPECT_EQ(height[kN + 2][3], p.pattern.field[kN + 2]);
+
+  const PatternVerdict flat = classify_pattern(fields([](double, double) { return 0.0; }, kF2, 0.0, 5e-4, 61), kN, kCell);
+  ASSERT_EQ(flat.pattern, "flat");
+  EXPECT_EQ(flat.demodulated_period, 2);
+  EXPECT_EQ(flat.spectrum.size(), kN * kN);
+  EXPECT_TRUE(std::isnan(flat.ring));
+  EXPECT_TRUE(std::isnan(flat.amplitude_m));
 }
 
 TEST(HeightField, GrainsShareTheirVolumeBilinearly) {

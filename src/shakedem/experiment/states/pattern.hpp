@@ -24,7 +24,9 @@
 //     sum_k (-1)^k d_k at f/2; at f/4 the two quadratures with weights
 //     (1, 0, -1, 0) and (0, 1, 0, -1), whose spectra add. Their 2D power
 //     spectrum S(q) under a Hann window (the side walls make the field
-//     non-periodic), q = (q_x, q_y) in cycles across the box.
+//     non-periodic), q = (q_x, q_y) in cycles across the box. A flat field is
+//     demodulated at f/2 all the same, for the point's picture (its ring is
+//     not measured: no pattern has one).
 //  5. The dominant ring: |q| rounded, from 2 (at least two wavelengths across
 //     the box, for a symmetry to be seen) to n / 2 (the grid's Nyquist
 //     limit), the ring of the largest total power; wavelength = W / <|q|>, the
@@ -65,8 +67,12 @@ struct PatternVerdict {
   double order2 = NAN, order4 = NAN, order6 = NAN;  // C_2, C_4, C_6 on the ring [-]
   double ring = NAN;          // <|q|> of the dominant ring [cycles across the box]
   double amplitude_m = NAN;   // rms of the demodulated pattern P [m]
-  std::vector<double> field;     // P (f/4: its first quadrature) on the grid [m]
-  std::vector<double> spectrum;  // S(q), q_x, q_y from -n/2 + 1 to n/2, row-major in q_y [m^2]
+  // The demodulated pattern P (f/4: its first quadrature) on the grid, and its power
+  // spectrum S(q), q_x, q_y from -n/2 + 1 to n/2, row-major in q_y; both at
+  // demodulated_period, the verdict's period or, for a flat field, 2 (for its picture).
+  int demodulated_period = 0;    // 2 or 4; 0: not measured
+  std::vector<double> field;     // [m]
+  std::vector<double> spectrum;  // [m^2]
 };
 
 namespace pattern_detail {
@@ -166,40 +172,29 @@ inline void add_power(const std::vector<double>& f, std::size_t n, std::vector<d
     }
 }
 
-}  // namespace pattern_detail
-
-// The verdict from the fields h[k] (each n x n cells of side cell_m [m]) at one drive phase.
-inline PatternVerdict classify_pattern(const std::vector<std::vector<double>>& h, std::size_t n, double cell_m) {
-  using namespace pattern_detail;
-  PatternVerdict v;
-  if (h.size() < 8 || n < 2 * kPatternMinRing || h[0].size() != n * n) return v;
-  const std::vector<std::vector<double>> d = deviations(h);
-  v.pattern = "flat";
-  Coherence c = coherence(d, 2);
-  if (!c.holds()) {
-    const Coherence c4 = coherence(d, 4);
-    if (c4.holds()) c = c4, v.period = 4;
-  } else {
-    v.period = 2;
-  }
-  v.coherence = c.value, v.coherence_se = c.se, v.coherence_threshold = c.threshold;
-  if (v.period == 0) return v;
-  // The demodulated pattern (f/4: two quadratures).
-  const std::size_t cells = n * n, periods = d.size();
-  std::vector<std::vector<double>> quadratures(v.period == 2 ? 1 : 2, std::vector<double>(cells, 0.0));
+// The fields demodulated at period n (2 or 4): P = (1/K) sum_k (-1)^k d_k at
+// f/2; at f/4 the two quadratures with weights (1, 0, -1, 0) and (0, 1, 0, -1).
+inline std::vector<std::vector<double>> demodulate(const std::vector<std::vector<double>>& d, int period) {
+  const std::size_t cells = d.empty() ? 0 : d[0].size(), periods = d.size();
+  std::vector<std::vector<double>> quadratures(period == 2 ? 1 : 2, std::vector<double>(cells, 0.0));
   for (std::size_t k = 0; k < periods; ++k)
     for (std::size_t q = 0; q < quadratures.size(); ++q) {
-      const std::size_t phase = v.period == 2 ? k % 2 : (k + 4 - q) % 4;  // weight +1 at 0, -1 at 2 (f/2: at 1)
-      const double weight = phase == 0 ? 1.0 : (v.period == 2 ? (phase == 1 ? -1.0 : 0.0) : (phase == 2 ? -1.0 : 0.0));
+      const std::size_t phase = period == 2 ? k % 2 : (k + 4 - q) % 4;  // weight +1 at 0, -1 at 2 (f/2: at 1)
+      const double weight = phase == 0 ? 1.0 : (period == 2 ? (phase == 1 ? -1.0 : 0.0) : (phase == 2 ? -1.0 : 0.0));
       if (weight != 0.0)
-        for (std::size_t cidx = 0; cidx < cells; ++cidx)
-          quadratures[q][cidx] += weight * d[k][cidx] / static_cast<double>(periods);
+        for (std::size_t c = 0; c < cells; ++c) quadratures[q][c] += weight * d[k][c] / static_cast<double>(periods);
     }
-  v.field = quadratures[0];
-  v.amplitude_m = std::sqrt(dot(v.field, v.field) / static_cast<double>(cells));
-  v.spectrum.assign(cells, 0.0);
-  for (const auto& f : quadratures) add_power(f, n, v.spectrum);
-  // The dominant ring.
+  return quadratures;
+}
+
+// The dominant ring of a spectrum s (add_power's layout, n x n) and the
+// angular harmonics on it; ring NaN if it holds no power.
+struct Ring {
+  double ring = NAN;                                // <|q|> [cycles across the box]
+  double order2 = NAN, order4 = NAN, order6 = NAN;  // C_2, C_4, C_6 [-]
+};
+
+inline Ring dominant_ring(const std::vector<double>& spectrum, std::size_t n) {
   const auto half = static_cast<std::ptrdiff_t>(n / 2);
   const auto offset = half - 1 + static_cast<std::ptrdiff_t>(n % 2);
   std::vector<double> ring_power(static_cast<std::size_t>(half) + 1, 0.0);
@@ -209,7 +204,7 @@ inline PatternVerdict classify_pattern(const std::vector<std::vector<double>>& h
         const double qx = static_cast<double>(static_cast<std::ptrdiff_t>(ix) - offset);
         const double qy = static_cast<double>(static_cast<std::ptrdiff_t>(iy) - offset);
         if (qy < 0 || (qy == 0 && qx <= 0)) continue;
-        use(qx, qy, v.spectrum[iy * n + ix]);
+        use(qx, qy, spectrum[iy * n + ix]);
       }
   };
   each_mode([&](double qx, double qy, double s) {
@@ -230,10 +225,43 @@ inline PatternVerdict classify_pattern(const std::vector<std::vector<double>>& h
     c4 += s * std::polar(1.0, 4.0 * theta);
     c6 += s * std::polar(1.0, 6.0 * theta);
   });
-  if (!(sum > 0)) return v;
-  v.ring = sum_q / sum;
+  Ring out;
+  if (!(sum > 0)) return out;
+  out.ring = sum_q / sum;
+  out.order2 = std::abs(c2) / sum, out.order4 = std::abs(c4) / sum, out.order6 = std::abs(c6) / sum;
+  return out;
+}
+
+}  // namespace pattern_detail
+
+// The verdict from the fields h[k] (each n x n cells of side cell_m [m]) at one drive phase.
+inline PatternVerdict classify_pattern(const std::vector<std::vector<double>>& h, std::size_t n, double cell_m) {
+  using namespace pattern_detail;
+  PatternVerdict v;
+  if (h.size() < 8 || n < 2 * kPatternMinRing || h[0].size() != n * n) return v;
+  const std::vector<std::vector<double>> d = deviations(h);
+  v.pattern = "flat";
+  Coherence c = coherence(d, 2);
+  if (!c.holds()) {
+    const Coherence c4 = coherence(d, 4);
+    if (c4.holds()) c = c4, v.period = 4;
+  } else {
+    v.period = 2;
+  }
+  v.coherence = c.value, v.coherence_se = c.se, v.coherence_threshold = c.threshold;
+  // The demodulated pattern (f/4: two quadratures); a flat field at f/2, for its picture alone.
+  v.demodulated_period = v.period == 0 ? 2 : v.period;
+  std::vector<std::vector<double>> quadratures = demodulate(d, v.demodulated_period);
+  v.field = quadratures[0];
+  v.spectrum.assign(n * n, 0.0);
+  for (const auto& f : quadratures) add_power(f, n, v.spectrum);
+  if (v.period == 0) return v;
+  v.amplitude_m = std::sqrt(dot(v.field, v.field) / static_cast<double>(n * n));
+  const Ring ring = dominant_ring(v.spectrum, n);
+  if (!std::isfinite(ring.ring)) return v;
+  v.ring = ring.ring;
   v.wavelength_m = static_cast<double>(n) * cell_m / v.ring;
-  v.order2 = std::abs(c2) / sum, v.order4 = std::abs(c4) / sum, v.order6 = std::abs(c6) / sum;
+  v.order2 = ring.order2, v.order4 = ring.order4, v.order6 = ring.order6;
   v.pattern = v.order2 >= kPatternMinOrder   ? "stripes"
               : v.order4 >= kPatternMinOrder ? "squares"
               : v.order6 >= kPatternMinOrder ? "hexagons"

@@ -334,6 +334,11 @@ void observe(Simulation<D>& sim, double frequency_hz, const StatesOptions& o, St
         p.pattern = std::move(v);
         p.pattern_phase_rad = (static_cast<double>(q) - 2.0) * 0.5 * std::numbers::pi;
         p.pattern_cell_m = hgrid.cell_m;
+        p.surface_m = hfields[q].back();  // the last observed period's, less its mean
+        double mean = 0;
+        for (double h : p.surface_m) mean += h / static_cast<double>(p.surface_m.size());
+        p.surface_mean_m = mean;
+        for (double& h : p.surface_m) h -= mean;
       }
     }
     // Convection before Leidenfrost, undulations after it; a gas stays a gas.

@@ -93,6 +93,10 @@ struct StatePoint {
   PatternVerdict pattern{};
   double pattern_phase_rad = NAN;
   double pattern_cell_m = NAN;
+  // 3D bed: the height field at that quarter (its first sample) of the last observed
+  // period, less its mean over the cells, surface_mean_m (the papers' snapshot) [m]
+  std::vector<double> surface_m;
+  double surface_mean_m = NAN;
   MotionVerdict ball{};                     // the inelastic ball at the same Gamma, from its height
   std::vector<double> ball_takeoff_phase_rad;  // its last observe_periods
   std::int64_t steps = 0;
