@@ -363,7 +363,9 @@ int Commands::states() {
     return 130;
   }
   const StatesReport report = write_states_report(dir, bed, hold_f, !a.no_figures);
-  for (const Figure& f : report.figures)
+  std::vector<Figure> drawn = report.figures;
+  drawn.insert(drawn.end(), report.point_figures.begin(), report.point_figures.end());
+  for (const Figure& f : drawn)
     fmt::print("figure {}.png, {}.svg: {}\n", escape::path(dir / f.name), escape::path(dir / f.name), f.title);
   fmt::print("report {}\n", escape::path(dir / "index.html"));
   if (!failures.empty())  // exit 3, the finished points kept: a rerun computes only the failed ones

@@ -22,6 +22,7 @@
 #include "shakedem/io/gnuplot.hpp"
 #include "shakedem/io/scenario.hpp"
 #include "shakedem/io/states_table.hpp"
+#include "shakedem/io/surface_csv.hpp"
 
 namespace shakedem::cli {
 
@@ -145,6 +146,25 @@ std::string pattern_in_words(const StatesRow& r) {
       r.number("pattern_order_2", 2), r.number("pattern_order_4", 2), r.number("pattern_order_6", 2));
 }
 
+// The row's point folder inside DIR, "fields/gamma_3_grains_300_f_15"; "" for a row not
+// of this program.
+std::string point_folder(const StatesRow& r, bool hold_frequency) {
+  try {
+    return "fields/" + fields_name(parse_double(r.cell("gamma")), std::stoi(r.cell("grains")), hold_frequency,
+                                   parse_double(r.cell(hold_frequency ? "frequency_hz" : "amplitude_m")));
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
+// A row's point folder holding its surface's tables (a 3D bed); "" if none.
+std::string surface_folder(const fs::path& dir, const StatesRow& r, bool hold_frequency) {
+  const std::string folder = r.cell("pattern").empty() ? "" : point_folder(r, hold_frequency);
+  return !folder.empty() && fs::exists(dir / folder / kSurfaceHeightCsv) && fs::exists(dir / folder / kSurfaceSpectrumCsv)
+             ? folder
+             : "";
+}
+
 // "stripes f/2, 10.1 mm", "flat", "" (none measured).
 std::string pattern_cell(const StatesRow& r) {
   const std::string pattern = r.cell("pattern");
@@ -176,7 +196,7 @@ std::string state_with_period(const std::string& state, const std::string& perio
 }
 
 // The points' table: the parameters, the state and the measure behind it.
-std::string points_table_html(const StatesTable& t, bool bed) {
+std::string points_table_html(const fs::path& dir, const StatesTable& t, bool bed, bool hold_frequency) {
   std::string h = "<table>\n<tr><th>&Gamma;</th><th>N</th><th>f [Hz]</th><th>A [mm]</th>";
   if (bed) h += "<th>depth [layers]</th>";
   bool patterns = false;
@@ -199,7 +219,17 @@ std::string points_table_html(const StatesTable& t, bool bed) {
                      html_escape(measure));
     h += td(r.number("verdict_value")) + td(r.number("verdict_noise")) + td(r.number("verdict_threshold")) +
          td(state_with_period(r.cell("inelastic_ball_state"), r.cell("inelastic_ball_period")), true);
-    if (patterns) h += td(pattern_cell(r), true);
+    if (patterns) {
+      // Its picture beside it, where one was drawn (a 3D bed's point), linked to its SVG.
+      const std::string folder = surface_folder(dir, r, hold_frequency);
+      if (!folder.empty() && fs::exists(dir / folder / "states_pattern.png"))
+        h += fmt::format(
+            "<td class=\"l\">{0}<br><a href=\"{1}/states_pattern.svg\"><img src=\"{1}/states_pattern.png\" "
+            "alt=\"the surface's top view and spectrum\" width=\"320\"></a></td>",
+            html_escape(pattern_cell(r)), html_escape(folder));
+      else
+        h += td(pattern_cell(r), true);
+    }
     h += "</tr>\n";
   }
   return h + "</table>\n";
@@ -207,8 +237,8 @@ std::string points_table_html(const StatesTable& t, bool bed) {
 
 // DIR/index.html: the figures, each verdict in words, the points' table (the full
 // table linked) and, for a bed, each point's fields for ParaView.
-std::string states_index_html(const StatesTable& t, const std::string& what, const std::vector<Figure>& figures,
-                              bool bed, bool hold_frequency) {
+std::string states_index_html(const fs::path& dir, const StatesTable& t, const std::string& what,
+                              const std::vector<Figure>& figures, bool bed, bool hold_frequency) {
   std::string h =
       "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>shakedem states</title>\n"
       "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse;font-size:85%}"
@@ -239,7 +269,7 @@ std::string states_index_html(const StatesTable& t, const std::string& what, con
     h += "</ul>\n<h2>The points</h2>\n<p>Each point's drive, its state and the measure that decided it: its value, "
          "its noise (- where none is estimated) and the threshold it was held against, in the measure's unit. "
          "Every measure of every point is in <a href=\"states.csv\">states.csv</a>.</p>\n";
-    h += points_table_html(t, bed);
+    h += points_table_html(dir, t, bed, hold_frequency);
   }
   h += "<p>Tables: <a href=\"states.csv\">states.csv</a> (every measure of every point), "
        "<a href=\"takeoff.csv\">takeoff.csv</a>";
@@ -251,15 +281,16 @@ std::string states_index_html(const StatesTable& t, const std::string& what, con
          "point.</p>\n<ul>\n";
     for (const auto& row : t.rows) {
       const StatesRow r{t, row};
-      try {
-        const std::string name = fields_name(parse_double(r.cell("gamma")), std::stoi(r.cell("grains")), hold_frequency,
-                                             parse_double(r.cell(hold_frequency ? "frequency_hz" : "amplitude_m")));
-        h += fmt::format(
-            "<li>Gamma = {0}, N = {1}: <a href=\"fields/{2}.vti\">{2}.vti</a>, "
-            "<a href=\"fields/{2}.pvd\">{2}.pvd</a></li>\n",
-            html_escape(r.cell("gamma")), html_escape(r.cell("grains")), html_escape(name));
-      } catch (const std::exception&) {  // a row not of this program: no link
-      }
+      const std::string folder = point_folder(r, hold_frequency);
+      if (folder.empty()) continue;  // a row not of this program: no link
+      const std::string surface = surface_folder(dir, r, hold_frequency);
+      h += fmt::format(
+          "<li>Gamma = {0}, N = {1}: <a href=\"{2}.vti\">{3}.vti</a>, <a href=\"{2}.pvd\">{3}.pvd</a>{4}</li>\n",
+          html_escape(r.cell("gamma")), html_escape(r.cell("grains")), html_escape(folder),
+          html_escape(folder.substr(7)),
+          surface.empty() ? std::string()
+                          : fmt::format("; the surface: <a href=\"{0}/{1}\">{1}</a>, <a href=\"{0}/{2}\">{2}</a>",
+                                        html_escape(surface), kSurfaceHeightCsv, kSurfaceSpectrumCsv));
     }
     h += "</ul>\n";
   }
@@ -315,7 +346,36 @@ StatesReport write_states_report(const fs::path& dir, bool bed, bool hold_freque
   const std::string system = bed ? "bed" : "column";
   const std::string what =
       sizes.empty() ? "a " + system : fmt::format("a {} of N = {} grains, {}", system, sizes, fixed);
-  write_file_atomically(dir / "index.html", states_index_html(t, what, out.figures, bed, hold_frequency));
+  if (figures && !out.not_drawn) {  // each 3D point's surface, into its own folder
+    for (const auto& row : t.rows) {
+      const StatesRow r{t, row};
+      const std::string folder = surface_folder(dir, r, hold_frequency);
+      if (folder.empty()) continue;
+      PatternLabels l;
+      l.point = fmt::format("Γ = {}, N = {}, {}", shortest_number_text(r.cell("gamma")), r.cell("grains"),
+                            hold_frequency ? fmt::format("f = {} Hz", r.number("frequency_hz", 4))
+                                           : fmt::format("A = {} mm", r.number("amplitude_m", 4, 1e3)));
+      l.pattern = r.cell("pattern");
+      const auto value = [&](const char* name) -> double {
+        try {
+          return parse_double(r.cell(name));
+        } catch (const std::invalid_argument&) {
+          return NAN;
+        }
+      };
+      const double period = value("pattern_period_drive_periods");
+      l.period = std::isfinite(period) ? static_cast<int>(period) : 0;
+      l.wavelength_m = value("pattern_wavelength_m");
+      l.ring = value("pattern_ring_cycles");
+      try {
+        out.point_figures.push_back(draw_states_pattern_figure(dir, folder, l));
+      } catch (const ToolError&) {
+        out.not_drawn = std::current_exception();
+        break;
+      }
+    }
+  }
+  write_file_atomically(dir / "index.html", states_index_html(dir, t, what, out.figures, bed, hold_frequency));
   return out;
 }
 
@@ -343,7 +403,9 @@ std::vector<Figure> plot_states_folder(const fs::path& dir, bool figures) {
     write_file_atomically(dir / "published_boundaries.csv", published_boundaries_csv());
   const StatesReport r = write_states_report(dir, s.is_bed(), hold == "frequency_hz", figures);
   if (r.not_drawn) std::rethrow_exception(r.not_drawn);
-  return r.figures;
+  std::vector<Figure> all = r.figures;
+  all.insert(all.end(), r.point_figures.begin(), r.point_figures.end());
+  return all;
 }
 
 }  // namespace shakedem::cli

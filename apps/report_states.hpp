@@ -12,6 +12,7 @@ namespace shakedem::cli {
 
 struct StatesReport {
   std::vector<Figure> figures;   // drawn now
+  std::vector<Figure> point_figures;  // each 3D point's states_pattern, in its folder (name: "fields/POINT/states_pattern")
   std::exception_ptr not_drawn;  // gnuplot's ToolError, if it failed (index.html is written all the same)
 };
 

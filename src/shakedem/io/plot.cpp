@@ -35,8 +35,9 @@ bool complete_figure(const std::filesystem::path& file) {
 // a private folder DIR/.figures.XXXXXX/ (mkdtemp: new, this user's alone, so
 // nothing planted there is written through), and renames each NAME.{png,svg}
 // into DIR once gnuplot has written them all; the private folder is removed.
+// `into`: a folder inside DIR (made already) that the figures go to instead.
 void draw(const std::filesystem::path& dir, const std::string& script, const std::vector<std::string>& args,
-          const std::vector<std::string>& outputs) {
+          const std::vector<std::string>& outputs, const std::filesystem::path& into = {}) {
   namespace fs = std::filesystem;
   make_subfolder(dir, "plots", "--out");
   write_file_atomically(dir / "plots" / script, plot_script(script));
@@ -49,10 +50,10 @@ void draw(const std::filesystem::path& dir, const std::string& script, const std
       std::error_code ec;
       if (!fs::is_regular_file(fs::symlink_status(made, ec)) || !complete_figure(made))
         throw ToolError(
-            fmt::format("gnuplot did not write {} whole (plots/{})", (dir / (name + ext)).string(), script));
+            fmt::format("gnuplot did not write {} whole (plots/{})", (dir / into / (name + ext)).string(), script));
     }
   for (const std::string& name : outputs)
-    for (const char* ext : {".png", ".svg"}) publish_file(tmp.path() / (name + ext), dir / (name + ext));
+    for (const char* ext : {".png", ".svg"}) publish_file(tmp.path() / (name + ext), dir / into / (name + ext));
 }
 
 template <class T>
@@ -209,6 +210,13 @@ std::vector<Figure> draw_states_figures(const std::filesystem::path& dir, const 
     out.push_back({"states_profiles", "Packing fraction against height, time-averaged, per point"});
   }
   return out;
+}
+
+Figure draw_states_pattern_figure(const std::filesystem::path& dir, const std::string& point, const PatternLabels& l) {
+  draw(dir, "states_pattern.gp", {point, l.point, l.pattern, std::to_string(l.period), arg(l.wavelength_m), arg(l.ring)},
+       {"states_pattern"}, point);
+  return {point + "/states_pattern",
+          fmt::format("{}: the surface's top view and the power spectrum its pattern verdict judged", l.point)};
 }
 
 }  // namespace shakedem

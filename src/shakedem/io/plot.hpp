@@ -13,6 +13,7 @@
 //   collision.gp  collision.csv + collision_theory.csv -> collision_restitution
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -83,4 +84,18 @@ std::vector<Figure> draw_collision_figures(const std::filesystem::path& dir, con
 std::vector<Figure> draw_states_figures(const std::filesystem::path& dir, const std::string& grains, bool bed,
                                         const std::string& fixed, const std::string& y_column);
 
+// A 3D bed's point of a states grid: its surface's top view and spectrum
+// states_pattern (plots/states_pattern.gp) from DIR/POINT/surface_height.csv and
+// surface_spectrum.csv (io/surface_csv.hpp), into DIR/POINT (`point` relative to
+// DIR: "fields/gamma_3_grains_2000_f_13.4"); the title from states.csv's row.
+struct PatternLabels {
+  std::string point;           // "Γ = 3, N = 2000, f = 13.4 Hz"
+  std::string pattern;         // flat, stripes, squares, hexagons, disordered
+  int period = 0;              // 2 or 4 drive periods; 0 none
+  double wavelength_m = NAN;   // [m]
+  double ring = NAN;           // [cycles across the box]; NaN: no circle
+};
+Figure draw_states_pattern_figure(const std::filesystem::path& dir, const std::string& point, const PatternLabels& l);
+
 }  // namespace shakedem
+
