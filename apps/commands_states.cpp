@@ -29,6 +29,7 @@
 #include "shakedem/io/plot.hpp"
 #include "shakedem/io/point_pool.hpp"
 #include "shakedem/io/states_table.hpp"
+#include "shakedem/io/surface_csv.hpp"
 #include "shakedem/io/vtk.hpp"
 
 namespace shakedem::cli {
@@ -306,6 +307,10 @@ int Commands::states() {
         phases.push_back({t, 0, name});
       }
       add_file(key + ".pvd", pvd_collection(phases));
+      if (has_surface(p)) {  // a 3D bed: its surface, the picture's tables
+        add_file(key + "/" + kSurfaceHeightCsv, surface_height_csv(p));
+        add_file(key + "/" + kSurfaceSpectrumCsv, surface_spectrum_csv(p));
+      }
     }
     return text;
   };
@@ -358,7 +363,9 @@ int Commands::states() {
     return 130;
   }
   const StatesReport report = write_states_report(dir, bed, hold_f, !a.no_figures);
-  for (const Figure& f : report.figures)
+  std::vector<Figure> drawn = report.figures;
+  drawn.insert(drawn.end(), report.point_figures.begin(), report.point_figures.end());
+  for (const Figure& f : drawn)
     fmt::print("figure {}.png, {}.svg: {}\n", escape::path(dir / f.name), escape::path(dir / f.name), f.title);
   fmt::print("report {}\n", escape::path(dir / "index.html"));
   if (!failures.empty())  // exit 3, the finished points kept: a rerun computes only the failed ones
