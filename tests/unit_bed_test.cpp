@@ -8,6 +8,7 @@
 //    lifted, also when it touches a side wall or its grains touch each other;
 //  - the random fill has no overlaps and is reproducible from the seed;
 //  - bad specs name the key.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -16,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "shakedem/experiment/bed/bed.hpp"
+#include "shakedem/model/model.hpp"
 
 namespace {
 
@@ -287,6 +289,40 @@ TEST(BedCache, KeyChangesWithWhatDeterminesTheBed) {
   EXPECT_NE(key_with([](shakedem::BedModel& o) { o.bed.compaction_amplitude_m = 2e-3; }), k);
   // Results do not depend on the thread count.
   EXPECT_EQ(key_with([](shakedem::BedModel& o) { o.sim.threads = 2; }), k);
+}
+
+// Every parameter of every pair of laws (from the laws' own lists,
+// model/model.hpp) changes the key when the scenario uses that law, so a
+// bed settled with another value is never reused; a law's parameter that
+// neither the scenario's laws nor the pour (cundall_strack) read does not.
+TEST(BedCache, KeyHoldsEveryParameterOfTheLawsInUse) {
+  const shakedem::BedModel m = shakedem::default_bed_model();
+  for (const char* normal : {"hertz_brilliantov", "linear_dashpot"})
+    for (const char* tangential : {"haff_werner", "cundall_strack", "frictionless"}) {
+      shakedem::BedModel base = m;
+      base.sim.contact.normal = normal;
+      base.sim.contact.tangential = tangential;
+      const std::string k = shakedem::bed_cache_key(base);
+      shakedem::ContactSpec pour = base.sim.contact;
+      pour.tangential = "cundall_strack";
+      std::vector<shakedem::LawParam> read;
+      for (const auto& list : {shakedem::law_params(base.sim.contact), shakedem::law_params(pour)})
+        for (const shakedem::LawParam& p : list) read.push_back(p);
+      const auto changed = [&](const shakedem::LawParam& p) {
+        shakedem::BedModel o = base;
+        if (p.number) o.sim.contact.*p.number *= 1.5;
+        if (p.flag) o.sim.contact.*p.flag = !(o.sim.contact.*p.flag);
+        return shakedem::bed_cache_key(o) != k;
+      };
+      const std::string laws = std::string(normal) + " + " + tangential + ": ";
+      for (const shakedem::LawParam& p : read)
+        if (p.number || p.flag) EXPECT_TRUE(changed(p)) << laws << p.key << " read, not in the key";
+      for (const shakedem::LawParam& p : shakedem::all_law_params()) {
+        bool in_use = false;
+        for (const shakedem::LawParam& q : read) in_use = in_use || std::string_view(q.key) == p.key;
+        if (!in_use && (p.number || p.flag)) EXPECT_FALSE(changed(p)) << laws << p.key << " not read, in the key";
+      }
+    }
 }
 
 }  // namespace

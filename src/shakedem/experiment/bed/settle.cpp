@@ -18,6 +18,7 @@
 #include "shakedem/experiment/bed/bed.hpp"
 #include "shakedem/experiment/bed/box.hpp"
 #include "shakedem/geometry/drive.hpp"
+#include "shakedem/model/model.hpp"
 
 namespace shakedem {
 
@@ -149,21 +150,40 @@ SettledBed random_fill(const BedSpec& b) {
 
 // --- cache -------------------------------------------------------------------
 
+// The contact parameters a settling reads, from the laws' own lists
+// (LawParam, model/model.hpp): the scenario's two laws and the pour's
+// (its normal law with cundall_strack), each as key=value, in list order.
+// A parameter a law adds to its list enters the key with it.
+namespace {
+std::string contact_key(const ContactSpec& c) {
+  ContactSpec pour = c;
+  pour.tangential = CundallStrack::keyword;
+  std::vector<LawParam> params = law_params(c);
+  for (const LawParam& p : law_params(pour)) {
+    bool seen = false;
+    for (const LawParam& q : params) seen = seen || std::string_view(q.key) == p.key;
+    if (!seen) params.push_back(p);
+  }
+  std::string out = fmt::format("normal={} tangential={}", c.normal, c.tangential);
+  for (const LawParam& p : params) {
+    if (p.number) out += fmt::format(" {}={:a}", p.key, c.*p.number);
+    if (p.flag) out += fmt::format(" {}={}", p.key, c.*p.flag);
+  }
+  return out;
+}
+}  // namespace
+
 std::string bed_cache_key(const BedModel& m) {
   const BedSpec& b = m.bed;
-  const ContactSpec& c = m.sim.contact;
   // Hex floats: the exact bits, no rounding in the text.
   const std::string text = fmt::format(
       "format={} dim={} grains={} r={:a} rmax={:a} w={:a} young={:a} poisson={:a} density={:a} seed={} fill={:a} "
-      "ke={:a} check={:a} max={:a} normal={} tangential={} ad={:a} clamp={} k={:a} e={:a} gt={:a} mu={:a} dt={:a} "
-      "g={:a} integrator={} c0={:a} skin={:a}",
+      "ke={:a} check={:a} max={:a} {} dt={:a} g={:a} integrator={} c0={:a} skin={:a}",
       kBedCacheFormat, b.dimension, b.grains, b.radius_m, b.radius_max_m, b.width_m, b.material.young_pa,
       b.material.poisson, b.material.density_kg_m3, b.seed, b.fill_fraction, b.settle_energy_fraction, b.settle_check_s,
-      b.settle_max_time_s, c.normal, c.tangential, c.dissipation_s, c.clamp_attractive, c.stiffness_n_m, c.restitution,
-      c.tangential_damping_kg_s, c.friction, m.sim.dt_s, m.sim.gravity_m_s2, m.sim.integrator, m.sim.gear_c0,
-      m.sim.skin_fraction);
-  // kt always: the pour uses cundall_strack whatever the scenario's law.
-  std::string extra = fmt::format(" kt={:a}", c.tangential_stiffness_ratio);
+      b.settle_max_time_s, contact_key(m.sim.contact), m.sim.dt_s, m.sim.gravity_m_s2, m.sim.integrator,
+      m.sim.gear_c0, m.sim.skin_fraction);
+  std::string extra;
   if (b.container != "box") extra += " container=" + b.container;  // box beds keep their cache
   if (b.compaction_periods > 0)
     extra += fmt::format(" compaction={} gc={:a} ac={:a}", b.compaction_periods, b.compaction_gamma,

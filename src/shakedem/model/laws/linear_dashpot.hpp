@@ -35,8 +35,12 @@ struct LinearDashpot {
   bool clamp_attractive = true;
   double zeta = linear_dashpot_damping_ratio(0.9);  // derived, set by validate()
 
+  // Its restitution is the scenario's [contact] restitution (a row of its
+  // own there, shared with hertz_brilliantov, whose row comes first in the
+  // laws' union); here with the field it sets, so that what reads this law's
+  // parameters (the settled-bed cache key) sees it.
   static constexpr LawParam kParams[] = {
-      kRestitutionParam,
+      {kRestitutionParam.key, kRestitutionParam.unit, &ContactSpec::restitution, nullptr, kRestitutionParam.help},
       kClampParam,
       {"stiffness_n_m", "N/m", &ContactSpec::stiffness_n_m, nullptr, "linear_dashpot: k"},
   };
