@@ -158,6 +158,63 @@ TEST(BedObservables, PairsInReachHoldEveryOverlap) {
   EXPECT_GT(sim.rebuild_count(), 3);  // and lists rebuilt as it fell
 }
 
+// packing_fraction against its definition computed the plain way: every
+// point of the window (spacing d / 12 in 3D, d / 40 in 2D, 2 d from the walls,
+// the floor and the surface) tested against every grain. The same fraction,
+// exactly, for a 3D box, a cylinder and a 2D box.
+double packing_by_every_grain(const SettledBed& s, const BedSpec& b) {
+  const int dim = s.dimension;
+  const std::size_t n = s.size();
+  double rs = 0;
+  for (double r : s.radius) rs += r;
+  const double d = 2.0 * rs / static_cast<double>(n);
+  double surface = 0;
+  const std::vector<std::size_t> top = shakedem::top_layer(s);
+  for (std::size_t i : top) surface += s.z(i) + s.radius[i];
+  surface /= static_cast<double>(top.size());
+  const double lo = 2.0 * d, hi_x = b.width_m - 2.0 * d, hi_z = surface - 2.0 * d;
+  const double h = d / (dim == 2 ? 40.0 : 12.0);
+  const auto nx = static_cast<long>(std::floor((hi_x - lo) / h)), nz = static_cast<long>(std::floor((hi_z - lo) / h));
+  const long ny = dim == 3 ? nx : 1;
+  long inside = 0, total = 0;
+  for (long ix = 0; ix < nx; ++ix)
+    for (long iy = 0; iy < ny; ++iy)
+      for (long iz = 0; iz < nz; ++iz) {
+        double p[3] = {lo + (static_cast<double>(ix) + 0.5) * h, lo + (static_cast<double>(iy) + 0.5) * h, 0};
+        p[dim - 1] = lo + (static_cast<double>(iz) + 0.5) * h;
+        if (b.container == "cylinder" && !shakedem::inside_container(b, p[0], p[1], lo)) continue;
+        ++total;
+        for (std::size_t i = 0; i < n; ++i) {
+          double d2 = 0;
+          for (int a = 0; a < dim; ++a) d2 += (p[a] - s.pos[a * n + i]) * (p[a] - s.pos[a * n + i]);
+          if (d2 < s.radius[i] * s.radius[i]) {
+            ++inside;
+            break;
+          }
+        }
+      }
+  return static_cast<double>(inside) / static_cast<double>(total);
+}
+
+TEST(BedProperties, PackingFractionIsItsDefinition) {
+  for (const char* shape : {"box3", "cylinder", "box2"}) {
+    BedSpec b;
+    b.dimension = std::string(shape) == "box2" ? 2 : 3;
+    b.container = std::string(shape) == "cylinder" ? "cylinder" : "box";
+    b.grains = b.dimension == 3 ? 400 : 150;
+    b.radius_m = 5e-3;
+    b.radius_max_m = 6e-3;
+    b.width_m = b.dimension == 3 ? 0.08 : 0.2;
+    b.fill_fraction = 0.35;
+    const SettledBed fill = shakedem::random_fill(b);  // loose, but a window to count in
+    const double phi = shakedem::packing_fraction(fill, b);
+    SCOPED_TRACE(shape);
+    ASSERT_TRUE(std::isfinite(phi));
+    EXPECT_GT(phi, 0.1);
+    EXPECT_EQ(phi, packing_by_every_grain(fill, b));
+  }
+}
+
 // Tops at 2R, 4R and 6.1R: only the last lies within one diameter of the highest.
 TEST(BedObservables, TopLayerIsWithinOneDiameterOfTheHighestTop) {
   SettledBed s;
@@ -316,11 +373,15 @@ TEST(BedCache, KeyHoldsEveryParameterOfTheLawsInUse) {
       };
       const std::string laws = std::string(normal) + " + " + tangential + ": ";
       for (const shakedem::LawParam& p : read)
-        if (p.number || p.flag) EXPECT_TRUE(changed(p)) << laws << p.key << " read, not in the key";
+        if (p.number || p.flag) {
+          EXPECT_TRUE(changed(p)) << laws << p.key << " read, not in the key";
+        }
       for (const shakedem::LawParam& p : shakedem::all_law_params()) {
         bool in_use = false;
         for (const shakedem::LawParam& q : read) in_use = in_use || std::string_view(q.key) == p.key;
-        if (!in_use && (p.number || p.flag)) EXPECT_FALSE(changed(p)) << laws << p.key << " not read, in the key";
+        if (!in_use && (p.number || p.flag)) {
+          EXPECT_FALSE(changed(p)) << laws << p.key << " not read, in the key";
+        }
       }
     }
 }

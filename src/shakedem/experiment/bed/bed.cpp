@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -152,35 +153,50 @@ double packing_fraction(const SettledBed& s, const BedSpec& b) {
   const auto nx = static_cast<std::int64_t>(std::floor((hi_x - lo) / h));
   const auto nz = static_cast<std::int64_t>(std::floor((hi_z - lo) / h));
   const std::int64_t ny = dim == 3 ? nx : 1;
-  // Grains that reach into the window (the rest cannot cover a point).
-  std::vector<std::size_t> near;
+  // The points each grain covers, looked for in its bounding box only (O(n)
+  // for the grains, not O(points x n)); a point's coordinates are computed
+  // as the count below reads them, so the covered set is exactly that of
+  // testing every point against every grain.
+  const auto point = [&](std::int64_t ix, std::int64_t iy, std::int64_t iz, double* p) {
+    p[0] = lo + (static_cast<double>(ix) + 0.5) * h;
+    p[1] = lo + (static_cast<double>(iy) + 0.5) * h;
+    p[2] = 0;
+    p[dim - 1] = lo + (static_cast<double>(iz) + 0.5) * h;
+  };
+  const std::int64_t counts[3] = {nx, dim == 3 ? ny : nz, dim == 3 ? nz : 1};
+  std::vector<std::uint8_t> covered(static_cast<std::size_t>(nx * ny * nz), 0);
   for (std::size_t i = 0; i < n; ++i) {
-    bool in = s.z(i) + s.radius[i] > lo && s.z(i) - s.radius[i] < hi_z;
-    for (int a = 0; a < dim - 1; ++a) {
+    const double r = s.radius[i];
+    std::int64_t first[3] = {0, 0, 0}, last[3] = {0, 0, 0};
+    for (int a = 0; a < dim; ++a) {
       const double x = s.pos[static_cast<std::size_t>(a) * n + i];
-      in = in && x + s.radius[i] > lo && x - s.radius[i] < hi_x;
+      // Points whose centre lies within [x - r, x + r] along a, one more on each side.
+      first[a] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((x - r - lo) / h - 0.5)) - 1);
+      last[a] = std::min<std::int64_t>(counts[a] - 1, static_cast<std::int64_t>(std::ceil((x + r - lo) / h - 0.5)) + 1);
     }
-    if (in) near.push_back(i);
-  }
-  std::int64_t inside = 0, total = 0;
-  for (std::int64_t ix = 0; ix < nx; ++ix)
-    for (std::int64_t iy = 0; iy < ny; ++iy)
-      for (std::int64_t iz = 0; iz < nz; ++iz) {
-        double p[3] = {lo + (static_cast<double>(ix) + 0.5) * h, lo + (static_cast<double>(iy) + 0.5) * h, 0};
-        p[dim - 1] = lo + (static_cast<double>(iz) + 0.5) * h;
-        if (b.container == "cylinder" && !inside_container(b, p[0], p[1], lo)) continue;  // the disc, not its square
-        ++total;
-        for (std::size_t i : near) {
+    for (std::int64_t u = first[0]; u <= last[0]; ++u)
+      for (std::int64_t v = first[1]; v <= last[1]; ++v)
+        for (std::int64_t w = first[2]; w <= last[2]; ++w) {
+          const std::int64_t ix = u, iy = dim == 3 ? v : 0, iz = dim == 3 ? w : v;
+          double p[3];
+          point(ix, iy, iz, p);
           double d2 = 0;
           for (int a = 0; a < dim; ++a) {
             const double dx = p[a] - s.pos[static_cast<std::size_t>(a) * n + i];
             d2 += dx * dx;
           }
-          if (d2 < s.radius[i] * s.radius[i]) {
-            ++inside;
-            break;
-          }
+          if (d2 < r * r) covered[static_cast<std::size_t>((ix * ny + iy) * nz + iz)] = 1;
         }
+  }
+  std::int64_t inside = 0, total = 0;
+  for (std::int64_t ix = 0; ix < nx; ++ix)
+    for (std::int64_t iy = 0; iy < ny; ++iy)
+      for (std::int64_t iz = 0; iz < nz; ++iz) {
+        double p[3];
+        point(ix, iy, iz, p);
+        if (b.container == "cylinder" && !inside_container(b, p[0], p[1], lo)) continue;  // the disc, not its square
+        ++total;
+        inside += covered[static_cast<std::size_t>((ix * ny + iy) * nz + iz)];
       }
   return static_cast<double>(inside) / static_cast<double>(total);
 }
