@@ -26,7 +26,7 @@ namespace shakedem {
 // stiffness. n [-] unit normal, v_t [m/s] tangential velocity, dt [s] the
 // step (0: evaluate without advancing the displacement).
 template <int D>
-inline Vec<D> cundall_strack_force(double kt, double gamma_t, double mu, const Vec<D>& n, const Vec<D>& vt,
+[[gnu::always_inline]] inline Vec<D> cundall_strack_force(double kt, double gamma_t, double mu, const Vec<D>& n, const Vec<D>& vt,
                                    double fn_clamped, double dt, Vec<D>& xi_t) {
   const double old_len2 = dot(xi_t, xi_t);
   if (old_len2 > 0.0) {
