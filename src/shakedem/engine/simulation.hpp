@@ -337,17 +337,15 @@ class Simulation {
   static constexpr std::size_t kWallPartner = static_cast<std::size_t>(-1);
   template <class Visit>
   void for_each_contact(Visit&& visit) const;
-  // Every pair of grains that can overlap now, visit(i, j) with i < j: the
-  // listed pairs (the list holds every pair within the skin), or, in the
-  // chain mode, the neighbours (k, k + 1) of the ordered column. O(pairs):
-  // what an observer needs instead of testing all n (n - 1) / 2 pairs.
+  // visit(i, j), i < j, for every pair that can overlap now: the listed pairs (all
+  // within the skin) or the chain's neighbours. O(pairs), for observers.
   template <class Visit>
   void for_each_pair_in_reach(Visit&& visit) const {
     if (chain_) {
       for (std::size_t k = 0; k + 1 < s_.n; ++k) visit(k, k + 1);
-      return;
+    } else {
+      for (const Pair& p : pairs_) visit(static_cast<std::size_t>(p.i), static_cast<std::size_t>(p.j));
     }
-    for (const Pair& p : pairs_) visit(static_cast<std::size_t>(p.i), static_cast<std::size_t>(p.j));
   }
   double max_overlap_fraction_seen() const { return max_rel_overlap_; }
 
