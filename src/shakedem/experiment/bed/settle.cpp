@@ -87,16 +87,16 @@ SettledBed random_fill(const BedSpec& b) {
   // can overlap lies in the candidate's cell or a neighbouring one), so a
   // grain costs O(1), not O(n), and the decisions, hence the fill, are the
   // same as testing every earlier grain.
-  const int cells_per_axis_max = 1 << 10;
+  const double cells_per_axis_max = 1 << 10;
   std::array<int, 3> cells{1, 1, 1};
   std::array<double, 3> extent{b.width_m, b.width_m, b.width_m};
   extent[static_cast<std::size_t>(dim - 1)] = height;
-  for (int d = 0; d < dim; ++d)
-    cells[static_cast<std::size_t>(d)] = std::clamp(
-        static_cast<int>(extent[static_cast<std::size_t>(d)] / (2.0 * b.radius_max_m)), 1, cells_per_axis_max);
+  for (int d = 0; d < dim; ++d)  // clamped before the cast: no overflow whatever the box
+    cells[static_cast<std::size_t>(d)] = static_cast<int>(
+        std::clamp(std::floor(extent[static_cast<std::size_t>(d)] / (2.0 * b.radius_max_m)), 1.0, cells_per_axis_max));
   const auto cell_of = [&](const double* p, int d) {
     const auto u = static_cast<std::size_t>(d);
-    return std::clamp(static_cast<int>(p[d] / extent[u] * cells[u]), 0, cells[u] - 1);
+    return static_cast<int>(std::clamp(std::floor(p[d] / extent[u] * cells[u]), 0.0, cells[u] - 1.0));
   };
   std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(cells[0]) * cells[1] * cells[2]);
   const auto cell_index = [&](const std::array<int, 3>& c) {
