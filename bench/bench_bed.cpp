@@ -67,6 +67,8 @@ template <class S>
 concept HasRebuildCount = requires(const S& s) { s.rebuild_count(); };
 template <class O>
 concept HasPairSearchOption = requires(O o) { o.pair_search = std::string("cell_list"); };
+template <class O>
+concept HasKernelIsa = requires(O o) { o.kernel_isa = std::string("auto"); };
 
 struct Args {
   long grains = 5184;
@@ -83,6 +85,10 @@ struct Args {
   std::uint64_t seed = 20261214;
   std::string integrator = "gear5";
   std::string pair_search;  // empty: cell_list if the build has it, else all_pairs
+  std::string kernel_isa;   // empty: the build's default
+  std::string normal = "hertz_brilliantov", tangential = "haff_werner";  // the laws (LAMMPS' deck: these)
+  double stiffness = 25000.0;  // linear_dashpot: k [N/m] (Bizon's bed, examples/bizon1998.toml)
+  double restitution = 0.7;    // linear_dashpot: e
   std::string drive = "wiggle";
   std::string read_data, write_data, write_final;
   int busy = 0;       // threads spinning beside the timed steps (another process taking cores)
@@ -99,7 +105,10 @@ struct Args {
                "                 [--typical-speed M_S] [--friction MU] [--tangential-damping KG_S]\n"
                "                 [--read-lammps-data FILE] [--write-lammps-data FILE]\n"
                "                 [--busy K] [--adaptive 0|1]\n"
-               "                 [--write-final-data FILE] [--tile KX,KY] [--order spatial|shuffled]\n";
+               "                 [--write-final-data FILE] [--tile KX,KY] [--order spatial|shuffled]\n"
+               "                 [--kernel-isa auto|baseline|avx2|avx512]\n"
+               "                 [--normal hertz_brilliantov|linear_dashpot] [--stiffness N_M] [--restitution E]\n"
+               "                 [--tangential haff_werner|cundall_strack|frictionless]\n";
   std::exit(2);
 }
 
@@ -130,6 +139,11 @@ Args parse(int argc, char** argv) {
       else if (opt == "--adaptive") a.adaptive = std::stoi(val, &used), whole(used);
       else if (opt == "--integrator") a.integrator = val;
       else if (opt == "--pair-search") a.pair_search = val;
+      else if (opt == "--kernel-isa") a.kernel_isa = val;
+      else if (opt == "--normal") a.normal = val;
+      else if (opt == "--tangential") a.tangential = val;
+      else if (opt == "--stiffness") a.stiffness = std::stod(val, &used), whole(used);
+      else if (opt == "--restitution") a.restitution = std::stod(val, &used), whole(used);
       else if (opt == "--drive") a.drive = val;
       else if (opt == "--read-lammps-data") a.read_data = val;
       else if (opt == "--write-lammps-data") a.write_data = val;
@@ -343,6 +357,11 @@ std::string apply_engine_options(O& opt, const Args& a) {
   } else if (!a.pair_search.empty() && a.pair_search != "all_pairs") {
     usage_fail("--pair-search " + a.pair_search + ": this build's SimulationOptions has no pair_search (all_pairs only)");
   }
+  if constexpr (HasKernelIsa<O>) {
+    if (!a.kernel_isa.empty()) opt.kernel_isa = a.kernel_isa;
+  } else if (!a.kernel_isa.empty()) {
+    usage_fail("--kernel-isa " + a.kernel_isa + ": this build's SimulationOptions has no kernel_isa");
+  }
   if constexpr (HasThreads<O>) {
     opt.threads = a.threads;
   } else if (a.threads != 1) {
@@ -369,10 +388,12 @@ int main(int argc, char** argv) try {
   SimulationOptions opt;
   opt.dt_s = a.dt;
   opt.gravity_m_s2 = 9.81;
-  opt.contact.normal = "hertz_brilliantov";
+  opt.contact.normal = a.normal;
   opt.contact.dissipation_s = 3e-6;
+  opt.contact.stiffness_n_m = a.stiffness;
+  opt.contact.restitution = a.restitution;
   opt.contact.clamp_attractive = true;
-  opt.contact.tangential = "haff_werner";
+  opt.contact.tangential = a.tangential;
   opt.contact.tangential_damping_kg_s = a.tangential_damping;
   opt.contact.friction = a.friction;
   opt.integrator = a.integrator;
@@ -470,7 +491,7 @@ int main(int argc, char** argv) try {
       "\"init_s\":%.3f,\"settle_s\":%.3f,\"timed_s\":%.3f,"
       "\"radius_m\":%.17g,\"density_kg_m3\":%.17g,\"young_pa\":%.17g,\"poisson\":%.17g,\"dissipation_s\":%.17g,"
       "\"tangential_damping_kg_s\":%.17g,\"friction\":%.17g,\"gravity_m_s2\":%.17g,\"drive\":\"%s\","
-      "\"amplitude_m\":%.17g,\"frequency_hz\":%.17g,\"skin_m\":%.17g}\n",
+      "\"amplitude_m\":%.17g,\"frequency_hz\":%.17g,\"skin_m\":%.17g,\"normal\":\"%s\",\"tangential\":\"%s\"}\n",
       sim.size(), a.threads, in_use(), a.busy, a.adaptive, probes, windows, a.steps, a.settle_steps, a.dt,
       a.steps > 0 ? timed_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0,
       a.steps > 0 ? cpu_s * 1e9 / (static_cast<double>(a.steps) * n) : 0.0, sim.contact_count(),
@@ -479,7 +500,7 @@ int main(int argc, char** argv) try {
       sim.max_overlap_fraction_seen(), rep.dt_over_contact_time, rep.dt_over_damping_time, init_s, settle_s,
       timed_s, a.radius, steel.density_kg_m3, steel.young_pa, steel.poisson, opt.contact.dissipation_s,
       opt.contact.tangential_damping_kg_s, opt.contact.friction, opt.gravity_m_s2, a.drive.c_str(), a.amplitude,
-      a.frequency, opt.skin_fraction * a.radius);
+      a.frequency, opt.skin_fraction * a.radius, opt.contact.normal.c_str(), opt.contact.tangential.c_str());
   return outside == 0 ? 0 : 1;
 } catch (const std::exception& e) {
   std::cerr << "bench_bed: " << e.what() << "\n";
