@@ -31,7 +31,19 @@ endif()
 # sqrt needs no errno: the compiler may then inline it and vectorize loops
 # that call it. Results are unchanged (IEEE sqrt is correctly rounded either way).
 # -fopenmp-simd: "#pragma omp simd" marks loops to vectorize (no OpenMP runtime).
-add_compile_options(-fno-math-errno -fopenmp-simd)
+# -ffp-contract=off: a * b + c stays a multiply and an add, never one fused
+# instruction. Baseline x86-64 has no FMA; the AVX-512 version of the pair
+# forces (engine/loops/pair_kernel.hpp) has, and GCC would fuse there, so its
+# bits would differ from the baseline's.
+add_compile_options(-fno-math-errno -fopenmp-simd -ffp-contract=off)
+# GCC's generic tuning loads the lanes of an indexed access one by one; the
+# pair forces read every grain of a pair through its index, and with the
+# gather instructions their AVX2 and AVX-512 versions take half the
+# instructions (bench/RESULTS.md section 10). Only code built for those
+# instruction sets has gathers; the values loaded are the same.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-mtune-ctrl=use_gather_2parts,use_gather_4parts,use_gather)
+endif()
 
 find_package(fmt REQUIRED)
 find_package(ZLIB REQUIRED)  # crc32 of checkpoint files

@@ -81,6 +81,9 @@ struct SimulationOptions {
   // cell_list from it on), all_pairs, cell_list. Same pairs, same order, same
   // results; only the cost of a rebuild differs.
   std::string pair_search = "auto";
+  // The instruction set of the pair forces (engine/loops/pair_kernel.hpp):
+  // auto (the widest this CPU runs), baseline, avx2, avx512. Same bits.
+  std::string kernel_isa = "auto";
   // Background viscous damping c [1/s] from time drag_from_s [s] on: every
   // grain also feels F = -m c v and T = -I c w (0: none, the default and the
   // physics of every run). For preparing packings only (a bed's pour and

@@ -85,6 +85,9 @@ inline void Simulation<D>::rebuild_pairs() {
   // Identical grains: one entry, the same function of the same inputs (so the same bits).
   if (pairs_.size() >= kSlotFlag) throw std::length_error("rebuild_pairs: 2^31 listed pairs or more");
   touching_.resize(pairs_.size());
+  own_.resize(pairs_.size());
+  pair_geo_.resize(pairs_.size() * kPairGeo<D>);
+  pair_out_.resize(pairs_.size() * kPairOut<D>);
   pair_coef_.resize(uniform_pairs_ ? 1 : pairs_.size());
   if (uniform_pairs_) pair_coef_[0] = pair_coefficients(0, 0);
   pair_inv_rmin_.resize(axial_ ? pairs_.size() : 0);  // the axial loop's; the others use inv_radius_

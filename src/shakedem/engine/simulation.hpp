@@ -30,6 +30,7 @@
 #include "shakedem/engine/loops/thread_governor.hpp"
 #include "shakedem/base/vec.hpp"
 #include "shakedem/engine/loops/chain.hpp"
+#include "shakedem/engine/loops/pair_kernel.hpp"
 #include "shakedem/engine/neighbor/pair_search.hpp"
 #include "shakedem/engine/neighbor/pair_search_choice.hpp"
 #include "shakedem/geometry/wall.hpp"
@@ -54,7 +55,8 @@ class Simulation {
         normal_(make_normal_law(opt_.contact)),
         tangential_(make_tangential_law(opt_.contact)),
         integrator_(make_integrator(opt_.integrator, opt_.gear_c0)),
-        search_(make_pair_search<D>(opt_.pair_search)) {
+        search_(make_pair_search<D>(opt_.pair_search)),
+        kernel_isa_(kernel_isa_from(opt_.kernel_isa)) {
     require_positive("dt_s", opt_.dt_s, "s");
     require_finite("gravity_m_s2", opt_.gravity_m_s2, "m/s^2");
     require_positive("typical_speed_m_s", opt_.typical_speed_m_s, "m/s");
@@ -467,20 +469,8 @@ class Simulation {
     return estar_[static_cast<std::size_t>(a) * materials_.size() + static_cast<std::size_t>(b)];
   }
 
-  // initialize() and resume(): dt against the contact and damping times.
-  void check_time_step() const {
-    if (report_.dt_over_contact_time > opt_.max_dt_fraction)
-      throw ParameterError(fmt::format(
-          "dt_s = {:g} s: must be <= {:g} x contact time = {:.3g} s (shortest elastic contact at the typical speed "
-          "{:g} m/s); dt / contact time = {:.3g}",
-          opt_.dt_s, opt_.max_dt_fraction, report_.contact_time_s, opt_.typical_speed_m_s,
-          report_.dt_over_contact_time));
-    if (report_.dt_over_damping_time > opt_.max_dt_fraction)
-      throw ParameterError(fmt::format(
-          "dt_s = {:g} s: must be <= {:g} x damping time m_eff / c = {:.3g} s (the dissipation is so strong that "
-          "the explicit step would be unstable); dt / damping time = {:.3g}",
-          opt_.dt_s, opt_.max_dt_fraction, report_.damping_time_s, report_.dt_over_damping_time));
-  }
+  // initialize() and resume(): dt against the contact and damping times (startup.hpp).
+  void check_time_step() const;
 
   void require_initialized() const {
     if (!initialized_) throw ParameterError("run: call initialize() first");
@@ -592,7 +582,13 @@ class Simulation {
   std::vector<std::uint32_t> old_wall_cand_;
   std::vector<std::size_t> old_wall_cand_begin_;
   std::vector<std::size_t> pair_row_;  // n + 1: grain i's pairs are pair_row_[i] .. pair_row_[i + 1]
-  std::vector<std::uint32_t> touching_;  // parallel to pairs_: block_forces' touching pairs, per block
+  std::vector<std::uint32_t> touching_, own_;  // parallel to pairs_: block_forces' touching pairs, per block
+  std::vector<double> pair_geo_, pair_out_;    // kPairGeo<D>, kPairOut<D> * pairs: pair_batch's in and out
+  KernelIsa kernel_isa_ = KernelIsa::baseline;
+  GrainView<D> grain_view() const {
+    return {s_.pos.data(),         s_.vel.data(), s_.angvel.data(), s_.radius.data(), inv_radius_.data(), s_.n,
+            pair_coef_.data(), coef_mask_};
+  }
   std::int64_t rebuilds_ = 0;            // builds of the pair list (rebuild_count)
   // The threaded loop (threaded_contact_loop), rebuilt with the list.
   static constexpr std::size_t kPairSlot = D + 2 * kR;  // force on i, torque on i, torque on j

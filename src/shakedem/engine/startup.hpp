@@ -132,4 +132,20 @@ inline double Simulation<D>::contact_time_estimate(const PairCoefficients& pc, d
   return std::visit([&](const auto& law) { return law.contact_time(pc, v); }, normal_);
 }
 
+// initialize() and resume(): dt against the contact and damping times.
+template <int D>
+inline void Simulation<D>::check_time_step() const {
+  if (report_.dt_over_contact_time > opt_.max_dt_fraction)
+    throw ParameterError(fmt::format(
+        "dt_s = {:g} s: must be <= {:g} x contact time = {:.3g} s (shortest elastic contact at the typical speed "
+        "{:g} m/s); dt / contact time = {:.3g}",
+        opt_.dt_s, opt_.max_dt_fraction, report_.contact_time_s, opt_.typical_speed_m_s,
+        report_.dt_over_contact_time));
+  if (report_.dt_over_damping_time > opt_.max_dt_fraction)
+    throw ParameterError(fmt::format(
+        "dt_s = {:g} s: must be <= {:g} x damping time m_eff / c = {:.3g} s (the dissipation is so strong that "
+        "the explicit step would be unstable); dt / damping time = {:.3g}",
+        opt_.dt_s, opt_.max_dt_fraction, report_.damping_time_s, report_.dt_over_damping_time));
+}
+
 }  // namespace shakedem

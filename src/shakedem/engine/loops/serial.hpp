@@ -54,45 +54,13 @@ template <class NL, class TL>
 
 // The force of an overlapping pair k = (i, j) with the tangential
 // displacement `hist` advanced by dt (a law with history; 0: evaluated as it
-// stands), the state untouched otherwise.
+// stands), the state untouched otherwise (loops/pair_kernel.hpp).
 template <int D>
 template <class NL, class TL>
 [[gnu::always_inline]] inline void Simulation<D>::pair_force_at(std::size_t k, std::size_t i, std::size_t j,
                                                                 const NL& nl, const TL& tl, double dt, V& hist, V& fi,
                                                                 A& ti, A& tj, double& rel) const {
-  const V d = s_.position(j) - s_.position(i);
-  const double dist2 = dot(d, d);
-  const double reach = s_.radius[i] + s_.radius[j];
-  const double dist = std::sqrt(dist2);
-  const double xi = reach - dist;                // overlap [m]
-  const double inv_dist = dist * (1.0 / dist2);  // 1/|d|: the division runs beside the root
-  const V nrm = d * inv_dist;
-  const V vi = s_.velocity(i), vj = s_.velocity(j);
-  const A wi = s_.angular_velocity(i), wj = s_.angular_velocity(j);
-  const V vrel = vi - vj;  // of i relative to j [m/s]
-  // dxi/dt = v_rel . n [m/s], as (v_rel . d) / |d|: the dot product need not
-  // wait for the square root and the division (a shorter dependency chain).
-  const double rate = dot(vrel, d) * inv_dist;
-  const double fn = nl.force(pair_coef(k), xi, rate);
-  // Contact-point velocity of i relative to j: lever +R_i n on i, -R_j n on j;
-  // its tangential part v_t = v_c - (v_c . n) n sets the direction of F_t.
-  // w_i x (R_i n) + w_j x (R_j n) = ((R_i w_i + R_j w_j) x d) / |d|: one cross
-  // product, with d so that it need not wait for 1/|d|; it is perpendicular
-  // to n, so v_c . n = v_rel . n = dxi/dt.
-  const double ri = s_.radius[i], rj = s_.radius[j];
-  const V vc = vrel + cross(wi * ri + wj * rj, d) * inv_dist;
-  const V vt = vc - nrm * rate;
-  V ft;  // capped by mu max(F_n, 0)
-  if constexpr (TL::kHistory)
-    ft = tl.template force<D>(vt, std::max(fn, 0.0), nrm, nl.stiffness(pair_coef(k), xi), dt, hist);
-  else
-    ft = tl.template force<D>(vt, std::max(fn, 0.0));
-  fi = ft - nrm * fn;
-  // (R_i n) x F_t on i and (-R_j n) x (-F_t) on j [N m]: both R (n x F_t).
-  const A nxf = torque(nrm, ft);
-  ti = nxf * ri;
-  tj = nxf * rj;
-  rel = xi * std::max(inv_radius_[i], inv_radius_[j]);  // = xi / min(R_i, R_j), bit for bit
+  pair_kernel<D>(grain_view(), k, i, j, nl, tl, dt, hist, fi, ti, tj, rel);
 }
 
 // Grain i against wall w, placed where the drive has moved it (its shape's
@@ -158,22 +126,23 @@ inline void Simulation<D>::contact_loop(const NL& nl, const TL& tl) {
 }
 
 // The grain-grain forces of the block of grains [a, e): gravity, then the
-// pairs in list order, in two passes.
+// pairs in list order, in three passes.
 // 1. Which listed pairs overlap, in list order, into touching_ (the
-//    block's pairs' own range of it): every index is written and the count
-//    advances only over those that touch, so there is no branch on the
-//    outcome. (As a branch in the force loop, the test made the cost per
+//    block's pairs' own range of it; own_ the same without the boundary
+//    slots): every index is written and the count advances only over those
+//    that touch, so there is no branch on the outcome. (As a branch in the force loop, the test made the cost per
 //    grain grow with N: 55 ns per particle-step on the 5184 bench bed, 82 on
 //    the 20 000 one; the predictor can apparently learn the sequence of
 //    outcomes, which repeats from step to step, only on a small bed.
 //    docs/model.md, Threads.)
-// 2. The force of each touching pair, added to i and (negated) to j in
-//    memory, in list order: grain i's terms come after everything it
-//    received from pairs (h, i), h < i, the same additions in the same
-//    order as the serial loop.
+// 2. The force of each touching pair (pair_batch, several pairs per vector:
+//    loops/pair_kernel.hpp), into pair_out_.
+// 3. Each one added to i and (negated) to j in memory, in list order: grain
+//    i's terms come after everything it received from pairs (h, i), h < i,
+//    the same additions in the same order as the serial loop.
 // A pair whose j lies beyond the block (threaded loop only) was computed
 // into boundary slot `cursor` (the next one, in list order): it enters pass
-// 2 as that slot (flagged, if it touched), from which i takes its share;
+// 3 as that slot (flagged, if it touched), from which i takes its share;
 // j's block added j's before. `block` is the block's index t in part_
 // (kSerial for the serial loop: no boundary pairs).
 template <int D>
@@ -195,7 +164,10 @@ template <class NL, class TL>
   if (block != kSerial) add_incoming(block);
   const std::size_t k0 = pair_row_[a], k1 = pair_row_[e];
   std::uint32_t* const hit = touching_.data() + k0;
-  std::size_t m = 0;
+  std::uint32_t* const own = own_.data() + k0;
+  const std::size_t stride = k1 - k0;
+  double* const geo = pair_geo_.data() + k0 * kPairGeo<D>;
+  std::size_t m = 0, q = 0;
   for (std::size_t k = k0; k < k1; ++k) {
     const std::size_t i = pairs_[k].i, j = pairs_[k].j;
     if (j >= e) {  // a boundary pair: computed into its slot (rare; the same pairs at every step)
@@ -204,13 +176,25 @@ template <class NL, class TL>
       m += bnd_hit_[b];
       continue;
     }
-    const bool touch = pair_touching(i, j);
+    // pair_touching's lines, d and d . d kept for pass 2
+    const V d = s_.position(j) - s_.position(i);
+    const double dist2 = dot(d, d), reach = s_.radius[i] + s_.radius[j];
+    const bool touch = dist2 < reach * reach;
     if constexpr (TL::kHistory)
       if (!touch) pair_hist_[k] = V{};
     hit[m] = static_cast<std::uint32_t>(k);
+    own[q] = static_cast<std::uint32_t>(k);
+    for (int c = 0; c < D; ++c) geo[c * stride + q] = d[c];
+    geo[D * stride + q] = dist2;
+    if constexpr (TL::kHistory)
+      for (int c = 0; c < D; ++c) geo[(D + 1 + c) * stride + q] = pair_hist_[k][c];
     m += touch;
+    q += touch;
   }
-  for (std::size_t c = 0; c < m; ++c) {
+  double* const out = pair_out_.data() + k0 * kPairOut<D>;
+  pair_batch<D>(kernel_isa_, grain_view(), pairs_.data(), own, q, geo, stride, nl, tl,
+                TL::kHistory ? hist_dt_ : 0.0, out);
+  for (std::size_t c = 0, p = 0; c < m; ++c) {
     const std::uint32_t u = hit[c];
     if (u & kSlotFlag) {
       const std::size_t b = u & ~kSlotFlag, i = pairs_[bnd_[b]].i;
@@ -220,17 +204,21 @@ template <class NL, class TL>
       continue;
     }
     const std::size_t i = pairs_[u].i, j = pairs_[u].j;
-    V fi;
-    A ti, tj;
-    double rel;
-    pair_force(u, i, j, nl, tl, fi, ti, tj, rel);
-    add_force(i, fi);
-    add_force(j, -fi);
-    add_torque(i, ti);
-    add_torque(j, tj);
-    ++contacts;
-    max_rel = std::max(max_rel, rel);
+    for (int d = 0; d < D; ++d) {
+      const double f = out[d * q + p];
+      s_.force[d * n + i] += f;
+      s_.force[d * n + j] += -f;
+    }
+    for (int d = 0; d < kR; ++d) {
+      s_.torque[d * n + i] += out[(D + d) * q + p];
+      s_.torque[d * n + j] += out[(D + kR + d) * q + p];
+    }
+    max_rel = std::max(max_rel, out[(D + 2 * kR) * q + p]);
+    if constexpr (TL::kHistory)
+      for (int d = 0; d < D; ++d) pair_hist_[u][d] = geo[(D + 1 + d) * stride + p];
+    ++p;
   }
+  contacts += q;
 }
 
 // The boundary pairs whose j lies in block t, in list order: j's share

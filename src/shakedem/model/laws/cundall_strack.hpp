@@ -25,24 +25,34 @@ namespace shakedem {
 // k_t [N/m] = kappa k_n(xi), k_n = dF_n/dxi the normal law's elastic
 // stiffness. n [-] unit normal, v_t [m/s] tangential velocity, dt [s] the
 // step (0: evaluate without advancing the displacement).
+// Written as selections, not branches: each case's value is computed and
+// the case picks it (the same numbers as the branches; the pair loop can then
+// run several contacts in the lanes of one vector, engine/loops/pair_kernel.hpp).
 template <int D>
-[[gnu::always_inline]] inline Vec<D> cundall_strack_force(double kt, double gamma_t, double mu, const Vec<D>& n, const Vec<D>& vt,
-                                   double fn_clamped, double dt, Vec<D>& xi_t) {
+[[gnu::always_inline]] inline Vec<D> pick(bool c, const Vec<D>& a, const Vec<D>& b) {
+  Vec<D> r;
+  for (int k = 0; k < D; ++k) r[k] = c ? a[k] : b[k];
+  return r;
+}
+
+template <int D>
+[[gnu::always_inline]] inline Vec<D> cundall_strack_force(double kt, double gamma_t, double mu, const Vec<D>& n,
+                                                          const Vec<D>& vt, double fn_clamped, double dt,
+                                                          Vec<D>& xi_t) {
   const double old_len2 = dot(xi_t, xi_t);
-  if (old_len2 > 0.0) {
-    Vec<D> p = xi_t - n * dot(xi_t, n);
-    const double new_len2 = dot(p, p);
-    xi_t = new_len2 > 0.0 ? p * std::sqrt(old_len2 / new_len2) : Vec<D>{};
-  }
+  const Vec<D> p = xi_t - n * dot(xi_t, n);
+  const double new_len2 = dot(p, p);
+  const Vec<D> turned = pick(new_len2 > 0.0, p * std::sqrt(old_len2 / new_len2), Vec<D>{});
+  xi_t = pick(old_len2 > 0.0, turned, xi_t);
   xi_t += vt * dt;
-  if (!(kt > 0.0)) xi_t = Vec<D>{};  // no spring (a contact at exactly zero overlap)
-  Vec<D> ft = xi_t * (-kt) - vt * gamma_t;
+  xi_t = pick(kt > 0.0, xi_t, Vec<D>{});  // no spring (a contact at exactly zero overlap)
+  const Vec<D> ft = xi_t * (-kt) - vt * gamma_t;
   const double f2 = dot(ft, ft), cap = mu * fn_clamped;
-  if (f2 > cap * cap) {
-    ft *= cap / std::sqrt(f2);
-    xi_t = kt > 0.0 ? (ft + vt * gamma_t) * (-1.0 / kt) : Vec<D>{};
-  }
-  return ft;
+  const bool slides = f2 > cap * cap;
+  const Vec<D> capped = ft * (cap / std::sqrt(f2));
+  const Vec<D> reset = pick(kt > 0.0, (capped + vt * gamma_t) * (-1.0 / kt), Vec<D>{});
+  xi_t = pick(slides, reset, xi_t);
+  return pick(slides, capped, ft);
 }
 
 struct CundallStrack {
@@ -72,7 +82,8 @@ struct CundallStrack {
   }
   // kn: the normal law's stiffness at this overlap [N/m]; xi_t updated.
   template <int D>
-  Vec<D> force(const Vec<D>& vt, double fn_clamped, const Vec<D>& n, double kn, double dt, Vec<D>& xi_t) const {
+  [[gnu::always_inline]] Vec<D> force(const Vec<D>& vt, double fn_clamped, const Vec<D>& n, double kn, double dt,
+                                      Vec<D>& xi_t) const {
     return cundall_strack_force<D>(stiffness_ratio * kn, gamma_t_kg_s, friction, n, vt, fn_clamped, dt, xi_t);
   }
 };
