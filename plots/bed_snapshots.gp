@@ -7,7 +7,7 @@
 # ARG2  number of grains N, ARG3 amplitude A [m], ARG4 frequency f [Hz], ARG5 Gamma: the title
 # ARG6  container width W [m] (side walls at x = 0 and x = W; 3D also y), ARG7 box or cylinder
 # Writes bed_snapshots.{png,svg}, true to scale (equal axes, every grain a disc
-# of its radius; the floor grey up to its level at that phase, the side walls
+# of its radius; the SVG only up to svg_max_discs discs, below; the floor grey up to its level at that phase, the side walls
 # dark). 2D: one panel per phase, the discs coloured by speed. 3D: per phase a
 # side view (x-z, every sphere as a disc, coloured by speed) above a top view
 # (x-y, coloured by height, the highest drawn last).
@@ -24,6 +24,10 @@ CYL = (ARGC >= 7 && ARG7 eq "cylinder") ? 1 : 0
 # gnuplot -e 'indexed = 1' -c ...: a PNG of indexed colour (libgd's png terminal), a third the bytes.
 indexed = exists("indexed") ? indexed : 0
 suffix = exists("tmp_suffix") ? tmp_suffix : ""
+# The SVG draws every grain only up to this many discs in all (gnuplot writes about
+# 3.8 kB per disc: Bizon's 60,000 spheres at 4 phases, side and top, made 1.8 GB in
+# 130 s); past it the SVG says so and the PNG, which draws them all, is the figure.
+svg_max_discs = exists("svg_max_discs") ? svg_max_discs : 20000
 prefix = exists("tmp_prefix") ? tmp_prefix : ""
 data = 'bed_snapshots.csv'
 
@@ -103,6 +107,29 @@ do for [fmt in "png svg"] {
     set terminal svg size CW,CH enhanced font "Sans,11" linewidth 1.0 background "white"
   }
   set output prefix . "bed_snapshots." . fmt . suffix
+  discs = N * K * (D == 3 ? 2 : 1)
+  if (fmt eq "svg" && discs > svg_max_discs) {
+    set terminal svg size 900,160 enhanced font "Sans,13" background "white"
+    set output prefix . "bed_snapshots." . fmt . suffix
+    unset border
+    unset tics
+    unset xlabel
+    unset ylabel
+    unset colorbox
+    unset title
+    set xrange [0:1]
+    set yrange [0:1]
+    set label 1 head at graph 0.5, 0.72 center
+    set label 2 sprintf("%d grains at %d phases: %d discs, more than this vector figure draws (%d; about %.0f MB).", \
+                        N, K, discs, svg_max_discs, discs * 3.8e-3) at graph 0.5, 0.42 center
+    set label 3 "Every grain is in bed_snapshots.png." at graph 0.5, 0.18 center noenhanced
+    plot NaN notitle
+    unset label 1
+    unset label 2
+    unset label 3
+    unset output
+    continue
+  }
   set multiplot title head font "Sans,13"
   do for [k = 0:K-1] {
     PHASE = PHS[k + 1]

@@ -6,6 +6,7 @@
 // column's snapshots say how much their gaps are magnified, and its figures
 // number the grains as its tables do (from 0).
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -115,6 +116,30 @@ TEST(CliPictures, A2DBedRunDrawsItsGrainsAtSixPhasesAndPlotRedrawsThem) {
   EXPECT_TRUE(fs::exists(d / "n" / "bed_snapshots.csv"));
   EXPECT_FALSE(fs::exists(d / "n" / "bed_snapshots.png"));
   EXPECT_EQ(read_file(d / "n" / "bed_snapshots.csv"), read_file(a / "bed_snapshots.csv"));
+}
+
+// Past svg_max_discs discs in all (default 20,000: Bizon's 60,000 spheres made a
+// 1.8 GB SVG in 130 s) the SVG says so instead of drawing them; the PNG draws
+// every grain. The 2D bed's 60 discs at 6 phases with the limit set to 100,
+// through the script the run left in its folder.
+TEST(CliPictures, AnSvgOfTooManyDiscsSaysSoAndThePngDrawsThemAll) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "no gnuplot";
+  ScratchDir d;
+  const cli_test::Result r = run(bed_args(d, 2, "a"), d.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path a = d / "a";
+  const std::string all = read_file(a / "bed_snapshots.svg");
+  EXPECT_EQ(all.find("more than this vector figure draws"), std::string::npos);
+  const std::string cmd = "cd '" + a.string() +
+                          "' && gnuplot -e 'svg_max_discs = 100' -c plots/bed_snapshots.gp 2 60 0.002 20 3.22 "
+                          "0.05 box >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  expect_whole_figure(a, "bed_snapshots");
+  const std::string few = read_file(a / "bed_snapshots.svg");
+  EXPECT_NE(few.find("60 grains at 6 phases: 360 discs, more than this vector figure draws (100"), std::string::npos)
+      << few;
+  EXPECT_NE(few.find("Every grain is in bed_snapshots.png."), std::string::npos);
+  EXPECT_LT(few.size() * 20, all.size()) << "the SVG drew the discs anyway";
 }
 
 TEST(SlowCliPictures, A3DBedRunDrawsSideAndTopViewsAtFourPhases) {
