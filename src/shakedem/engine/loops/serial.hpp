@@ -4,6 +4,7 @@
 // (Part of Simulation<D>: included by engine/simulation.hpp.)
 #pragma once
 
+#include <bit>
 #include <cstdint>
 
 #include "shakedem/engine/simulation.hpp"
@@ -180,14 +181,20 @@ template <class NL, class TL>
     const V d = s_.position(j) - s_.position(i);
     const double dist2 = dot(d, d), reach = s_.radius[i] + s_.radius[j];
     const bool touch = dist2 < reach * reach;
-    if constexpr (TL::kHistory)
-      if (!touch) pair_hist_[k] = V{};
     hit[m] = static_cast<std::uint32_t>(k);
     own[q] = static_cast<std::uint32_t>(k);
     for (int c = 0; c < D; ++c) geo[c * stride + q] = d[c];
     geo[D * stride + q] = dist2;
-    if constexpr (TL::kHistory)
-      for (int c = 0; c < D; ++c) geo[(D + 1 + c) * stride + q] = pair_hist_[k][c];
+    if constexpr (TL::kHistory) {
+      // Handed to pass 2; a pair without contact is reset to +0, by a mask and
+      // not a branch on the outcome (as above: it would be mispredicted).
+      const std::uint64_t keep = touch ? ~std::uint64_t{0} : 0;
+      for (int c = 0; c < D; ++c) {
+        const double h = pair_hist_[k][c];
+        geo[(D + 1 + c) * stride + q] = h;
+        pair_hist_[k][c] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(h) & keep);
+      }
+    }
     m += touch;
     q += touch;
   }
