@@ -92,10 +92,14 @@ void add_params(const Table& table, std::string_view keyword, std::vector<LawPar
 }
 }  // namespace
 
-std::vector<LawParam> law_params(const ContactSpec& spec) {
+std::vector<LawParam> law_params(const ContactSpec& spec, std::initializer_list<std::string_view> also) {
   std::vector<LawParam> out;
   add_params(kNormalLaws, spec.normal, out);
   add_params(kTangentialLaws, spec.tangential, out);
+  for (const std::string_view law : also) {
+    add_params(kNormalLaws, law, out);
+    add_params(kTangentialLaws, law, out);
+  }
   return out;
 }
 

@@ -6,6 +6,7 @@
 // evaluation), so there is no virtual call or keyword dispatch per contact.
 #pragma once
 
+#include <initializer_list>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -25,9 +26,10 @@ using TangentialLaw = std::variant<HaffWerner, CundallStrack, Frictionless>;
 NormalLaw make_normal_law(const ContactSpec& spec);
 TangentialLaw make_tangential_law(const ContactSpec& spec);
 
-// The parameters the laws of `spec` read (normal law first), and the union
-// of every registered law's, each key once, in registry order.
-std::vector<LawParam> law_params(const ContactSpec& spec);
+// The parameters the laws of `spec` read (normal law first), then those of
+// the laws named in `also` that are new; and the union of every registered
+// law's. Each key once, in registry order.
+std::vector<LawParam> law_params(const ContactSpec& spec, std::initializer_list<std::string_view> also = {});
 const std::vector<LawParam>& all_law_params();
 
 // "hertz_brilliantov, linear_dashpot" etc., for help texts and messages.

@@ -156,14 +156,7 @@ SettledBed random_fill(const BedSpec& b) {
 // A parameter a law adds to its list enters the key with it.
 namespace {
 std::string contact_key(const ContactSpec& c) {
-  ContactSpec pour = c;
-  pour.tangential = CundallStrack::keyword;
-  std::vector<LawParam> params = law_params(c);
-  for (const LawParam& p : law_params(pour)) {
-    bool seen = false;
-    for (const LawParam& q : params) seen = seen || std::string_view(q.key) == p.key;
-    if (!seen) params.push_back(p);
-  }
+  const std::vector<LawParam> params = law_params(c, {CundallStrack::keyword});
   std::string out = fmt::format("normal={} tangential={}", c.normal, c.tangential);
   for (const LawParam& p : params) {
     if (p.number) out += fmt::format(" {}={:a}", p.key, c.*p.number);
