@@ -441,6 +441,20 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
                p.period, std::chrono::duration<double>(now - t_run).count(), p.t_end_s, duration, p.expansion_m,
                p.temperature_m2_s2, p.airborne_fraction);
   };
+  // Within a long period (Bizon's box: a minute or more), a line every 15 s of wall time.
+  double t_first = -1.0;  // the first sample's time [s] and wall clock: the pace of this run (or resumed part)
+  auto wall_first = t_run;
+  ro.on_sample = [&](double t) {
+    const auto now = std::chrono::steady_clock::now();
+    if (t_first < 0.0) t_first = t, wall_first = now;
+    if (std::chrono::duration<double>(now - last_line).count() < 15.0) return;
+    last_line = now;
+    const double wall = std::chrono::duration<double>(now - t_run).count();
+    const double pace = (t - t_first) / std::chrono::duration<double>(now - wall_first).count();  // s per s
+    const double left = pace > 0.0 ? (duration - t) / pace : 0.0;
+    fmt::print(stderr, "bed: running, {:.4g} of {:.4g} s simulated (period {}), {:.0f} s wall, about {:.0f} s left\n",
+               t, duration, static_cast<int>(std::floor(t * f)), wall, left);
+  };
   if (vtk_interval > 0) {
     vtk.emplace(dir, "bed");
     if (plan.resume) vtk->restore(*plan.resume);

@@ -26,7 +26,14 @@ inline void expect_threads_agree(BedModel m, const SettledBed& bed) {
     d.ramp_time_s = 1.0 / 400.0;
     BedRunOptions ro;
     ro.samples_per_period = 50;
+    std::vector<double> sampled;  // on_sample: the progress within a period, at every sample
+    ro.on_sample = [&](double t) { sampled.push_back(t); };
     runs.push_back(run_bed(m, bed, Drive(d), 2.0 / 400.0, ro));
+    int samples = 0;
+    for (const BedPeriod& p : runs.back().periods) samples += p.samples;
+    EXPECT_GE(sampled.size(), static_cast<std::size_t>(samples)) << "on_sample at every sample";
+    for (std::size_t k = 1; k < sampled.size(); ++k) EXPECT_GT(sampled[k], sampled[k - 1]) << k;
+    EXPECT_LE(sampled.back(), 2.0 / 400.0 + 1e-12);
   }
   ASSERT_EQ(runs[0].periods.size(), 2u);
   ASSERT_EQ(runs[1].periods.size(), 2u);

@@ -388,6 +388,7 @@ BedRunResult run_bed_in(const BedModel& m, const SettledBed& settled, const Driv
       sum_c += static_cast<double>(s.contact_count());
       airborne += top_layer_airborne(s, top, in_top) ? 1 : 0;
       ++cur.samples;
+      if (opt.on_sample) opt.on_sample(t);
     }
     if (res.interrupted || checkpoints.due(k)) checkpoints.write(s, save);
     return !res.interrupted;

@@ -214,6 +214,7 @@ struct BedPeriod {
 struct BedRunOptions {
   int samples_per_period = 200;            // the observables are sampled every max(1, round(T / dt / this)) steps
   std::function<void(const BedPeriod&)> on_period;  // each completed period
+  std::function<void(double)> on_sample;            // each sample: the simulated time [s] (progress within a period)
   double frame_every_s = 0;                // > 0: frames to frame_sink at this interval [s]
   std::function<void(const Frame&)> frame_sink;
   const std::atomic<bool>* cancel = nullptr;  // set -> the run stops after the period in progress is dropped
