@@ -186,18 +186,18 @@ template <class NL, class TL>
     for (int c = 0; c < D; ++c) geo[c * stride + q] = d[c];
     geo[D * stride + q] = dist2;
     if constexpr (TL::kHistory) {
-      // Handed to pass 2; a pair without contact is reset to +0, by a mask and
-      // not a branch on the outcome (as above: it would be mispredicted).
+      // A pair without contact is reset to +0, by a mask and not a branch on
+      // the outcome (as above: it would be mispredicted).
       const std::uint64_t keep = touch ? ~std::uint64_t{0} : 0;
-      for (int c = 0; c < D; ++c) {
-        const double h = pair_hist_[k][c];
-        geo[(D + 1 + c) * stride + q] = h;
-        pair_hist_[k][c] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(h) & keep);
-      }
+      for (int c = 0; c < D; ++c)
+        pair_hist_[k][c] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(pair_hist_[k][c]) & keep);
     }
     m += touch;
     q += touch;
   }
+  if constexpr (TL::kHistory)  // the touching pairs' displacements, handed to pass 2 in a row
+    for (std::size_t p = 0; p < q; ++p)
+      for (int c = 0; c < D; ++c) geo[(D + 1 + c) * stride + p] = pair_hist_[own[p]][c];
   double* const out = pair_out_.data() + k0 * kPairOut<D>;
   pair_batch<D>(kernel_isa_, grain_view(), pairs_.data(), own, q, geo, stride, nl, tl,
                 TL::kHistory ? hist_dt_ : 0.0, out);
