@@ -174,7 +174,9 @@ template <int D, class NL, class TL>
                                                    double* __restrict geo, std::size_t stride, const NL nl,
                                                    const TL tl, double dt, double* __restrict out) {
   constexpr int kR = kRot<D>;
+#ifndef __clang__
 #pragma GCC ivdep
+#endif
   for (std::size_t p = 0; p < q; ++p) {
     const std::size_t k = own[p], i = pairs[k].i, j = pairs[k].j;
     Vec<D> h{};
