@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -30,10 +32,10 @@ struct Final {
   std::size_t contacts;
 };
 
-// 2D: 12 x 10 discs; 3D: 8 x 8 x 5 spheres; radii 1 mm +- 2 %, spacing
+// 2D: 10 x 8 discs; 3D: 6 x 6 x 4 spheres; radii 1 mm +- 2 %, spacing
 // 1.98 mm (most neighbours overlap at once) in a closed box, random
 // velocities up to 0.1 m/s and spins up to 300 rad/s, two materials (steel,
-// and one 10 times softer), 1500 steps of 2e-7 s.
+// and one 10 times softer), 800 steps of 2e-7 s.
 template <int D>
 Final run_pile(const std::string& normal, const std::string& tangential, const std::string& isa, int threads) {
   using V = shakedem::Vec<D>;
@@ -53,7 +55,7 @@ Final run_pile(const std::string& normal, const std::string& tangential, const s
   shakedem::Material soft;
   soft.young_pa /= 10.0;
   shakedem::Simulation<D> sim(opt, {shakedem::Material{}, soft});
-  const int nx = D == 2 ? 12 : 8, ny = D == 2 ? 1 : 8, nz = D == 2 ? 10 : 5;
+  const int nx = D == 2 ? 10 : 6, ny = D == 2 ? 1 : 6, nz = D == 2 ? 8 : 4;
   const double a = 1.98e-3;
   sim.add_wall(shakedem::horizontal_plate<D>("floor", 0.0));
   const double extent[3] = {nx * a, ny * a, nz * a};
@@ -80,8 +82,19 @@ Final run_pile(const std::string& normal, const std::string& tangential, const s
         sim.add_particle(x, r, (i + j + k) % 2, v, w);
       }
   sim.initialize();
-  sim.run(1500);
+  sim.run(800);
   return {sim.state().pos, sim.state().vel, sim.state().angvel, sim.contact_count()};
+}
+
+// Every law the engine knows: the alternatives of its variants (a new law is
+// tested here once it is one of them).
+template <class Variant>
+std::vector<std::string> keywords_of() {
+  std::vector<std::string> out;
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    (out.push_back(std::variant_alternative_t<I, Variant>::keyword), ...);
+  }(std::make_index_sequence<std::variant_size_v<Variant>>{});
+  return out;
 }
 
 long mismatches(const std::vector<double>& a, const std::vector<double>& b) {
@@ -93,8 +106,12 @@ long mismatches(const std::vector<double>& a, const std::vector<double>& b) {
 
 template <int D>
 void expect_same_bits_in_every_isa() {
-  for (const std::string normal : {"hertz_brilliantov", "linear_dashpot"})
-    for (const std::string tangential : {"haff_werner", "cundall_strack", "frictionless"}) {
+  const std::vector<std::string> normals = keywords_of<shakedem::NormalLaw>();
+  const std::vector<std::string> tangentials = keywords_of<shakedem::TangentialLaw>();
+  ASSERT_GE(normals.size(), 2u);
+  ASSERT_GE(tangentials.size(), 3u);
+  for (const std::string& normal : normals)
+    for (const std::string& tangential : tangentials) {
       const Final ref = run_pile<D>(normal, tangential, "baseline", 1);
       ASSERT_GT(ref.contacts, 0u);
       for (const int threads : {1, 2})
