@@ -166,8 +166,9 @@ inline KernelIsa kernel_isa_from(const std::string& keyword) {
 
 // The touching pairs own[0 .. q) (list indices, each pair once): pair_kernel
 // for each, into out (kPairOut<D> rows of q), from geo (kPairGeo<D> rows of
-// stride >= q); a law with history advances the displacements in geo. No pair's lines read another's results, so the loop may run
-// several pairs in the lanes of one vector.
+// stride >= q); a law with history advances the displacements in geo. No
+// pair's lines read another's results, so the loop may run several pairs in
+// the lanes of one vector.
 template <int D, class NL, class TL>
 [[gnu::always_inline]] inline void pair_batch_body(const GrainView<D> g, const Pair* __restrict pairs,
                                                    const std::uint32_t* __restrict own, std::size_t q,
