@@ -447,7 +447,7 @@ int Commands::run_bed_series(const Scenario& s, CheckpointPlan plan) {
   ro.on_sample = [&](double t) {
     const auto now = std::chrono::steady_clock::now();
     if (t_first < 0.0) t_first = t, wall_first = now;
-    if (std::chrono::duration<double>(now - last_line).count() < 15.0) return;
+    if (!(t > t_first) || std::chrono::duration<double>(now - last_line).count() < 15.0) return;  // no pace yet
     last_line = now;
     const double wall = std::chrono::duration<double>(now - t_run).count();
     const double pace = (t - t_first) / std::chrono::duration<double>(now - wall_first).count();  // s per s

@@ -503,7 +503,8 @@ class Simulation {
   template <class NL, class TL>
   [[gnu::always_inline]] bool pair_contact(std::size_t k, std::size_t i, std::size_t j, const NL& nl, const TL& tl,
                                            V& fi, A& ti, A& tj, double& rel);
-  [[gnu::always_inline]] bool pair_touching(std::size_t i, std::size_t j) const;
+  [[gnu::always_inline]] bool pair_touching(std::size_t i, std::size_t j, V& d, double& dist2) const;
+  bool pair_touching(std::size_t i, std::size_t j) const { V d; double dist2; return pair_touching(i, j, d, dist2); }
   template <class NL, class TL>
   [[gnu::always_inline]] void pair_force(std::size_t k, std::size_t i, std::size_t j, const NL& nl, const TL& tl,
                                          V& fi, A& ti, A& tj, double& rel);
@@ -583,8 +584,8 @@ class Simulation {
   std::vector<std::size_t> old_wall_cand_begin_;
   std::vector<std::size_t> pair_row_;  // n + 1: grain i's pairs are pair_row_[i] .. pair_row_[i + 1]
   std::vector<std::uint32_t> touching_, own_;  // parallel to pairs_: block_forces' touching pairs, per block
-  std::vector<double> pair_geo_, pair_out_;    // kPairGeo<D>, kPairOut<D> * pairs: pair_batch's in and out
-  KernelIsa kernel_isa_ = KernelIsa::baseline;
+  std::vector<double> pair_geo_, pair_out_;    // pair_geo_rows, kPairOut<D> * pairs: pair_batch's in and out
+  KernelIsa kernel_isa_;
   GrainView<D> grain_view() const {
     return {s_.pos.data(),         s_.vel.data(), s_.angvel.data(), s_.radius.data(), inv_radius_.data(), s_.n,
             pair_coef_.data(), coef_mask_};

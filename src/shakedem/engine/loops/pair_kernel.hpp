@@ -31,7 +31,6 @@ namespace shakedem {
 // (coef[k & coef_mask]: one entry for identical grains).
 template <int D>
 struct GrainView {
-  static constexpr int kR = kRot<D>;
   const double* pos;
   const double* vel;
   const double* angvel;
@@ -113,7 +112,9 @@ template <int D, class NL, class TL>
 // geo[c * stride + p]. (The displacements in the pairs' own places would
 // need a gather and a scatter, and GCC 12 vectorizes no scatter.)
 template <int D>
-inline constexpr std::size_t kPairGeo = 2 * D + 1;
+constexpr std::size_t pair_geo_rows(bool history) {
+  return history ? 2 * D + 1 : D + 1;
+}
 
 // pair_batch's output per pair: F on i (D), torque on i (kR), torque on j
 // (kR), xi / min(R_i, R_j) (1); component c of pair p at out[c * q + p].
@@ -165,8 +166,8 @@ inline KernelIsa kernel_isa_from(const std::string& keyword) {
 }
 
 // The touching pairs own[0 .. q) (list indices, each pair once): pair_kernel
-// for each, into out (kPairOut<D> rows of q), from geo (kPairGeo<D> rows of
-// stride >= q); a law with history advances the displacements in geo. No
+// for each, into out (kPairOut<D> rows of q), from geo (pair_geo_rows rows
+// of stride >= q); a law with history advances the displacements in geo. No
 // pair's lines read another's results, so the loop may run several pairs in
 // the lanes of one vector.
 template <int D, class NL, class TL>

@@ -31,12 +31,15 @@ template <class NL, class TL>
   return true;
 }
 
-// Whether grains i and j overlap: |x_j - x_i| < R_i + R_j.
+// Whether grains i and j overlap: |x_j - x_i| < R_i + R_j; on the way
+// d = x_j - x_i [m] and dist2 = d . d [m^2].
 template <int D>
-[[gnu::always_inline]] inline bool Simulation<D>::pair_touching(std::size_t i, std::size_t j) const {
-  const V d = s_.position(j) - s_.position(i);
+[[gnu::always_inline]] inline bool Simulation<D>::pair_touching(std::size_t i, std::size_t j, V& d,
+                                                                double& dist2) const {
+  d = s_.position(j) - s_.position(i);
+  dist2 = dot(d, d);
   const double reach = s_.radius[i] + s_.radius[j];
-  return dot(d, d) < reach * reach;
+  return dist2 < reach * reach;
 }
 
 // pair_contact's force of a pair known to overlap (pair_touching); a law with
@@ -131,9 +134,9 @@ inline void Simulation<D>::contact_loop(const NL& nl, const TL& tl) {
 // 1. Which listed pairs overlap, in list order, into touching_ (the
 //    block's pairs' own range of it; own_ the same without the boundary
 //    slots): every index is written and the count advances only over those
-//    that touch, so there is no branch on the outcome. (As a branch in the force loop, the test made the cost per
-//    grain grow with N: 55 ns per particle-step on the 5184 bench bed, 82 on
-//    the 20 000 one; the predictor can apparently learn the sequence of
+//    that touch, so there is no branch on the outcome. (As a branch in the
+//    force loop, the test made the cost per grain grow with N: 55 ns per
+//    particle-step on the 5184 bench bed, 82 on the 20 000 one; the predictor can apparently learn the sequence of
 //    outcomes, which repeats from step to step, only on a small bed.
 //    docs/model.md, Threads.)
 // 2. The force of each touching pair (pair_batch, several pairs per vector:
@@ -167,7 +170,7 @@ template <class NL, class TL>
   std::uint32_t* const hit = touching_.data() + k0;
   std::uint32_t* const own = own_.data() + k0;
   const std::size_t stride = k1 - k0;
-  double* const geo = pair_geo_.data() + k0 * kPairGeo<D>;
+  double* const geo = pair_geo_.data() + k0 * pair_geo_rows<D>(TL::kHistory);
   std::size_t m = 0, q = 0;
   for (std::size_t k = k0; k < k1; ++k) {
     const std::size_t i = pairs_[k].i, j = pairs_[k].j;
@@ -177,10 +180,9 @@ template <class NL, class TL>
       m += bnd_hit_[b];
       continue;
     }
-    // pair_touching's lines, d and d . d kept for pass 2
-    const V d = s_.position(j) - s_.position(i);
-    const double dist2 = dot(d, d), reach = s_.radius[i] + s_.radius[j];
-    const bool touch = dist2 < reach * reach;
+    V d;  // d and d . d kept for pass 2
+    double dist2;
+    const bool touch = pair_touching(i, j, d, dist2);
     hit[m] = static_cast<std::uint32_t>(k);
     own[q] = static_cast<std::uint32_t>(k);
     for (int c = 0; c < D; ++c) geo[c * stride + q] = d[c];
