@@ -86,7 +86,9 @@ inline void Simulation<D>::rebuild_pairs() {
   if (pairs_.size() >= kSlotFlag) throw std::length_error("rebuild_pairs: 2^31 listed pairs or more");
   touching_.resize(pairs_.size());
   own_.resize(pairs_.size());
-  pair_geo_.resize(pairs_.size() * pair_geo_rows<D>(history_));
+  // The law's rows (not history_: a restored checkpoint rebuilds with it off).
+  const bool law_history = std::visit([](const auto& tl) { return std::decay_t<decltype(tl)>::kHistory; }, tangential_);
+  pair_geo_.resize(pairs_.size() * pair_geo_rows<D>(law_history));
   pair_out_.resize(pairs_.size() * kPairOut<D>);
   pair_coef_.resize(uniform_pairs_ ? 1 : pairs_.size());
   if (uniform_pairs_) pair_coef_[0] = pair_coefficients(0, 0);
